@@ -1,0 +1,201 @@
+# lrv - top-level build.  `make help` lists the targets; README.md explains them.
+#
+# One Makefile builds every configuration into its own folder under build/:
+#   build/host     the native flight build (tests, programs)
+#   build/asan     the same with AddressSanitizer + UndefinedBehaviorSanitizer
+#   build/aarch64  cross build, tests run under qemu-aarch64
+#   build/i686     cross build, tests run under qemu-i386
+# A configuration is chosen with T=...; the cross and asan targets call this
+# Makefile again with T set.
+
+SHELL        := /bin/bash
+.DEFAULT_GOAL := all
+.DELETE_ON_ERROR:
+
+BUILD        ?= build
+PREFIX       ?= /usr/local
+T            ?= host
+OUT          := $(BUILD)/$(T)
+BIN          := $(BUILD)/bin
+FUZZ_SECONDS ?= 60
+
+ifeq ($(T),aarch64)
+  CROSS  := aarch64-linux-gnu-
+  RUNNER := qemu-aarch64
+else ifeq ($(T),i686)
+  CROSS  := i686-linux-gnu-
+  RUNNER := qemu-i386
+  # SSE2 arithmetic instead of x87 excess precision: float and double results
+  # are then the IEEE ones, bit-identical to x86-64 and aarch64.
+  ARCH   := -msse2 -mfpmath=sse
+else
+  CROSS  :=
+  RUNNER :=
+endif
+
+CC     := $(CROSS)gcc
+CXX    := $(CROSS)g++
+AR     := $(CROSS)ar
+NM     := $(CROSS)nm
+
+WARN     := -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wstrict-prototypes \
+            -Wmissing-prototypes -Wvla -Wundef
+DEFS     := -DLRV_FLIGHT -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
+INCS     := -Ikernels -Isrc -Iplatform -Itests
+OPT      := -O2 -g -ffp-contract=off $(ARCH)
+ifeq ($(T),asan)
+  OPT    := -O1 -g -ffp-contract=off -fno-omit-frame-pointer
+  SAN    := -fsanitize=address,undefined -fno-sanitize-recover=all
+endif
+CFLAGS   := -std=c11 $(OPT) $(SAN) $(WARN) $(DEFS) $(INCS) -MMD -MP
+CXXFLAGS := -std=c++17 $(OPT) $(SAN) -Wall -Wextra -Werror $(DEFS) $(INCS) -MMD -MP
+LDFLAGS  := $(SAN)
+# Tests link flight code through these wraps so the heap guard sees every
+# allocation flight code makes (tests/lrv_heap_guard.c).
+WRAP     := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+
+# ---- sources ---------------------------------------------------------------
+# Flight code: kernels/ and src/ (programs' mains excluded: *_main.c).
+FLIGHT_SRC   := $(filter-out %_main.c,$(wildcard kernels/*.c src/*.c))
+# Portable platform code, built for every target: the log format.
+PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
+# Host-only platform code: timing harness, OpenCV image shim.
+HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c))
+HOST_CXX     := $(wildcard platform/cv/*.cpp)
+TEST_SRC     := $(wildcard tests/test_*.c)
+TEST_SUPPORT := tests/lrv_heap_guard.c
+# Tests that need host-only libraries; never built for the cross targets.
+HOST_ONLY_TESTS :=
+
+obj = $(patsubst %.c,$(OUT)/obj/%.o,$(patsubst %.cpp,$(OUT)/obj/%.o,$(1)))
+
+FLIGHT_LIB := $(OUT)/lib/liblrv_flight.a
+PLAT_LIB   := $(OUT)/lib/liblrv_platform.a
+HOST_LIB   := $(OUT)/lib/liblrv_host.a
+
+ifeq ($(T),host)
+  TESTS := $(patsubst tests/%.c,$(OUT)/tests/%,$(TEST_SRC))
+else ifeq ($(T),asan)
+  TESTS := $(patsubst tests/%.c,$(OUT)/tests/%,$(TEST_SRC))
+else
+  TESTS := $(patsubst tests/%.c,$(OUT)/tests/%,$(filter-out $(HOST_ONLY_TESTS),$(TEST_SRC)))
+endif
+
+PKG_OPENCV := $(shell pkg-config --cflags --libs opencv4 2>/dev/null)
+LIBS_PLAT  := -lzstd -lm
+LIBS_TEST  := -lcmocka -lzstd -lm
+
+PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench
+
+# ---- top-level targets -----------------------------------------------------
+.PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
+        bench timing fuzz install clean help run
+
+help:
+	@echo "make run        the main job on a built-in default (arrives with the simulator)"
+	@echo "make test       install missing packages, build, run every CMocka suite"
+	@echo "make asan       the suite under AddressSanitizer + UBSan"
+	@echo "make cross      the suite cross-built for aarch64 and i686, run under qemu"
+	@echo "make bench      benchmarks: lrv vs reference, side by side, medians"
+	@echo "make timing     timing budget report -> build/timing.md"
+	@echo "make fuzz       fuzz targets, FUZZ_SECONDS=$(FUZZ_SECONDS) each"
+	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
+	@echo "make deps       install missing Debian packages (root)"
+
+deps:
+	@scripts/deps.sh
+
+deps-cross:
+	@scripts/deps.sh --cross
+
+ifeq ($(T),host)
+all: deps
+	@$(MAKE) --no-print-directory programs
+else
+all: programs
+endif
+
+programs: $(PROGRAMS)
+
+test: deps
+	@$(MAKE) --no-print-directory T=host programs check-tests
+
+# Builds this configuration's tests and runs them all.
+check-tests: $(TESTS) $(FLIGHT_LIB)
+	@NM=$(NM) scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
+	    $(call obj,$(FLIGHT_SRC))
+
+asan: deps
+	@$(MAKE) --no-print-directory T=asan check-tests
+
+cross: deps deps-cross
+	@$(MAKE) --no-print-directory T=aarch64 check-tests
+	@$(MAKE) --no-print-directory T=i686 check-tests
+
+cross-aarch64: deps deps-cross
+	@$(MAKE) --no-print-directory T=aarch64 check-tests
+
+cross-i686: deps deps-cross
+	@$(MAKE) --no-print-directory T=i686 check-tests
+
+bench: all
+	@$(BIN)/lrv-bench
+
+timing: all
+	@$(BIN)/lrv-timing --report $(BUILD)/timing.md
+
+fuzz: deps
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh
+
+run: all
+	@echo "make run: the main job (simulate a default world and replay it) arrives with the"
+	@echo "simulator issue; until then try: $(BIN)/lrv-log --help"
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin
+	install -m 755 $(PROGRAMS) $(DESTDIR)$(PREFIX)/bin/
+
+clean:
+	rm -rf $(BUILD)
+
+# ---- rules -----------------------------------------------------------------
+$(OUT)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(OUT)/obj/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $(shell pkg-config --cflags opencv4) -c $< -o $@
+
+$(FLIGHT_LIB): $(call obj,$(FLIGHT_SRC))
+	@mkdir -p $(@D)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(PLAT_LIB): $(call obj,$(PLAT_SRC))
+	@mkdir -p $(@D)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(HOST_LIB): $(call obj,$(HOST_SRC) $(HOST_CXX))
+	@mkdir -p $(@D)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(OUT)/tests/%: $(OUT)/obj/tests/%.o $(call obj,$(TEST_SUPPORT)) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) $(WRAP) $^ -o $@ $(LIBS_TEST)
+
+# Host programs link the C++ OpenCV shim, so they link with g++.
+HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(PKG_OPENCV) -lz
+
+$(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-timing: $(OUT)/obj/platform/timing/lrv_timing_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-bench: $(OUT)/obj/platform/bench/lrv_bench_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+-include $(shell find $(OUT)/obj -name '*.d' 2>/dev/null)

@@ -1,0 +1,26 @@
+/* lrv_timing_registry.c - every timed unit of work and the loop it runs in.
+ *
+ * One line per entry: name, loop, timed runs, what one step is, setup, step,
+ * teardown.  The fixed-point helpers are charged to the fast loop, the
+ * tighter budget they must fit; CRC and the log reader to the slow loop,
+ * where 512x384 frames are recorded and replayed.  Runs are sized so that
+ * the whole wall-clock pass takes a few seconds. */
+#include "timing/lrv_timing.h"
+#include "timing/lrv_timing_entries.h"
+
+const lrv_timing_entry_t lrv_timing_registry[] = {
+    { "fixed_sat_add_s32_64k",      LRV_LOOP_FAST, 200, "64K lrv_sat_add_s32",
+      lrv_tm_fixed_setup, lrv_tm_fixed_sat_add_s32_step, lrv_tm_fixed_teardown },
+    { "fixed_rshift_round_s32_64k", LRV_LOOP_FAST, 200, "64K lrv_rshift_round_s32, shifts 0..23",
+      lrv_tm_fixed_setup, lrv_tm_fixed_rshift_round_s32_step, lrv_tm_fixed_teardown },
+    { "fixed_qmul_q15_mac_64k",     LRV_LOOP_FAST, 200, "64K lrv_qmul_q15 MACs, 256 dots of 256",
+      lrv_tm_fixed_setup, lrv_tm_fixed_qmul_q15_mac_step, lrv_tm_fixed_teardown },
+    { "fixed_sat_s32_to_u8_64k",    LRV_LOOP_FAST, 200, "64K lrv_sat_s32_to_u8",
+      lrv_tm_fixed_setup, lrv_tm_fixed_sat_s32_to_u8_step, lrv_tm_fixed_teardown },
+    { "k_crc32_u8_1mib",            LRV_LOOP_SLOW, 100, "CRC-32 of 1 MiB",
+      lrv_tm_crc32_setup, lrv_tm_crc32_step, lrv_tm_crc32_teardown },
+    { "log_read_stereo_512x384",    LRV_LOOP_SLOW,  60, "lrv_log_next + decode of one stereo record",
+      lrv_tm_log_read_setup, lrv_tm_log_read_step, lrv_tm_log_read_teardown },
+};
+
+const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];

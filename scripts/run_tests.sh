@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# run_tests.sh CONFIG TESTDIR RUNNER [FLIGHT_OBJECTS...]
+#
+# Runs every CMocka test binary in TESTDIR (through RUNNER, e.g. qemu-aarch64,
+# when cross-built), one line per suite on stdout, then checks the flight
+# objects' symbol tables for heap calls, and ends with the plain line
+# "CONFIG: N passed, N failed".  Suites run with TAP output so a crashed suite
+# still counts every test it did not finish as failed.  Full logs go to
+# TESTDIR/../logs/.  Exit status is non-zero on any failure.
+set -uo pipefail
+cfg=$1; dir=$2; runner=$3; shift 3
+objs=("$@")
+logs="$dir/../logs"; mkdir -p "$logs"
+nm=${NM:-nm}
+total_pass=0; total_fail=0
+
+for t in "$dir"/test_*; do
+  [[ -x "$t" && ! "$t" == *.d && ! "$t" == *.o ]] || continue
+  name=$(basename "$t")
+  log="$logs/$name.log"
+  start=$(date +%s.%N)
+  # Each suite gets its own scratch folder for the files it writes.
+  scratch=$(mktemp -d "${TMPDIR:-/tmp}/lrv-$name.XXXXXX")
+  LRV_TEST_TMP="$scratch" CMOCKA_MESSAGE_OUTPUT=TAP timeout 900 $runner "$t" >"$log" 2>&1
+  rc=$?
+  rm -rf "$scratch"
+  secs=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN{printf "%.1f", e-s}')
+  plan=$(grep -m1 -oE '^1\.\.[0-9]+' "$log" | cut -d. -f3)
+  pass=$(grep -cE '^ok [0-9]+' "$log")
+  fail=$(grep -cE '^not ok [0-9]+' "$log")
+  [[ -n "$plan" ]] || plan=$((pass + fail))
+  missing=$((plan - pass - fail))
+  (( missing > 0 )) && fail=$((fail + missing))
+  (( rc != 0 && fail == 0 )) && fail=1
+  note=""
+  (( rc > 128 )) && note=" (crashed: signal $((rc - 128)))"
+  (( rc == 124 )) && note=" (timed out)"
+  printf '[%s] %-28s %4d passed, %d failed  %6ss%s\n' "$cfg" "$name" "$pass" "$fail" "$secs" "$note"
+  if (( fail > 0 )); then
+    grep -E '^not ok|^# |error|Error|FAIL|runtime error|Sanitizer' "$log" | head -20 | sed 's/^/    /'
+    echo "    full log: $log"
+  fi
+  total_pass=$((total_pass + pass)); total_fail=$((total_fail + fail))
+done
+
+# Flight objects must not reference the allocator at all (SPEC section 5):
+# one check per object.
+sym_pass=0; sym_fail=0
+for o in "${objs[@]}"; do
+  bad=$("$nm" -u "$o" 2>/dev/null | awk '{print $NF}' |
+        grep -E '^(malloc|calloc|realloc|free|reallocarray|aligned_alloc|posix_memalign|memalign|valloc|pvalloc|strdup|strndup)(@.*)?$' || true)
+  if [[ -n "$bad" ]]; then
+    sym_fail=$((sym_fail + 1)); echo "    heap symbol in flight object $o: $bad"
+  else
+    sym_pass=$((sym_pass + 1))
+  fi
+done
+if (( ${#objs[@]} > 0 )); then
+  printf '[%s] %-28s %4d passed, %d failed\n' "$cfg" "heap-symbols" "$sym_pass" "$sym_fail"
+fi
+total_pass=$((total_pass + sym_pass)); total_fail=$((total_fail + sym_fail))
+
+mkdir -p build
+echo "$cfg $total_pass $total_fail" >> build/test-summary.txt
+echo "$cfg: $total_pass passed, $total_fail failed"
+(( total_fail == 0 ))
