@@ -108,12 +108,8 @@ deps:
 deps-cross:
 	@scripts/deps.sh --cross
 
-ifeq ($(T),host)
 all: deps
-	@$(MAKE) --no-print-directory programs
-else
-all: programs
-endif
+	@$(MAKE) --no-print-directory T=host programs
 
 programs: $(PROGRAMS)
 

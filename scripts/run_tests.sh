@@ -61,6 +61,6 @@ fi
 total_pass=$((total_pass + sym_pass)); total_fail=$((total_fail + sym_fail))
 
 mkdir -p build
-echo "$cfg $total_pass $total_fail" >> build/test-summary.txt
+echo "$cfg $total_pass $total_fail" > "build/test-summary-$cfg.txt"
 echo "$cfg: $total_pass passed, $total_fail failed"
 (( total_fail == 0 ))

@@ -12,11 +12,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-/* Allocator entry points as callgrind names them (glibc aliases included). */
+/* Allocator functions as callgrind names them (glibc aliases included).
+ * Not free itself: libraries call free(NULL) on hot paths (zstd does, in
+ * ZSTD_decompressDCtx), which is a test and a return; freeing a real block
+ * goes through _int_free. */
 static const char *const alloc_fns[] = {
-    "malloc", "calloc", "realloc", "free", "reallocarray", "posix_memalign",
-    "aligned_alloc", "memalign", "__libc_malloc", "__libc_calloc", "__libc_realloc",
-    "__libc_free", "_int_malloc", "_int_free", "mmap", "mmap64", "brk", "sbrk",
+    "malloc", "calloc", "realloc", "reallocarray", "posix_memalign", "aligned_alloc",
+    "memalign", "valloc", "__libc_malloc", "__libc_calloc", "__libc_realloc",
+    "_int_malloc", "_int_realloc", "_int_free", "mmap", "mmap64", "brk", "sbrk",
 };
 
 int lrv_callgrind_find(char *buf, size_t n)

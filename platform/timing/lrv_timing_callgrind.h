@@ -10,7 +10,8 @@
  * never lands in the count.  The child's stdout and stderr go to /dev/null.
  * The Ir total is read from the "totals:" line of the output (or "summary:"
  * when there is no totals line).  Functions of the allocator that appear in
- * the counted part mean the step allocated or freed.
+ * the counted part (the malloc family, _int_free, mmap, brk; not free(NULL))
+ * mean the step allocated or freed a block.
  */
 #ifndef LRV_TIMING_CALLGRIND_H
 #define LRV_TIMING_CALLGRIND_H
