@@ -117,8 +117,8 @@ test: deps
 	@$(MAKE) --no-print-directory T=host programs check-tests
 
 # Builds this configuration's tests and runs them all.
-check-tests: $(TESTS) $(FLIGHT_LIB)
-	@NM=$(NM) scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
+check-tests: $(TESTS) $(FLIGHT_LIB) $(OUT)/obj/tests/heap_symbol_probe.o
+	@NM=$(NM) PROBE_OBJ=$(OUT)/obj/tests/heap_symbol_probe.o scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
 	    $(call obj,$(FLIGHT_SRC))
 
 asan: deps

@@ -45,17 +45,25 @@ done
 
 # Flight objects must not reference the allocator at all (SPEC section 5):
 # one check per object.
+heap_refs() {
+  "$nm" -u "$1" 2>/dev/null | awk '{print $NF}' |
+    grep -E '^(malloc|calloc|realloc|free|reallocarray|aligned_alloc|posix_memalign|memalign|valloc|pvalloc|strdup|strndup)(@.*)?$' || true
+}
 sym_pass=0; sym_fail=0
+# The scan must flag the probe object, which calls malloc on purpose.
+if [[ -n "${PROBE_OBJ:-}" ]]; then
+  if [[ -n "$(heap_refs "$PROBE_OBJ")" ]]; then sym_pass=$((sym_pass + 1))
+  else sym_fail=$((sym_fail + 1)); echo "    heap-symbol scan did not flag $PROBE_OBJ: the scan is broken"; fi
+fi
 for o in "${objs[@]}"; do
-  bad=$("$nm" -u "$o" 2>/dev/null | awk '{print $NF}' |
-        grep -E '^(malloc|calloc|realloc|free|reallocarray|aligned_alloc|posix_memalign|memalign|valloc|pvalloc|strdup|strndup)(@.*)?$' || true)
+  bad=$(heap_refs "$o")
   if [[ -n "$bad" ]]; then
     sym_fail=$((sym_fail + 1)); echo "    heap symbol in flight object $o: $bad"
   else
     sym_pass=$((sym_pass + 1))
   fi
 done
-if (( ${#objs[@]} > 0 )); then
+if (( sym_pass + sym_fail > 0 )); then
   printf '[%s] %-28s %4d passed, %d failed\n' "$cfg" "heap-symbols" "$sym_pass" "$sym_fail"
 fi
 total_pass=$((total_pass + sym_pass)); total_fail=$((total_fail + sym_fail))

@@ -84,10 +84,11 @@ lrv_status_t lrv_timing_measure(const lrv_timing_entry_t *e, lrv_timing_stats_t 
     void *ctx = NULL;
     lrv_status_t st;
     uint32_t i, warm;
-    if (failed_in) *failed_in = "setup";
+    if (failed_in) *failed_in = "entry check";
     if (!e || !out || !e->setup || !e->step || !e->teardown
         || e->runs == 0 || e->runs > LRV_TIMING_MAX_RUNS)
         return LRV_ERR_ARG;
+    if (failed_in) *failed_in = "setup";
     memset(out, 0, sizeof *out);
     st = e->setup(&ctx);
     if (st != LRV_OK)

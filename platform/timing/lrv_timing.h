@@ -83,6 +83,10 @@ uint64_t lrv_timing_now_ns(void);
 /* Median, p99 and max of n >= 1 nanosecond samples, which are sorted in place. */
 void lrv_timing_stats(uint64_t *samples_ns, uint32_t n, lrv_timing_stats_t *out);
 
+/* "x86_64, nproc 2, 2025-01-31 12:00:00 UTC (Linux 6.1.0, <CPU model>)":
+ * uname -m, online CPUs, the date, kernel and CPU (lrv_timing_machine.c). */
+void lrv_timing_machine(char *buf, size_t n);
+
 /* Calls e->step(ctx) once.  Never inlined: it is the function callgrind
  * toggles collection on, so its cost is the step's cost plus a call. */
 lrv_status_t lrv_timing_step_once(const lrv_timing_entry_t *e, void *ctx);

@@ -6,9 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/utsname.h>
-#include <time.h>
-#include <unistd.h>
 
 #define SELFTEST_MIN_RATIO 1.98
 #define SELFTEST_MAX_RATIO 2.02
@@ -163,27 +160,6 @@ typedef struct {
     lrv_callgrind_result_t cg;
 } row_t;
 
-static void cpu_model(char *buf, size_t n)
-{
-    FILE *f = fopen("/proc/cpuinfo", "r");
-    char line[256];
-    snprintf(buf, n, "unknown CPU");
-    if (!f)
-        return;
-    while (fgets(line, sizeof line, f)) {
-        if (strncmp(line, "model name", 10) == 0) {
-            const char *p = strchr(line, ':');
-            if (p) {
-                p++;
-                while (*p == ' ' || *p == '\t') p++;
-                snprintf(buf, n, "%.*s", (int)strcspn(p, "\n"), p);
-            }
-            break;
-        }
-    }
-    fclose(f);
-}
-
 static void write_ir_cell(FILE *f, const row_t *r, const char *valgrind_note)
 {
     switch (r->cg_state) {
@@ -202,28 +178,16 @@ static int write_report(const char *path, const row_t *rows, size_t n, const sel
                         const char *valgrind_note)
 {
     FILE *f = fopen(path, "w");
-    struct utsname u;
-    char date[64], cpu[128];
-    time_t now = time(NULL);
-    struct tm tmv;
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    char machine[256];
     size_t i;
     if (!f) {
         fprintf(stderr, "lrv-timing: cannot write %s\n", path);
         return 0;
     }
-    if (uname(&u) != 0) {
-        snprintf(u.machine, sizeof u.machine, "unknown");
-        snprintf(u.sysname, sizeof u.sysname, "unknown");
-        snprintf(u.release, sizeof u.release, "?");
-    }
-    if (gmtime_r(&now, &tmv) == NULL || strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", &tmv) == 0)
-        snprintf(date, sizeof date, "unknown date");
-    cpu_model(cpu, sizeof cpu);
+    lrv_timing_machine(machine, sizeof machine);
 
     fprintf(f, "# lrv timing budget\n\n");
-    fprintf(f, "Machine: %s, nproc %ld, %s (%s %s, %s).\n\n", u.machine, ncpu, date,
-            u.sysname, u.release, cpu);
+    fprintf(f, "Machine: %s.\n\n", machine);
     fprintf(f, "Wall times are CLOCK_MONOTONIC per step, one thread, after a tenth of the runs "
                "(at least 2) as warm-up; p99 is the nearest-rank 99th percentile.  They are "
                "noisy on shared machines.  Callgrind Ir (instructions executed by one step, "

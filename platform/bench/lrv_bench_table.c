@@ -1,0 +1,24 @@
+/* lrv_bench_table.c - the rows of lrv-bench, one line each: name, what one
+ * run does, payload bytes per run, setup, teardown, {lrv}, {reference},
+ * check.  Later rows (stereo vs cv::StereoBM, blur vs cv::GaussianBlur, ...)
+ * add a line here and their functions to lrv_bench.h. */
+#include "bench/lrv_bench.h"
+
+#define STEREO_PAYLOAD (16u + 2u * 512u * 384u * 3u)
+
+const lrv_bench_entry_t lrv_bench_table[] = {
+    { "crc32 4 MiB", "CRC-32 of 4 MiB", LRV_BENCH_CRC_BYTES,
+      lrv_bench_crc_setup, lrv_bench_crc_teardown,
+      { "k_crc32_u8", lrv_bench_crc_lrv }, { "zlib crc32()", lrv_bench_crc_zlib },
+      lrv_bench_crc_check },
+    { "log write 512x384 stereo", "write one stereo record", STEREO_PAYLOAD,
+      lrv_bench_log_write_setup, lrv_bench_log_write_teardown,
+      { "lrv_log_write_stereo", lrv_bench_log_write_lrv }, { "ZSTD_compress2", lrv_bench_log_write_zstd },
+      lrv_bench_log_write_check },
+    { "log read 512x384 stereo", "read one stereo record", STEREO_PAYLOAD,
+      lrv_bench_log_read_setup, lrv_bench_log_read_teardown,
+      { "lrv_log_next+decode", lrv_bench_log_read_lrv }, { "ZSTD_decompressDCtx", lrv_bench_log_read_zstd },
+      lrv_bench_log_read_check },
+};
+
+const size_t lrv_bench_table_count = sizeof lrv_bench_table / sizeof lrv_bench_table[0];
