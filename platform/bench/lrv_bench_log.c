@@ -19,7 +19,7 @@
 #include <string.h>
 #include <zstd.h>
 
-#define STEREO_HEAD 16u
+#define STEREO_HEAD LRV_STEREO_HEAD
 #define PAYLOAD     (STEREO_HEAD + 2u * LRV_FIXTURE_RGB_BYTES)
 
 /* Inputs both directions share: the pair, and the payload exactly as the

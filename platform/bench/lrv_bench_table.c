@@ -3,8 +3,9 @@
  * check.  Later rows (stereo vs cv::StereoBM, blur vs cv::GaussianBlur, ...)
  * add a line here and their functions to lrv_bench.h. */
 #include "bench/lrv_bench.h"
+#include "log/lrv_log.h"
 
-#define STEREO_PAYLOAD (16u + 2u * 512u * 384u * 3u)
+#define STEREO_PAYLOAD (LRV_STEREO_HEAD + 2u * 512u * 384u * 3u)
 
 const lrv_bench_entry_t lrv_bench_table[] = {
     { "crc32 4 MiB", "CRC-32 of 4 MiB", LRV_BENCH_CRC_BYTES,

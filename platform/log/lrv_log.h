@@ -74,6 +74,11 @@
 #define LRV_LOG_MAX_WIDTH    2048u
 #define LRV_LOG_MAX_HEIGHT   2048u
 
+/* Fixed parts of the typed payloads (layouts below). */
+#define LRV_STEREO_HEAD      16u
+#define LRV_GT_HEAD          16u
+#define LRV_POSE_BYTES       200u
+
 enum { LRV_EYE_LEFT = 0, LRV_EYE_RIGHT = 1, LRV_EYE_COUNT = 2 };
 enum { LRV_RES_HIGH = 0, LRV_RES_LOW = 1, LRV_RES_COUNT = 2 }; /* 512x384, 160x120 */
 

@@ -24,9 +24,5 @@ static inline uint64_t get_u64(const uint8_t *p) { return (uint64_t)get_u32(p) |
 static inline float get_f32(const uint8_t *p) { uint32_t v = get_u32(p); float f; memcpy(&f, &v, 4); return f; }
 static inline double get_f64(const uint8_t *p) { uint64_t v = get_u64(p); double d; memcpy(&d, &v, 8); return d; }
 
-/* Payload sizes of the typed records. */
-#define LRV_STEREO_HEAD 16u
-#define LRV_GT_HEAD     16u
-#define LRV_POSE_BYTES  200u
 
 #endif

@@ -293,8 +293,11 @@ lrv_status_t lrv_log_next(lrv_log_reader_t *r, lrv_log_record_t *rec)
     rec->offset = off;
     rec->stored_len = stored_len;
     rec->len = raw_len;
-    if (r->have_seq && rec->seq > r->last_seq + 1u)
-        r->seq_gaps += rec->seq - r->last_seq - 1u;
+    if (r->have_seq) {
+        uint32_t step = rec->seq - r->last_seq;   /* modulo 2^32: wrap-safe */
+        if (step > 1u && step < 0x80000000u)
+            r->seq_gaps += step - 1u;
+    }
     r->have_seq = 1;
     r->last_seq = rec->seq;
     r->records_ok++;

@@ -11,8 +11,10 @@
 #include <string.h>
 #include <zstd.h>
 
+/* Releases the buffers; the stream is the caller's to close. */
 static void writer_free(lrv_log_writer_t *w)
 {
+    w->f = NULL;
     free(w->raw);
     free(w->stored);
     ZSTD_freeCCtx((ZSTD_CCtx *)w->cctx);
@@ -227,7 +229,6 @@ lrv_status_t lrv_log_writer_close(lrv_log_writer_t *w)
         st = LRV_ERR_IO;
     if (w->own_file && fclose(w->f) != 0 && st == LRV_OK)
         st = LRV_ERR_IO;
-    w->f = NULL;
     writer_free(w);
     return st;
 }
