@@ -11,6 +11,7 @@
 SHELL        := /bin/bash
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
+.SECONDARY:
 
 BUILD        ?= build
 PREFIX       ?= /usr/local
@@ -59,13 +60,15 @@ WRAP     := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
 FLIGHT_SRC   := $(filter-out %_main.c,$(wildcard kernels/*.c src/*.c))
 # Portable platform code, built for every target: the log format.
 PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
-# Host-only platform code: timing harness, OpenCV image shim.
-HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c))
+# Host-only platform code: timing harness, benchmarks, the simulator, and
+# the OpenCV image shim.
+HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c))
 HOST_CXX     := $(wildcard platform/cv/*.cpp)
 TEST_SRC     := $(wildcard tests/test_*.c)
 TEST_SUPPORT := tests/lrv_heap_guard.c
-# Tests that need host-only libraries; never built for the cross targets.
-HOST_ONLY_TESTS :=
+# Tests that need host-only libraries (OSMesa, libccd, OpenCV); never built
+# for the cross targets.  Named test_sim_*.c or test_host_*.c.
+HOST_ONLY_TESTS := $(wildcard tests/test_sim_*.c tests/test_host_*.c)
 
 obj = $(patsubst %.c,$(OUT)/obj/%.o,$(patsubst %.cpp,$(OUT)/obj/%.o,$(1)))
 
@@ -84,6 +87,7 @@ endif
 PKG_OPENCV := $(shell pkg-config --cflags --libs opencv4 2>/dev/null)
 LIBS_PLAT  := -lzstd -lm
 LIBS_TEST  := -lcmocka -lzstd -lm
+LIBS_HOST  := $(shell pkg-config --libs osmesa 2>/dev/null) -lccd $(PKG_OPENCV) -lz
 
 PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench
 
@@ -179,8 +183,18 @@ $(OUT)/tests/%: $(OUT)/obj/tests/%.o $(call obj,$(TEST_SUPPORT)) $(PLAT_LIB) $(F
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $(WRAP) $^ -o $@ $(LIBS_TEST)
 
+# Host-only tests link the host library (simulator, OpenCV shim) with g++.
+HOST_TEST_LINK = $(CXX) $(LDFLAGS) $(WRAP) $^ -o $@ $(LIBS_TEST) $(LIBS_HOST)
+$(OUT)/tests/test_sim_%: $(OUT)/obj/tests/test_sim_%.o $(call obj,$(TEST_SUPPORT)) $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_TEST_LINK)
+
+$(OUT)/tests/test_host_%: $(OUT)/obj/tests/test_host_%.o $(call obj,$(TEST_SUPPORT)) $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_TEST_LINK)
+
 # Host programs link the C++ OpenCV shim, so they link with g++.
-HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(PKG_OPENCV) -lz
+HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(LIBS_HOST)
 
 $(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
