@@ -1,9 +1,11 @@
 /* lrv-log - look inside lrv logs: info, verify, extract. */
 #include "log/lrv_log.h"
+#include "cv/lrv_cv_ref.h"
 #include "cv/lrv_image_io.h"
 
 #include <errno.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +23,9 @@ static void usage(FILE *o)
         "                           DIR/poses.csv, annotations as DIR/annotations.txt\n"
         "      [--every N]          only every Nth image/ground-truth record (default 1)\n"
         "      [--max K]            at most K image records (default all)\n"
+        "  sheet LOG -o FILE.png    contact sheet: left, right, depth and class of a few\n"
+        "      [--frames N]         high-resolution frames of the left eye (default 4)\n"
+        "      [--eye left|right]\n"
         "\n"
         "Damaged records are reported with their byte offset and skipped; every intact\n"
         "record is still read.\n");
@@ -227,10 +232,148 @@ static int cmd_extract(const char *path, const char *dir, long every, long max)
     return rc ? 1 : 0;
 }
 
+/* ---- contact sheet --------------------------------------------------------- */
+
+#define TILE_W 256
+#define TILE_H 192
+#define SHEET_MAX_ROWS 12
+
+static uint8_t sheet_rgb[SHEET_MAX_ROWS * TILE_H * 4 * TILE_W * 3];
+static uint8_t held_left[512 * 384 * 3], held_right[512 * 384 * 3];
+
+/* Turbo-like colour ramp for t in [0, 1]. */
+static void ramp(double t, uint8_t out[3])
+{
+    static const double k[6][3] = { { 48, 18, 59 }, { 40, 140, 250 }, { 30, 220, 160 },
+                                    { 190, 240, 50 }, { 250, 140, 30 }, { 130, 10, 5 } };
+    double u = (t < 0 ? 0 : t > 1 ? 1 : t) * 5.0;
+    int i = (int)u, c;
+    double f;
+    if (i > 4) i = 4;
+    f = u - i;
+    for (c = 0; c < 3; c++) out[c] = (uint8_t)(k[i][c] + f * (k[i + 1][c] - k[i][c]) + 0.5);
+}
+
+/* Box-filters a w x h RGB image by 2 into tile (col, row) of the sheet. */
+static void put_tile(int row, int col, const uint8_t *rgb, int w, int h)
+{
+    int x, y, c, sx = w / TILE_W, sy = h / TILE_H;
+    if (sx < 1) sx = 1;
+    if (sy < 1) sy = 1;
+    for (y = 0; y < TILE_H && y * sy < h; y++)
+        for (x = 0; x < TILE_W && x * sx < w; x++)
+            for (c = 0; c < 3; c++) {
+                int acc = 0, n = 0, dx, dy;
+                for (dy = 0; dy < sy; dy++)
+                    for (dx = 0; dx < sx; dx++) {
+                        acc += rgb[((size_t)(y * sy + dy) * w + (size_t)(x * sx + dx)) * 3 + c];
+                        n++;
+                    }
+                sheet_rgb[((size_t)(row * TILE_H + y) * 4 * TILE_W + (size_t)(col * TILE_W + x)) * 3 + c] =
+                    (uint8_t)((acc + n / 2) / n);
+            }
+}
+
+static int cmd_sheet(const char *path, const char *out, long frames, int eye)
+{
+    lrv_log_record_t rec;
+    lrv_status_t st;
+    long total = 0, seen = 0, rows = 0;
+    uint32_t held = UINT32_MAX;
+    int held_w = 0, held_h = 0;
+    char label[96];
+    if (frames < 1 || frames > SHEET_MAX_ROWS) {
+        fprintf(stderr, "lrv-log: --frames must be 1..%d\n", SHEET_MAX_ROWS);
+        return 2;
+    }
+    /* pass 1: how many ground-truth frames of this eye at high resolution */
+    if (open_log(path, 1) != 0)
+        return 2;
+    while ((st = lrv_log_next(&reader, &rec)) != LRV_END) {
+        lrv_gt_frame_t g;
+        if (st == LRV_OK && rec.type == LRV_REC_GT && lrv_log_decode_gt(&rec, &g) == LRV_OK
+            && g.eye == eye && g.res == LRV_RES_HIGH)
+            total++;
+    }
+    lrv_log_reader_close(&reader);
+    if (total == 0) {
+        fprintf(stderr, "lrv-log: %s has no high-resolution ground truth for the %s eye\n", path,
+                eye == LRV_EYE_LEFT ? "left" : "right");
+        return 1;
+    }
+    if (frames > total) frames = total;
+    memset(sheet_rgb, 0, sizeof sheet_rgb);
+    if (open_log(path, 1) != 0)
+        return 2;
+    while (rows < frames && (st = lrv_log_next(&reader, &rec)) != LRV_END) {
+        if (st != LRV_OK) {
+            report_bad(path);
+            continue;
+        }
+        if (rec.type == LRV_REC_STEREO) {
+            lrv_stereo_frame_t f;
+            if (lrv_log_decode_stereo(&rec, &f) == LRV_OK && f.eye == eye && f.res == LRV_RES_HIGH
+                && (size_t)f.width * f.height * 3u <= sizeof held_left) {
+                memcpy(held_left, f.left, (size_t)f.width * f.height * 3u);
+                memcpy(held_right, f.right, (size_t)f.width * f.height * 3u);
+                held = f.frame;
+                held_w = f.width;
+                held_h = f.height;
+            }
+        } else if (rec.type == LRV_REC_GT) {
+            lrv_gt_frame_t g;
+            size_t i, n;
+            if (lrv_log_decode_gt(&rec, &g) != LRV_OK || g.eye != eye || g.res != LRV_RES_HIGH)
+                continue;
+            /* evenly spaced frames: take frame index seen when it crosses row * total / frames */
+            if (seen++ != rows * total / frames || g.frame != held || g.width != held_w || g.height != held_h)
+                continue;
+            n = (size_t)g.width * g.height;
+            put_tile((int)rows, 0, held_left, g.width, g.height);
+            put_tile((int)rows, 1, held_right, g.width, g.height);
+            for (i = 0; i < n; i++) {   /* depth: log scale 1..200 m, sky black */
+                float d = g.depth_m[i];
+                if (d <= 0.0f) memset(rgb_img + 3 * i, 0, 3);
+                else ramp(log(d < 1 ? 1 : d) / log(200.0), rgb_img + 3 * i);
+            }
+            put_tile((int)rows, 2, rgb_img, g.width, g.height);
+            for (i = 0; i < n; i++) {   /* class over a dimmed image */
+                static const uint8_t tint[3][3] = { { 40, 200, 40 }, { 230, 30, 30 }, { 90, 150, 255 } };
+                unsigned c = g.cls[i] <= LRV_GT_SKY ? g.cls[i] : 0u, k;
+                for (k = 0; k < 3; k++)
+                    rgb_img[3 * i + k] = (uint8_t)((held_left[3 * i + k] + 2u * tint[c][k]) / 3u);
+            }
+            put_tile((int)rows, 3, rgb_img, g.width, g.height);
+            snprintf(label, sizeof label, "frame %u  t=%.1fs", (unsigned)g.frame, (double)rec.t_ns * 1e-9);
+            lrv_cv_put_text(sheet_rgb, 4 * TILE_W, SHEET_MAX_ROWS * TILE_H, 6, (int)rows * TILE_H + 16, 0.45, label);
+            if (rows == 0) {
+                lrv_cv_put_text(sheet_rgb, 4 * TILE_W, SHEET_MAX_ROWS * TILE_H, TILE_W + 6, 16, 0.45, "right");
+                lrv_cv_put_text(sheet_rgb, 4 * TILE_W, SHEET_MAX_ROWS * TILE_H, 2 * TILE_W + 6, 16, 0.45,
+                                "depth 1-200 m (log)");
+                lrv_cv_put_text(sheet_rgb, 4 * TILE_W, SHEET_MAX_ROWS * TILE_H, 3 * TILE_W + 6, 16, 0.45,
+                                "traversable / lethal / sky");
+            }
+            rows++;
+        }
+    }
+    lrv_log_reader_close(&reader);
+    if (rows == 0) {
+        fprintf(stderr, "lrv-log: %s: no stereo frame matched its ground truth\n", path);
+        return 1;
+    }
+    if (lrv_png_write_rgb8(out, 4 * TILE_W, (int)rows * TILE_H, sheet_rgb) != LRV_OK) {
+        fprintf(stderr, "lrv-log: cannot write %s\n", out);
+        return 1;
+    }
+    printf("%s: contact sheet of %ld frames -> %s\n", path, rows, out);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    const char *dir = NULL;
-    long every = 1, max = -1;
+    const char *dir = NULL, *out = NULL;
+    long every = 1, max = -1, frames = 4;
+    int eye = LRV_EYE_LEFT;
     int i;
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(argc < 2 ? stderr : stdout);
@@ -245,6 +388,17 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "--png") && i + 1 < argc) dir = argv[++i];
         else if (!strcmp(argv[i], "--every") && i + 1 < argc) every = strtol(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--max") && i + 1 < argc) max = strtol(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "-o") && i + 1 < argc) out = argv[++i];
+        else if (!strcmp(argv[i], "--frames") && i + 1 < argc) frames = strtol(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--eye") && i + 1 < argc) {
+            i++;
+            if (!strcmp(argv[i], "left")) eye = LRV_EYE_LEFT;
+            else if (!strcmp(argv[i], "right")) eye = LRV_EYE_RIGHT;
+            else {
+                fprintf(stderr, "lrv-log: --eye is left or right, not %s\n", argv[i]);
+                return 2;
+            }
+        }
         else {
             fprintf(stderr, "lrv-log: unknown option %s\n", argv[i]);
             return 2;
@@ -262,6 +416,13 @@ int main(int argc, char **argv)
             return 2;
         }
         return cmd_extract(argv[2], dir, every, max);
+    }
+    if (!strcmp(argv[1], "sheet")) {
+        if (!out) {
+            fprintf(stderr, "lrv-log: sheet needs -o FILE.png\n");
+            return 2;
+        }
+        return cmd_sheet(argv[2], out, frames, eye);
     }
     fprintf(stderr, "lrv-log: unknown command '%s'\n", argv[1]);
     usage(stderr);
