@@ -13,11 +13,12 @@
 
 #include "k_crc32_u8.h"
 #include "log/lrv_log.h"
+#include "log/lrv_log_filter.h"
 #include "lrv_heap_guard.h"
 
 /* Size and CRC-32 of test_log_deterministic_golden's log, measured on x86-64. */
-#define LOG_GOLDEN_SIZE 54052u
-#define LOG_GOLDEN_CRC 0xa06cf684u
+#define LOG_GOLDEN_SIZE 53066u
+#define LOG_GOLDEN_CRC 0x88db5967u
 
 /* ---- deterministic content --------------------------------------------- */
 
@@ -271,8 +272,7 @@ static void test_log_round_trip_1000_mixed(void **state)
         assert_int_equal(rec.seq, n);
         make_item(&items_b, n);
         check_item(&rec, &items_b);
-        assert_int_equal(lrv_log_write_record(&w, rec.type, rec.t_ns, rec.payload, rec.len,
-                                              (rec.flags & LRV_REC_F_ZSTD) != 0), LRV_OK);
+        assert_int_equal(lrv_log_write_payload(&w, rec.type, rec.t_ns, rec.payload, rec.len), LRV_OK);
         n++;
     }
     assert_int_equal(st, LRV_END);
@@ -655,6 +655,36 @@ static void test_log_default_rig_geometry(void **state)
         }
 }
 
+/* The storage filters are exact on any bytes, including NaN bit patterns. */
+static void test_log_filters_are_exact(void **state)
+{
+    static uint8_t img[37 * 23 * 3], filt[37 * 23 * 3], back[37 * 23 * 3];
+    static uint8_t f32[501 * 4], planes[501 * 4], out[501 * 4];
+    unsigned k;
+    (void)state;
+    for (k = 0; k < 20; k++) {
+        fill(img, sizeof img, k);
+        if (k & 1)   /* smooth images too, where the predictor wins */
+            for (size_t i = 0; i < sizeof img; i++) img[i] = (uint8_t)(i / 7 + (img[i] & 3));
+        lrv_log_filter_rgb(img, filt, 37, 23);
+        memcpy(back, filt, sizeof back);
+        lrv_log_unfilter_rgb(back, 37, 23);
+        assert_memory_equal(back, img, sizeof img);
+        fill(f32, sizeof f32, 100 + k);
+        lrv_log_filter_f32(f32, planes, 501);
+        lrv_log_unfilter_f32(planes, out, 501);
+        assert_memory_equal(out, f32, sizeof f32);
+    }
+    /* a smooth image filters to small residuals */
+    for (k = 0; k < sizeof img; k++) img[k] = (uint8_t)(k % 111);
+    lrv_log_filter_rgb(img, filt, 37, 23);
+    {
+        unsigned small = 0;
+        for (k = 3 * 37; k < sizeof img; k++) small += filt[k] <= 1 || filt[k] >= 255;
+        assert_true(small > (sizeof img - 3 * 37) * 9 / 10);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -670,6 +700,7 @@ int main(void)
         cmocka_unit_test(test_log_garbage_between_records),
         cmocka_unit_test(test_log_writer_rejects_bad_input),
         cmocka_unit_test(test_log_default_rig_geometry),
+        cmocka_unit_test(test_log_filters_are_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

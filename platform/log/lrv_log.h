@@ -28,7 +28,9 @@
  * Record (36 bytes of framing around the payload):
  *     0  u32 sync 0x5256524c ("LRVR" in file order)
  *     4  u16 type                        lrv_rec_type_t
- *     6  u16 flags                       LRV_REC_F_ZSTD: payload is one zstd frame
+ *     6  u16 flags                       LRV_REC_F_ZSTD: payload is one zstd frame;
+ *                                        LRV_REC_F_FILTER: its image and depth planes
+ *                                        were predicted first (lrv_log_filter.h)
  *     8  u32 stored_len                  payload bytes as stored
  *    12  u32 raw_len                     payload bytes after decompression
  *    16  u32 seq                         writer's record counter, from 0
@@ -67,6 +69,7 @@
 #define LRV_REC_HEAD_BYTES   32u      /* framing before the payload */
 #define LRV_REC_FRAMING      36u      /* framing before and after the payload */
 #define LRV_REC_F_ZSTD       0x0001u
+#define LRV_REC_F_FILTER     0x0002u  /* image/depth planes predicted before zstd (lrv_log_filter.h) */
 
 /* Largest decompressed payload the default reader and writer accept: a
  * 512x384 ground-truth record is 1.57 MB, a stereo pair 1.18 MB. */
@@ -178,6 +181,7 @@ typedef struct {
     uint64_t bytes;                   /* bytes written so far */
     uint64_t records;
     uint8_t *raw;                     /* cfg.max_payload bytes: payload assembly */
+    uint8_t *filt;                    /* cfg.max_payload bytes: filtered payload */
     uint8_t *stored;                  /* compress bound of max_payload: zstd output */
     size_t stored_cap;
     void *cctx;                       /* ZSTD_CCtx, created at open */
@@ -195,6 +199,11 @@ lrv_status_t lrv_log_write_stereo(lrv_log_writer_t *w, uint64_t t_ns, const lrv_
 lrv_status_t lrv_log_write_pose(lrv_log_writer_t *w, uint64_t t_ns, const lrv_pose_t *p);
 lrv_status_t lrv_log_write_gt(lrv_log_writer_t *w, uint64_t t_ns, const lrv_gt_frame_t *gt);
 lrv_status_t lrv_log_write_annotation(lrv_log_writer_t *w, uint64_t t_ns, const lrv_annotation_t *a);
+/* A typed payload (stereo, pose, ground truth, annotation) encoded as the
+ * typed writers encode it: validated, then images and depth filtered and
+ * compressed.  Writing back what a reader returned reproduces the record. */
+lrv_status_t lrv_log_write_payload(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
+                                   const uint8_t *payload, uint32_t len);
 /* Any record type, payload as given (compress: store it as a zstd frame). */
 lrv_status_t lrv_log_write_record(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
                                   const uint8_t *payload, uint32_t len, int compress);

@@ -2,10 +2,10 @@
 #include "log/lrv_log.h"
 #include "cv/lrv_cv_ref.h"
 #include "cv/lrv_image_io.h"
+#include "vis/lrv_vis.h"
 
 #include <errno.h>
 #include <inttypes.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -241,19 +241,6 @@ static int cmd_extract(const char *path, const char *dir, long every, long max)
 static uint8_t sheet_rgb[SHEET_MAX_ROWS * TILE_H * 4 * TILE_W * 3];
 static uint8_t held_left[512 * 384 * 3], held_right[512 * 384 * 3];
 
-/* Turbo-like colour ramp for t in [0, 1]. */
-static void ramp(double t, uint8_t out[3])
-{
-    static const double k[6][3] = { { 48, 18, 59 }, { 40, 140, 250 }, { 30, 220, 160 },
-                                    { 190, 240, 50 }, { 250, 140, 30 }, { 130, 10, 5 } };
-    double u = (t < 0 ? 0 : t > 1 ? 1 : t) * 5.0;
-    int i = (int)u, c;
-    double f;
-    if (i > 4) i = 4;
-    f = u - i;
-    for (c = 0; c < 3; c++) out[c] = (uint8_t)(k[i][c] + f * (k[i + 1][c] - k[i][c]) + 0.5);
-}
-
 /* Box-filters a w x h RGB image by 2 into tile (col, row) of the sheet. */
 static void put_tile(int row, int col, const uint8_t *rgb, int w, int h)
 {
@@ -322,7 +309,7 @@ static int cmd_sheet(const char *path, const char *out, long frames, int eye)
             }
         } else if (rec.type == LRV_REC_GT) {
             lrv_gt_frame_t g;
-            size_t i, n;
+            size_t n;
             if (lrv_log_decode_gt(&rec, &g) != LRV_OK || g.eye != eye || g.res != LRV_RES_HIGH)
                 continue;
             /* evenly spaced frames: take frame index seen when it crosses row * total / frames */
@@ -331,18 +318,9 @@ static int cmd_sheet(const char *path, const char *out, long frames, int eye)
             n = (size_t)g.width * g.height;
             put_tile((int)rows, 0, held_left, g.width, g.height);
             put_tile((int)rows, 1, held_right, g.width, g.height);
-            for (i = 0; i < n; i++) {   /* depth: log scale 1..200 m, sky black */
-                float d = g.depth_m[i];
-                if (d <= 0.0f) memset(rgb_img + 3 * i, 0, 3);
-                else ramp(log(d < 1 ? 1 : d) / log(200.0), rgb_img + 3 * i);
-            }
+            lrv_vis_depth(g.depth_m, n, 200.0, rgb_img);
             put_tile((int)rows, 2, rgb_img, g.width, g.height);
-            for (i = 0; i < n; i++) {   /* class over a dimmed image */
-                static const uint8_t tint[3][3] = { { 40, 200, 40 }, { 230, 30, 30 }, { 90, 150, 255 } };
-                unsigned c = g.cls[i] <= LRV_GT_SKY ? g.cls[i] : 0u, k;
-                for (k = 0; k < 3; k++)
-                    rgb_img[3 * i + k] = (uint8_t)((held_left[3 * i + k] + 2u * tint[c][k]) / 3u);
-            }
+            lrv_vis_classes(g.cls, held_left, n, rgb_img);
             put_tile((int)rows, 3, rgb_img, g.width, g.height);
             snprintf(label, sizeof label, "frame %u  t=%.1fs", (unsigned)g.frame, (double)rec.t_ns * 1e-9);
             lrv_cv_put_text(sheet_rgb, 4 * TILE_W, SHEET_MAX_ROWS * TILE_H, 6, (int)rows * TILE_H + 16, 0.45, label);

@@ -275,6 +275,18 @@ lrv_status_t lrv_log_next(lrv_log_reader_t *r, lrv_log_record_t *rec)
         memcpy(r->raw, r->stored, stored_len);  /* aligned for the typed views */
         rec->payload = r->raw;
     }
+    if (flags & LRV_REC_F_FILTER) {
+        /* r->stored has been consumed: it is the scratch of the unfilter */
+        st = lrv_log_unfilter_payload(type, r->raw, raw_len, r->stored, r->stored_cap);
+        if (st != LRV_OK) {
+            set_err(r, LRV_ERR_FORMAT, off, "%s record seq %u: filtered payload of %u bytes does not "
+                    "match its image size", lrv_rec_type_name(type), (unsigned)get_u32(h + 16),
+                    (unsigned)raw_len);
+            memset(rec, 0, sizeof *rec);
+            r->records_bad++;
+            return LRV_ERR_FORMAT;
+        }
+    }
     {
         char why[160];
         st = lrv_log_validate_payload(type, rec->payload, raw_len, why, sizeof why);

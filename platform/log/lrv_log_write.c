@@ -16,9 +16,10 @@ static void writer_free(lrv_log_writer_t *w)
 {
     w->f = NULL;
     free(w->raw);
+    free(w->filt);
     free(w->stored);
     ZSTD_freeCCtx((ZSTD_CCtx *)w->cctx);
-    w->raw = w->stored = NULL;
+    w->raw = w->filt = w->stored = NULL;
     w->cctx = NULL;
 }
 
@@ -46,9 +47,10 @@ lrv_status_t lrv_log_writer_open_stream(lrv_log_writer_t *w, FILE *f,
     w->f = f;
     w->stored_cap = ZSTD_compressBound(w->cfg.max_payload);
     w->raw = malloc(w->cfg.max_payload);
+    w->filt = malloc(w->cfg.max_payload);
     w->stored = malloc(w->stored_cap);
     w->cctx = ZSTD_createCCtx();
-    if (!w->raw || !w->stored || !w->cctx) {
+    if (!w->raw || !w->filt || !w->stored || !w->cctx) {
         writer_free(w);
         return LRV_ERR_SIZE;
     }
@@ -84,13 +86,15 @@ lrv_status_t lrv_log_writer_open(lrv_log_writer_t *w, const char *path,
     return LRV_OK;
 }
 
-lrv_status_t lrv_log_write_record(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
-                                  const uint8_t *payload, uint32_t len, int compress)
+/* Frames payload (len raw bytes; stored as a zstd frame when compress, the
+ * bytes as given otherwise) and writes it; extra_flags are recorded as is. */
+static lrv_status_t write_framed(lrv_log_writer_t *w, uint16_t type, uint16_t extra_flags, uint64_t t_ns,
+                                 const uint8_t *payload, uint32_t len, int compress)
 {
     uint8_t head[LRV_REC_HEAD_BYTES], tail[4];
     const uint8_t *stored = payload;
     uint32_t stored_len = len, crc;
-    uint16_t flags = 0;
+    uint16_t flags = extra_flags;
     if (!w || !w->f || (!payload && len))
         return LRV_ERR_ARG;
     if (w->failed != LRV_OK)
@@ -122,6 +126,29 @@ lrv_status_t lrv_log_write_record(lrv_log_writer_t *w, uint16_t type, uint64_t t
     return LRV_OK;
 }
 
+lrv_status_t lrv_log_write_record(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
+                                  const uint8_t *payload, uint32_t len, int compress)
+{
+    return write_framed(w, type, 0, t_ns, payload, len, compress);
+}
+
+lrv_status_t lrv_log_write_payload(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
+                                   const uint8_t *payload, uint32_t len)
+{
+    lrv_status_t st;
+    if (!w || !w->filt || (!payload && len))
+        return LRV_ERR_ARG;
+    if (len > w->cfg.max_payload)
+        return LRV_ERR_SIZE;
+    if ((st = lrv_log_validate_payload(type, payload, len, NULL, 0)) != LRV_OK)
+        return st == LRV_ERR_UNKNOWN_TYPE ? LRV_ERR_ARG : st;
+    if (type == LRV_REC_POSE || type == LRV_REC_ANNOTATION)
+        return write_framed(w, type, 0, t_ns, payload, len, 0);
+    if (!lrv_log_filter_payload(type, payload, w->filt, len))
+        return LRV_ERR_ARG;
+    return write_framed(w, type, LRV_REC_F_FILTER, t_ns, w->filt, len, 1);
+}
+
 static int image_dims_ok(uint16_t wd, uint16_t ht, uint8_t eye, uint8_t res)
 {
     return wd > 0 && ht > 0 && wd <= LRV_LOG_MAX_WIDTH && ht <= LRV_LOG_MAX_HEIGHT
@@ -148,7 +175,7 @@ lrv_status_t lrv_log_write_stereo(lrv_log_writer_t *w, uint64_t t_ns, const lrv_
     put_f32(w->raw + 12, fr->exposure);
     memcpy(w->raw + LRV_STEREO_HEAD, fr->left, img);
     memcpy(w->raw + LRV_STEREO_HEAD + img, fr->right, img);
-    return lrv_log_write_record(w, LRV_REC_STEREO, t_ns, w->raw, (uint32_t)len, 1);
+    return lrv_log_write_payload(w, LRV_REC_STEREO, t_ns, w->raw, (uint32_t)len);
 }
 
 static void put_state(uint8_t *p, const lrv_pose_state_t *s)
@@ -171,7 +198,7 @@ lrv_status_t lrv_log_write_pose(lrv_log_writer_t *w, uint64_t t_ns, const lrv_po
     put_u32(buf, p->flags);
     put_state(buf + 8, &p->truth);
     put_state(buf + 104, &p->measured);
-    return lrv_log_write_record(w, LRV_REC_POSE, t_ns, buf, sizeof buf, 0);
+    return lrv_log_write_payload(w, LRV_REC_POSE, t_ns, buf, sizeof buf);
 }
 
 lrv_status_t lrv_log_write_gt(lrv_log_writer_t *w, uint64_t t_ns, const lrv_gt_frame_t *gt)
@@ -200,7 +227,7 @@ lrv_status_t lrv_log_write_gt(lrv_log_writer_t *w, uint64_t t_ns, const lrv_gt_f
     p += 2 * n;
     memcpy(p, gt->material, n);
     memcpy(p + n, gt->cls, n);
-    return lrv_log_write_record(w, LRV_REC_GT, t_ns, w->raw, (uint32_t)len, 1);
+    return lrv_log_write_payload(w, LRV_REC_GT, t_ns, w->raw, (uint32_t)len);
 }
 
 lrv_status_t lrv_log_write_annotation(lrv_log_writer_t *w, uint64_t t_ns, const lrv_annotation_t *a)
@@ -216,7 +243,7 @@ lrv_status_t lrv_log_write_annotation(lrv_log_writer_t *w, uint64_t t_ns, const 
     w->raw[0] = (uint8_t)a->tag_len;
     if (a->tag_len) memcpy(w->raw + 1, a->tag, a->tag_len);
     if (a->text_len) memcpy(w->raw + 1 + a->tag_len, a->text, a->text_len);
-    return lrv_log_write_record(w, LRV_REC_ANNOTATION, t_ns, w->raw, (uint32_t)len, 0);
+    return lrv_log_write_payload(w, LRV_REC_ANNOTATION, t_ns, w->raw, (uint32_t)len);
 }
 
 lrv_status_t lrv_log_writer_close(lrv_log_writer_t *w)
