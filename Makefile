@@ -62,7 +62,7 @@ FLIGHT_SRC   := $(filter-out %_main.c,$(wildcard kernels/*.c src/*.c))
 PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
 # Host-only platform code: timing harness, benchmarks, the simulator, and
 # the OpenCV image shim.
-HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c platform/eval/*.c))
+HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c platform/eval/*.c platform/vis/*.c))
 HOST_CXX     := $(wildcard platform/cv/*.cpp)
 TEST_SRC     := $(wildcard tests/test_*.c)
 TEST_SUPPORT := tests/lrv_heap_guard.c
