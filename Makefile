@@ -65,7 +65,7 @@ PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
 HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c platform/eval/*.c platform/vis/*.c))
 HOST_CXX     := $(wildcard platform/cv/*.cpp)
 TEST_SRC     := $(wildcard tests/test_*.c)
-TEST_SUPPORT := tests/lrv_heap_guard.c
+TEST_SUPPORT := tests/lrv_heap_guard.c tests/lrv_lsan_suppressions.c
 # Tests that need host-only libraries (OSMesa, libccd, OpenCV); never built
 # for the cross targets.  Named test_sim_*.c or test_host_*.c.
 HOST_ONLY_TESTS := $(wildcard tests/test_sim_*.c tests/test_host_*.c)
@@ -89,20 +89,21 @@ LIBS_PLAT  := -lzstd -lm
 LIBS_TEST  := -lcmocka -lzstd -lm
 LIBS_HOST  := $(shell pkg-config --libs osmesa 2>/dev/null) -lccd $(PKG_OPENCV) -lz
 
-PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench
+PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(BIN)/lrv-simcheck $(BIN)/lrv-simmap
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
-        bench timing fuzz install clean help run
+        bench timing fuzz simcheck install clean help run
 
 help:
-	@echo "make run        the main job on a built-in default (arrives with the simulator)"
+	@echo "make run        simulate the default world, log it, write a contact sheet"
 	@echo "make test       install missing packages, build, run every CMocka suite"
 	@echo "make asan       the suite under AddressSanitizer + UBSan"
 	@echo "make cross      the suite cross-built for aarch64 and i686, run under qemu"
 	@echo "make bench      benchmarks: lrv vs reference, side by side, medians"
 	@echo "make timing     timing budget report -> build/timing.md"
 	@echo "make fuzz       fuzz targets, FUZZ_SECONDS=$(FUZZ_SECONDS) each"
+	@echo "make simcheck   simulator realism report -> build/simcheck.md"
 	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
 	@echo "make deps       install missing Debian packages (root)"
 
@@ -144,12 +145,21 @@ bench: all
 timing: all
 	@$(BIN)/lrv-timing --report $(BUILD)/timing.md
 
+# Simulator realism figures (StereoBM by surface, colour-histogram classifier).
+simcheck: all
+	@$(BIN)/lrv-simcheck -o $(BUILD)/simcheck.md && echo "simcheck: wrote $(BUILD)/simcheck.md"
+
 fuzz: deps
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh
 
+# The main job: a short log of the default world and a contact sheet of it.
+RUN_DIR := $(BUILD)/run
 run: all
-	@echo "make run: the main job (simulate a default world and replay it) arrives with the"
-	@echo "simulator issue; until then try: $(BIN)/lrv-log --help"
+	@mkdir -p $(RUN_DIR)
+	@$(BIN)/lrv-sim log --biome meadow --seed 1 --frames 24 -o $(RUN_DIR)/meadow-1.lrv
+	@$(BIN)/lrv-log sheet $(RUN_DIR)/meadow-1.lrv -o $(RUN_DIR)/meadow-1-sheet.png --frames 4
+	@echo "make run: log $(RUN_DIR)/meadow-1.lrv ($$(du -h $(RUN_DIR)/meadow-1.lrv | cut -f1)),"
+	@echo "          contact sheet $(RUN_DIR)/meadow-1-sheet.png"
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin
@@ -201,6 +211,18 @@ $(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $
 	$(HOST_LINK)
 
 $(BIN)/lrv-timing: $(OUT)/obj/platform/timing/lrv_timing_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-sim: $(OUT)/obj/platform/sim/lrv_sim_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-simcheck: $(OUT)/obj/platform/eval/lrv_simcheck_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-simmap: $(OUT)/obj/platform/sim/sim_world_map_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)
 

@@ -79,8 +79,8 @@ static void test_vehicle_follows_ramp(void **state)
 
 static void test_vehicle_collision_stops(void **state)
 {
-    sim_shape_t wall = { SIM_SHAPE_BOX, { 5.0, 0.0, 2.5 }, { 0.2, 3.0, 0.5 }, 0, 0 };
-    sim_shape_t tree = { SIM_SHAPE_CYLINDER, { 0.0, 0.0, 3.0 }, { 0, 0, 1.0 }, 0.3, 0 };
+    sim_shape_t wall = { { 5.0f, 0.0f, 2.5f }, { 0.2f, 3.0f, 0.5f }, 0.0f, 1, SIM_SHAPE_BOX, 0 };
+    sim_shape_t tree = { { 0.0f, 0.0f, 3.0f }, { 0.3f, 0.3f, 1.0f }, 0.0f, 2, SIM_SHAPE_CYLINDER, 0 };
     sim_terrain_t t = { flat, NULL, &wall, 1 }, t2 = { flat, NULL, &tree, 1 };
     sim_vehicle_t v;
     (void)state;
@@ -103,21 +103,21 @@ static void test_vehicle_collision_stops(void **state)
 
 static void test_collide_shapes_analytic(void **state)
 {
-    sim_shape_t a = { SIM_SHAPE_BOX, { 0, 0, 0 }, { 1, 0.5, 0.5 }, 0, 0 };
-    sim_shape_t b = { SIM_SHAPE_BOX, { 2.05, 0, 0 }, { 1, 0.5, 0.5 }, 0, 0 };
-    sim_shape_t c = { SIM_SHAPE_CYLINDER, { 0, 1.2, 0 }, { 0, 0, 0.5 }, 0.65, 0 };
+    sim_shape_t a = { { 0, 0, 0 }, { 1, 0.5f, 0.5f }, 0, 1, SIM_SHAPE_BOX, 0 };
+    sim_shape_t b = { { 2.05f, 0, 0 }, { 1, 0.5f, 0.5f }, 0, 2, SIM_SHAPE_BOX, 0 };
+    sim_shape_t c = { { 0, 1.2f, 0 }, { 0.65f, 0.65f, 0.5f }, 0, 3, SIM_SHAPE_CYLINDER, 0 };
     (void)state;
     assert_false(sim_shapes_intersect(&a, &b));   /* 0.05 m gap */
-    b.c[0] = 1.95;
+    b.c[0] = 1.95f;
     assert_true(sim_shapes_intersect(&a, &b));
-    b.yaw = PI / 4;   /* rotated 45 deg: reaches 1.5 / sqrt(2) = 1.0607 towards -x */
-    b.c[0] = 1.0 + 1.0607 - 0.02;
+    b.yaw = (float)(PI / 4);   /* rotated 45 deg: reaches 1.5 / sqrt(2) = 1.0607 towards -x */
+    b.c[0] = 1.0f + 1.0607f - 0.02f;
     assert_true(sim_shapes_intersect(&a, &b));
-    b.c[0] = 1.0 + 1.0607 + 0.02;
+    b.c[0] = 1.0f + 1.0607f + 0.02f;
     assert_false(sim_shapes_intersect(&a, &b));
-    c.radius = 0.75;   /* reaches y = 0.45 < 0.5: overlap */
+    c.half[0] = c.half[1] = 0.75f;   /* reaches y = 0.45 < 0.5: overlap */
     assert_true(sim_shapes_intersect(&a, &c));
-    c.radius = 0.65;
+    c.half[0] = c.half[1] = 0.65f;
     assert_false(sim_shapes_intersect(&a, &c));
 }
 

@@ -12,8 +12,8 @@ static void support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
     double px, py, pz = dz >= 0 ? s->half[2] : -s->half[2];
     if (s->kind == SIM_SHAPE_CYLINDER) {
         double n = sqrt(dx * dx + dy * dy);
-        px = n > 1e-12 ? s->radius * dx / n : 0.0;
-        py = n > 1e-12 ? s->radius * dy / n : 0.0;
+        px = n > 1e-12 ? s->half[0] * dx / n : 0.0;
+        py = n > 1e-12 ? s->half[0] * dy / n : 0.0;
     } else {
         double c = cos(s->yaw), sn = sin(s->yaw);
         double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;   /* into the box frame */
@@ -33,9 +33,9 @@ static void center(const void *obj, ccd_vec3_t *out)
 int sim_shapes_intersect(const sim_shape_t *a, const sim_shape_t *b)
 {
     ccd_t ccd;
-    double dx = a->c[0] - b->c[0], dy = a->c[1] - b->c[1];
+    double dx = (double)a->c[0] - b->c[0], dy = (double)a->c[1] - b->c[1];
     double r = sim_shape_bound_radius(a) + sim_shape_bound_radius(b);
-    if (dx * dx + dy * dy > r * r || fabs(a->c[2] - b->c[2]) > a->half[2] + b->half[2])
+    if (dx * dx + dy * dy > r * r || fabs((double)a->c[2] - b->c[2]) > (double)a->half[2] + b->half[2])
         return 0;
     CCD_INIT(&ccd);
     ccd.support1 = support;
@@ -49,6 +49,6 @@ int sim_shapes_intersect(const sim_shape_t *a, const sim_shape_t *b)
 double sim_shape_bound_radius(const sim_shape_t *s)
 {
     if (s->kind == SIM_SHAPE_CYLINDER)
-        return s->radius;
-    return sqrt(s->half[0] * s->half[0] + s->half[1] * s->half[1]);
+        return s->half[0];
+    return sqrt((double)s->half[0] * s->half[0] + (double)s->half[1] * s->half[1]);
 }

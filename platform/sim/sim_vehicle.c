@@ -30,13 +30,13 @@ void sim_vehicle_shape(const sim_vehicle_t *v, sim_shape_t *out)
 {
     memset(out, 0, sizeof *out);
     out->kind = SIM_SHAPE_BOX;
-    out->c[0] = v->x;
-    out->c[1] = v->y;
-    out->c[2] = v->z + 0.1 + SIM_VEHICLE_HEIGHT_M / 2;
-    out->half[0] = SIM_VEHICLE_LENGTH_M / 2;
-    out->half[1] = SIM_VEHICLE_WIDTH_M / 2;
-    out->half[2] = SIM_VEHICLE_HEIGHT_M / 2;
-    out->yaw = v->yaw;
+    out->c[0] = (float)v->x;
+    out->c[1] = (float)v->y;
+    out->c[2] = (float)(v->z + 0.1 + SIM_VEHICLE_HEIGHT_M / 2);
+    out->half[0] = (float)(SIM_VEHICLE_LENGTH_M / 2);
+    out->half[1] = (float)(SIM_VEHICLE_WIDTH_M / 2);
+    out->half[2] = (float)(SIM_VEHICLE_HEIGHT_M / 2);
+    out->yaw = (float)v->yaw;
 }
 
 static int hits(const sim_vehicle_t *v, const sim_terrain_t *t)
