@@ -16,9 +16,9 @@
 #include "log/lrv_log_filter.h"
 #include "lrv_heap_guard.h"
 
-/* Size and CRC-32 of test_log_deterministic_golden's log, measured on x86-64. */
+/* Size and FNV-1a hash of test_log_deterministic_golden's log, measured on x86-64. */
 #define LOG_GOLDEN_SIZE 53066u
-#define LOG_GOLDEN_CRC 0x88db5967u
+#define LOG_GOLDEN_FNV 0xbdb224710ad9c55dull
 
 /* ---- deterministic content --------------------------------------------- */
 
@@ -290,7 +290,18 @@ static void test_log_round_trip_1000_mixed(void **state)
     free(m2.data);
 }
 
-/* The same content written twice is the same bytes; the golden CRC makes
+/* FNV-1a, 64 bit.  Not CRC-32: every block of a log ends with its own
+ * CRC-32, and the CRC of a message followed by its CRC is a constant, so a
+ * CRC of the whole file would only see its layout. */
+static uint64_t fnv1a64(const uint8_t *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    size_t i;
+    for (i = 0; i < n; i++) h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+
+/* The same content written twice is the same bytes; the golden hash makes
  * the x86-64, aarch64 and i686 builds agree byte for byte, zstd included. */
 static void test_log_deterministic_golden(void **state)
 {
@@ -300,9 +311,10 @@ static void test_log_deterministic_golden(void **state)
     build_log(&b, 40, 3);
     assert_int_equal(a.size, b.size);
     assert_memory_equal(a.data, b.data, a.size);
-    printf("# golden: size %u crc 0x%08x\n", (unsigned)a.size, (unsigned)k_crc32_u8(0, a.data, a.size));
+    printf("# golden: size %u fnv1a64 0x%016llx\n", (unsigned)a.size,
+           (unsigned long long)fnv1a64(a.data, a.size));
     assert_int_equal(a.size, LOG_GOLDEN_SIZE);
-    assert_int_equal(k_crc32_u8(0, a.data, a.size), LOG_GOLDEN_CRC);
+    assert_true(fnv1a64(a.data, a.size) == LOG_GOLDEN_FNV);
     free(a.data);
     free(b.data);
 }

@@ -64,4 +64,11 @@ lrv_status_t lrv_bench_log_read_lrv(void *ctx);
 lrv_status_t lrv_bench_log_read_zstd(void *ctx);
 lrv_status_t lrv_bench_log_read_check(void *ctx, char *note, size_t note_len);
 
+/* lrv_bench_sim.c: the simulator, both eyes at 512x384 with ground truth
+ * per run; no reference. */
+lrv_status_t lrv_bench_sim_setup(void **ctx);
+void lrv_bench_sim_teardown(void *ctx);
+lrv_status_t lrv_bench_sim_lrv(void *ctx);
+lrv_status_t lrv_bench_sim_check(void *ctx, char *note, size_t note_len);
+
 #endif

@@ -20,6 +20,10 @@ const lrv_bench_entry_t lrv_bench_table[] = {
       lrv_bench_log_read_setup, lrv_bench_log_read_teardown,
       { "lrv_log_next+decode", lrv_bench_log_read_lrv }, { "ZSTD_decompressDCtx", lrv_bench_log_read_zstd },
       lrv_bench_log_read_check },
+    { "sim stereo frame 512x384", "render both eyes with ground truth, drive 0.5 s", 0,
+      lrv_bench_sim_setup, lrv_bench_sim_teardown,
+      { "lrv-sim (OSMesa)", lrv_bench_sim_lrv }, { NULL, NULL },
+      lrv_bench_sim_check },
 };
 
 const size_t lrv_bench_table_count = sizeof lrv_bench_table / sizeof lrv_bench_table[0];

@@ -20,24 +20,35 @@ static uint8_t predict(const uint8_t *img, size_t stride, uint32_t x, uint32_t y
     return paeth(a, b, c);
 }
 
+/* Per pixel: Paeth residuals dR, dG, dB of the three channels, stored as
+ * (dR - dG, dG, dB - dG): the channels' residuals are correlated (an edge
+ * shows in all three), so the differences are smaller. */
 void lrv_log_filter_rgb(const uint8_t *in, uint8_t *out, uint32_t width, uint32_t height)
 {
     size_t stride = (size_t)width * 3u, i = 0;
-    uint32_t x, y, k;
+    uint32_t x, y;
     for (y = 0; y < height; y++)
-        for (x = 0; x < width; x++)
-            for (k = 0; k < 3; k++, i++)
-                out[i] = (uint8_t)(in[i] - predict(in, stride, x, y, i));
+        for (x = 0; x < width; x++, i += 3) {
+            uint8_t dr = (uint8_t)(in[i] - predict(in, stride, x, y, i));
+            uint8_t dg = (uint8_t)(in[i + 1] - predict(in, stride, x, y, i + 1));
+            uint8_t db = (uint8_t)(in[i + 2] - predict(in, stride, x, y, i + 2));
+            out[i] = (uint8_t)(dr - dg);
+            out[i + 1] = dg;
+            out[i + 2] = (uint8_t)(db - dg);
+        }
 }
 
 void lrv_log_unfilter_rgb(uint8_t *io, uint32_t width, uint32_t height)
 {
     size_t stride = (size_t)width * 3u, i = 0;
-    uint32_t x, y, k;
+    uint32_t x, y;
     for (y = 0; y < height; y++)
-        for (x = 0; x < width; x++)
-            for (k = 0; k < 3; k++, i++)
-                io[i] = (uint8_t)(io[i] + predict(io, stride, x, y, i));
+        for (x = 0; x < width; x++, i += 3) {
+            uint8_t dg = io[i + 1];
+            io[i] = (uint8_t)(io[i] + dg + predict(io, stride, x, y, i));
+            io[i + 1] = (uint8_t)(dg + predict(io, stride, x, y, i + 1));
+            io[i + 2] = (uint8_t)(io[i + 2] + dg + predict(io, stride, x, y, i + 2));
+        }
 }
 
 void lrv_log_filter_f32(const uint8_t *in, uint8_t *out, size_t n)

@@ -3,7 +3,7 @@
  * platform/log/).  Records carrying them have LRV_REC_F_FILTER set.
  *
  * RGB images: the PNG Paeth predictor per channel (filter type 4 of the PNG
- * specification), residuals modulo 256.  Float planes (little-endian
+ * specification), residuals modulo 256, stored as (dR - dG, dG, dB - dG).  Float planes (little-endian
  * binary32): each value's bit pattern minus its left neighbour's (raster
  * order, modulo 2^32), then the four bytes of every residual split into four
  * planes.  Both are exact integer operations: unfiltering restores the bytes. */
