@@ -617,7 +617,7 @@ static void test_log_writer_rejects_bad_input(void **state)
     FILE *out = open_memstream(&buf, &size);
     lrv_stereo_frame_t f = { 0, 0, 2, 2, 0, 1.0f, px, px };
     lrv_annotation_t a = { tag, 256, "x", 1 };
-    lrv_log_writer_cfg_t bad = { 0, 1024 };
+    lrv_log_writer_cfg_t bad = { 0, 1024, 1 };
     (void)state;
     memset(tag, 'a', sizeof tag);
     assert_int_equal(lrv_log_writer_open_stream(&w, out, &h, &bad), LRV_ERR_ARG);

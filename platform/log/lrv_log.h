@@ -167,11 +167,15 @@ typedef struct {
 /* ---- writer ---------------------------------------------------------------- */
 
 typedef struct {
-    int zstd_level;                   /* 1..19; 3 is fast and compresses images well */
+    int zstd_level;                   /* 1..19, ground truth and raw records */
     uint32_t max_payload;             /* largest raw payload accepted */
+    int image_zstd_level;             /* 1..19, filtered camera images: their Paeth
+                                       * residuals are noise-like, and level 1 codes
+                                       * them closest to their entropy (level 3's
+                                       * short matches cost more than they save) */
 } lrv_log_writer_cfg_t;
 
-#define LRV_LOG_WRITER_CFG_DEFAULT { 3, LRV_LOG_MAX_PAYLOAD }
+#define LRV_LOG_WRITER_CFG_DEFAULT { 3, LRV_LOG_MAX_PAYLOAD, 1 }
 
 typedef struct {
     FILE *f;

@@ -42,7 +42,8 @@ lrv_status_t lrv_log_writer_open_stream(lrv_log_writer_t *w, FILE *f,
         return LRV_ERR_ARG;
     memset(w, 0, sizeof *w);
     w->cfg = cfg ? *cfg : def;
-    if (w->cfg.zstd_level < 1 || w->cfg.zstd_level > ZSTD_maxCLevel() || w->cfg.max_payload == 0)
+    if (w->cfg.zstd_level < 1 || w->cfg.zstd_level > ZSTD_maxCLevel() || w->cfg.max_payload == 0
+        || w->cfg.image_zstd_level < 1 || w->cfg.image_zstd_level > ZSTD_maxCLevel())
         return LRV_ERR_ARG;
     w->f = f;
     w->stored_cap = ZSTD_compressBound(w->cfg.max_payload);
@@ -89,7 +90,7 @@ lrv_status_t lrv_log_writer_open(lrv_log_writer_t *w, const char *path,
 /* Frames payload (len raw bytes; stored as a zstd frame when compress, the
  * bytes as given otherwise) and writes it; extra_flags are recorded as is. */
 static lrv_status_t write_framed(lrv_log_writer_t *w, uint16_t type, uint16_t extra_flags, uint64_t t_ns,
-                                 const uint8_t *payload, uint32_t len, int compress)
+                                 const uint8_t *payload, uint32_t len, int compress, int level)
 {
     uint8_t head[LRV_REC_HEAD_BYTES], tail[4];
     const uint8_t *stored = payload;
@@ -102,7 +103,10 @@ static lrv_status_t write_framed(lrv_log_writer_t *w, uint16_t type, uint16_t ex
     if (len > w->cfg.max_payload)
         return LRV_ERR_SIZE;
     if (compress) {
-        size_t n = ZSTD_compress2((ZSTD_CCtx *)w->cctx, w->stored, w->stored_cap, payload, len);
+        size_t n;
+        if (ZSTD_isError(ZSTD_CCtx_setParameter((ZSTD_CCtx *)w->cctx, ZSTD_c_compressionLevel, level)))
+            return LRV_ERR_CODEC;
+        n = ZSTD_compress2((ZSTD_CCtx *)w->cctx, w->stored, w->stored_cap, payload, len);
         if (ZSTD_isError(n))
             return LRV_ERR_CODEC;
         stored = w->stored;
@@ -129,7 +133,7 @@ static lrv_status_t write_framed(lrv_log_writer_t *w, uint16_t type, uint16_t ex
 lrv_status_t lrv_log_write_record(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
                                   const uint8_t *payload, uint32_t len, int compress)
 {
-    return write_framed(w, type, 0, t_ns, payload, len, compress);
+    return write_framed(w, type, 0, t_ns, payload, len, compress, w ? w->cfg.zstd_level : 0);
 }
 
 lrv_status_t lrv_log_write_payload(lrv_log_writer_t *w, uint16_t type, uint64_t t_ns,
@@ -143,10 +147,11 @@ lrv_status_t lrv_log_write_payload(lrv_log_writer_t *w, uint16_t type, uint64_t 
     if ((st = lrv_log_validate_payload(type, payload, len, NULL, 0)) != LRV_OK)
         return st == LRV_ERR_UNKNOWN_TYPE ? LRV_ERR_ARG : st;
     if (type == LRV_REC_POSE || type == LRV_REC_ANNOTATION)
-        return write_framed(w, type, 0, t_ns, payload, len, 0);
+        return write_framed(w, type, 0, t_ns, payload, len, 0, 0);
     if (!lrv_log_filter_payload(type, payload, w->filt, len))
         return LRV_ERR_ARG;
-    return write_framed(w, type, LRV_REC_F_FILTER, t_ns, w->filt, len, 1);
+    return write_framed(w, type, LRV_REC_F_FILTER, t_ns, w->filt, len, 1,
+                        type == LRV_REC_STEREO ? w->cfg.image_zstd_level : w->cfg.zstd_level);
 }
 
 static int image_dims_ok(uint16_t wd, uint16_t ht, uint8_t eye, uint8_t res)

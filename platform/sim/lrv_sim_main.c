@@ -37,8 +37,8 @@ static void usage(FILE *o)
         "      --biome B                meadow, forest, scrub, park or hills (default meadow)\n"
         "      --seed N                 world seed (default 1)\n"
         "      --course C               default, cul-de-sac or barrier (default default)\n"
-        "      --noise DN               sensor noise sigma in 8-bit DN (default 1, 0 = off)\n"
-        "      --blur PX                optics blur sigma in pixels at 512x384 (default 0.7)\n"
+        "      --noise DN               sensor noise sigma in 8-bit DN (default 0.5, 0 = off)\n"
+        "      --blur PX                optics blur sigma in pixels at 512x384 (default 1)\n"
         "      --fixed-exposure         keep the exposure constant\n"
         "\n"
         "The same biome, seed, course and options give a byte-identical log.\n");

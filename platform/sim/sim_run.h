@@ -37,7 +37,7 @@ typedef struct {
     double speed_mps;          /* scripted driving speed along the route */
 } sim_run_cfg_t;
 
-#define SIM_RUN_CFG_DEFAULT { 0.7f, 1.0f, 1, 1.0 }
+#define SIM_RUN_CFG_DEFAULT { 1.0f, 0.5f, 1, 1.0 }
 
 /* One eye's rectified pair at one resolution, and the ground truth of its
  * left view.  Caller-owned buffers of width*height pixels (rgb 3 bytes); any
