@@ -199,6 +199,13 @@ lrv_status_t sim_run_render(sim_run_t *s, sim_eye_frame_t *out)
         }
         if ((st = sim_render_view(&s->ren, &v, &f)) != LRV_OK)
             return st;
+        if (f.depth_m) {
+            /* ground-truth depth on a 1/1024 m grid: far finer than any use of it,
+             * and the zero low mantissa bits make the log's depth planes compress */
+            size_t i, np = (size_t)cal->width * cal->height;
+            for (i = 0; i < np; i++)
+                f.depth_m[i] = rintf(f.depth_m[i] * 1024.0f) * (1.0f / 1024.0f);
+        }
         if (s->cfg.blur_px > 0.0f)
             blur_rgb(f.rgb, s->blur_tmp, cal->width, cal->height,
                      s->cfg.blur_px * (float)cal->width / 512.0f);

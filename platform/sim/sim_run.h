@@ -13,7 +13,8 @@
  * spread of blur_px pixels: GL renders are sharper than any real lens and
  * Bayer camera), and optional sensor noise adds Gaussian read noise of
  * noise_dn digital numbers per channel, independent per pixel and camera.
- * All of it is deterministic from the seed and the step count.
+ * Ground-truth depth is rounded to 1/1024 m.  All of it is deterministic
+ * from the seed and the step count.
  *
  * Ownership.  sim_run_open generates the world, uploads its scene and
  * allocates the route copy; sim_run_close frees all of it.  Frame buffers are
