@@ -7,8 +7,9 @@ secs=${FUZZ_SECONDS:-60}
 out=build/fuzz
 mkdir -p "$out"
 cflags="-std=c11 -g -O1 -Wall -Wextra -Werror -DLRV_FLIGHT -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 -Ikernels -Isrc -Iplatform"
-libsrc=(kernels/*.c platform/log/lrv_log_header.c platform/log/lrv_log_payload.c
-        platform/log/lrv_log_read.c platform/log/lrv_log_write.c)
+# the flight kernels and the portable log library, as the Makefile builds them
+libsrc=()
+for f in kernels/*.c platform/log/*.c; do [[ $f == *_main.c ]] || libsrc+=("$f"); done
 set -e
 clang $cflags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
   tests/fuzz/fuzz_log_reader.c "${libsrc[@]}" -o "$out/fuzz_log_reader" -lzstd -lm
