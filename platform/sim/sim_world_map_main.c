@@ -119,11 +119,15 @@ int main(int argc, char **argv)
             crop_x = (float)atof(argv[++a]); crop_y = (float)atof(argv[++a]); crop_h = (float)atof(argv[++a]);
         } else if (!strcmp(argv[a], "--stats")) stats = 1;
         else {
-            fprintf(stderr, "usage: %s --biome B --seed N -o map.png [--scale PX_PER_M] [--textures DIR] [--crop X Y HALF] [--stats]\n", argv[0]);
-            fprintf(stderr, "biomes:");
-            for (k = 0; k < (int)sim_biome_count(); k++) fprintf(stderr, " %s", sim_biome_name((sim_biome_t)k));
-            fprintf(stderr, "\n");
-            return 2;
+            int help = !strcmp(argv[a], "--help") || !strcmp(argv[a], "-h");
+            FILE *o = help ? stdout : stderr;
+            if (!help) fprintf(stderr, "lrv-simmap: unknown option %s\n", argv[a]);
+            fprintf(o, "usage: lrv-simmap --biome B --seed N -o map.png [--scale PX_PER_M] [--textures DIR] [--crop X Y HALF] [--stats]\n");
+            fprintf(o, "  a top-down map of a world: ground materials, obstacles, courses and routes\n");
+            fprintf(o, "biomes:");
+            for (k = 0; k < (int)sim_biome_count(); k++) fprintf(o, " %s", sim_biome_name((sim_biome_t)k));
+            fprintf(o, "\n");
+            return help ? 0 : 2;
         }
     }
     if (sim_biome_from_name(biome_name, &biome) != LRV_OK) {

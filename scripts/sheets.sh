@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# sheets.sh [OUTDIR] - one contact sheet per biome: a short log of each
+# biome's barrier course (seed 2), four frames of it with their ground truth.
+# Default OUTDIR build/sheets; the README's pictures are docs/sim/.
+set -euo pipefail
+out=${1:-build/sheets}
+mkdir -p "$out" build/sheets
+for b in meadow forest scrub park hills; do
+  log=build/sheets/$b-2.lrv
+  echo "sheets: $b" >&2
+  build/bin/lrv-sim log --biome "$b" --seed 2 --course barrier --frames 80 --no-low-res -o "$log" 2>/dev/null
+  build/bin/lrv-log sheet "$log" -o "$out/$b.png" --frames 4
+done
