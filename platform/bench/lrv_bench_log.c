@@ -134,19 +134,21 @@ lrv_status_t lrv_bench_log_write_zstd(void *ctx)
     return LRV_OK;
 }
 
+/* The reference is bare zstd on the raw payload at the writer's general
+ * level; the log stores the same payload Paeth-filtered at the image level,
+ * so the sizes differ by design: the check reports both. */
 lrv_status_t lrv_bench_log_write_check(void *ctx, char *note, size_t note_len)
 {
     write_ctx_t *c = ctx;
-    if (c->rec_bytes != c->zstd_len + LRV_REC_FRAMING) {
-        snprintf(note, note_len, "MISMATCH: record %llu B, zstd frame %llu B + %u framing",
-                 (unsigned long long)c->rec_bytes, (unsigned long long)c->zstd_len,
-                 (unsigned)LRV_REC_FRAMING);
+    if (c->rec_bytes <= LRV_REC_FRAMING || c->zstd_len == 0) {
+        snprintf(note, note_len, "MISMATCH: no record (%llu B) or no zstd frame (%llu B)",
+                 (unsigned long long)c->rec_bytes, (unsigned long long)c->zstd_len);
         return LRV_ERR_CODEC;
     }
-    snprintf(note, note_len, "%llu B stored per stereo frame (%.1f%% of %u raw; zstd -%d "
-             "frame + %u B framing)", (unsigned long long)c->rec_bytes,
-             100.0 * (double)c->rec_bytes / (double)PAYLOAD, (unsigned)PAYLOAD, c->in.level,
-             (unsigned)LRV_REC_FRAMING);
+    snprintf(note, note_len, "%llu B stored per stereo frame (%.1f%% of %u raw: filtered, zstd -1, "
+             "%u B framing); bare zstd -%d of the raw payload: %llu B",
+             (unsigned long long)c->rec_bytes, 100.0 * (double)c->rec_bytes / (double)PAYLOAD,
+             (unsigned)PAYLOAD, (unsigned)LRV_REC_FRAMING, c->in.level, (unsigned long long)c->zstd_len);
     return LRV_OK;
 }
 
