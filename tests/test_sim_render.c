@@ -1,7 +1,7 @@
 /* test_sim_render.c - the OSMesa renderer against known answers: plane depth
  * at both rig resolutions, a box's footprint in the ground truth, stereo
  * consistency, shadows and their absence (no acne), alpha-tested cards in
- * every layer, determinism, bad input, and the time of a 200k-triangle
+ * every layer and at every distance (coverage-preserving mipmaps), determinism, bad input, and the time of a 200k-triangle
  * frame. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -684,6 +684,96 @@ static void test_sim_render_alpha_card(void **state)
     assert_true(max_err < 0.01);
 }
 
+/* ---- 5b. alpha-tested cards keep their coverage with distance ------------------------ */
+
+/* Random thin blades: columns of 1-2 texels opaque over random runs of rows,
+ * about a quarter of the texels opaque. */
+static void tex_blades(sim_scene_t *s, int m, uint32_t seed)
+{
+    sim_texture_t *t = &s->textures[m];
+    int x, y, k;
+    t->width = t->height = 64;
+    t->rgba = (uint8_t *)calloc(64 * 64 * 4, 1);
+    assert_non_null(t->rgba);
+    for (k = 0; k < 64 * 64; k++) {
+        t->rgba[k * 4 + 0] = 200; t->rgba[k * 4 + 1] = 60; t->rgba[k * 4 + 2] = 40;
+    }
+    for (x = 0; x < 64; x += 4) {
+        int w = 1 + (int)(rng_next(&seed) % 2u), x0 = x + (int)(rng_next(&seed) % 2u);
+        int y0 = (int)(rng_next(&seed) % 16u), y1 = 40 + (int)(rng_next(&seed) % 24u), i;
+        for (y = y0; y < y1; y++)
+            for (i = 0; i < w; i++) t->rgba[(y * 64 + (x0 + i) % 64) * 4 + 3] = 255;
+    }
+}
+
+/* Share of the pixels of a card d metres ahead that the alpha test keeps:
+ * the card spans whole repeats of the texture, about 60% of the view, and
+ * only pixels whose centre ray meets it at least a pixel inside its edge
+ * count. */
+static double card_coverage(double d, double *lod)
+{
+    const double tex_m = 0.64;
+    const int ku = (int)floor(1.2 * d * (256.0 / 390.0) / tex_m) < 1 ? 1 : (int)floor(1.2 * d * (256.0 / 390.0) / tex_m);
+    const int kv = (int)floor(1.2 * d * (192.0 / 390.0) / tex_m) < 1 ? 1 : (int)floor(1.2 * d * (192.0 / 390.0) / tex_m);
+    const double half_w = 0.5 * ku * tex_m, z0 = 1.0 - 0.5 * kv * tex_m, z1 = 1.0 + 0.5 * kv * tex_m, edge = 1.5 * d / 390.0;
+    const double card[4][3] = { { -half_w, d, z0 }, { half_w, d, z0 }, { half_w, d, z1 }, { -half_w, d, z1 } };
+    static const double n[3] = { 0.0, -1.0, 0.0 };
+    sim_view_t v = view_at(calib(W_HI, H_HI, 390.0f, 255.5f, 191.5f), 0.0, 0.0, 1.0, 90.0 * DEG, 0.0, 0.0);
+    sim_frame_t f = frame_all();
+    scene_b_t b;
+    int u, w, hit = 0, all = 0;
+    sb_init(&b, 4, 6, 1);
+    sb_quad(&b, card, n, (double)ku, (double)kv);
+    sb_batch(&b, 7, SIM_MAT_TALL_GRASS, SIM_CLASS_LETHAL, 0, 1);
+    tex_blades(&b.s, SIM_MAT_TALL_GRASS, 99u);
+    set_light(&b.s, 0.3, -1.0, 1.0, 0.0f);
+    upload_and_free(&b);
+    assert_int_equal(sim_render_view(&g_r, &v, &f), LRV_OK);
+    for (w = 0; w < H_HI; w++)
+        for (u = 0; u < W_HI; u++) {
+            double r[3], t, x, z;
+            pixel_ray(&v, u, w, r);
+            if (r[1] <= 0.0) continue;
+            t = d / r[1];
+            x = t * r[0];
+            z = 1.0 + t * r[2];
+            if (x < -half_w + edge || x > half_w - edge || z < z0 + edge || z > z1 - edge) continue;
+            all++;
+            hit += g_id[w * W_HI + u] == 7;
+        }
+    assert_true(all > 1000);
+    *lod = log2(d / 390.0 / (tex_m / 64.0));      /* texels per pixel */
+    return (double)hit / all;
+}
+
+static void test_sim_render_alpha_coverage_far(void **state)
+{
+    static const double dist[12] = { 2.0, 4.0, 6.1, 8.0, 10.0, 12.2, 16.0, 20.0, 24.4, 32.0, 40.0, 120.0 };
+    double c[12], lod, texel0 = 0.0;
+    int k, opaque = 0;
+    (void)state;
+    {
+        scene_b_t b;
+        memset(&b, 0, sizeof b);
+        tex_blades(&b.s, SIM_MAT_TALL_GRASS, 99u);
+        for (k = 0; k < 64 * 64; k++) opaque += b.s.textures[SIM_MAT_TALL_GRASS].rgba[k * 4 + 3] == 255;
+        texel0 = opaque / 4096.0;
+        sim_scene_free(&b.s);
+    }
+    for (k = 0; k < 12; k++) {
+        c[k] = card_coverage(dist[k], &lod);
+        print_message("alpha coverage at %5.0f m (LOD %4.1f): %.3f of the card (level 0: %.3f of the texels)\n", dist[k], lod, c[k],
+                      texel0);
+    }
+    /* Plain mipmaps would leave nothing of these 1-2 texel blades beyond
+     * LOD 2 (their box-filtered alpha is below 0.5 everywhere);
+     * coverage-preserving ones keep the share within 35%. */
+    for (k = 0; k < 12; k++) {
+        assert_true(c[k] > texel0 / 1.35);
+        assert_true(c[k] < texel0 * 1.35);
+    }
+}
+
 /* ---- 6. determinism -------------------------------------------------------------------- */
 
 static void box_scene(scene_b_t *b)
@@ -1061,6 +1151,7 @@ int main(void)
         cmocka_unit_test(test_sim_render_stereo_consistency),
         cmocka_unit_test(test_sim_render_shadow_and_no_acne),
         cmocka_unit_test(test_sim_render_alpha_card),
+        cmocka_unit_test(test_sim_render_alpha_coverage_far),
         cmocka_unit_test(test_sim_render_deterministic),
         cmocka_unit_test(test_sim_render_culling_invisible),
         cmocka_unit_test(test_sim_render_cull_conservative),

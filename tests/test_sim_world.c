@@ -1,7 +1,9 @@
 /* test_sim_world.c - the simulator's world generator: biomes, determinism,
  * the height field against the mesh, routes (clearance, slope, ends), the
  * cul-de-sac and barrier structures, obstacles on the ground, object ids,
- * scene buffers, texture contrast, biome statistics and bad input.
+ * scene buffers, texture contrast, the structure of tall grass (periodic
+ * blades, clumps several cards deep inside their collision shapes), biome
+ * statistics and bad input.
  *
  * Worlds are generated once per biome (seeds 1 and 2) in the group setup and
  * shared by the tests; scenes are built for seed 1.
@@ -872,6 +874,69 @@ static void test_texture_contrast_in_range(void **state)
     }
 }
 
+/* Tall grass: the card texture has a near-regular blade spacing along u (a
+ * clear autocorrelation peak of the mid-height opaque profile at 1/16 m, a
+ * trough at 3/4 of it), every clump is several cards deep, and the cards stay
+ * near their clump's collision cylinder, so what the class layer calls
+ * lethal grass is where the vehicle collides. */
+static double profile_autocorr(const double *p, int n, int lag)
+{
+    double mean = 0.0, num = 0.0, den = 0.0;
+    int x;
+    for (x = 0; x < n; x++) mean += p[x] / n;
+    for (x = 0; x < n; x++) {
+        num += (p[x] - mean) * (p[(x + lag) % n] - mean);
+        den += (p[x] - mean) * (p[x] - mean);
+    }
+    return den > 0.0 ? num / den : 0.0;
+}
+
+static void test_tall_grass_structure(void **state)
+{
+    int b;
+    (void)state;
+    for (b = 0; b < SIM_BIOME_COUNT; b++) {
+        const sim_texture_t *t = &g_scene[b].textures[SIM_MAT_TALL_GRASS];
+        const sim_world_t *w = &g_world[b][0];
+        const sim_scene_t *sc = &g_scene[b];
+        double prof[512] = { 0 }, r_spacing, r_off, worst_out = 0.0, min_tris_per_clump = 1e9;
+        int n = t->width, x, y;
+        uint32_t k, i;
+        assert_true(n <= 512);
+        for (x = 0; x < n; x++)
+            for (y = (int)(0.15 * t->height); y < (int)(0.55 * t->height); y++) prof[x] += t->rgba[4 * ((size_t)y * n + x) + 3] >= 128;
+        r_spacing = profile_autocorr(prof, n, n / 16);
+        r_off = profile_autocorr(prof, n, 3 * n / 64);
+        for (k = 0; k < sc->n_batches; k++) {
+            const sim_batch_t *ba = &sc->batches[k];
+            const sim_obstacle_t *o;
+            if (ba->material != SIM_MAT_TALL_GRASS) continue;
+            o = sim_world_obstacle(w, ba->object_id);
+            assert_non_null(o);
+            assert_int_equal(o->kind, SIM_OBJ_TALL_GRASS);
+            assert_int_equal(ba->cls, SIM_CLASS_LETHAL);
+            if (ba->count / 3.0 / o->n_shapes < min_tris_per_clump) min_tris_per_clump = ba->count / 3.0 / o->n_shapes;
+            for (i = ba->first; i < ba->first + ba->count; i++) {
+                const sim_vertex_t *v = &sc->vertices[sc->indices[i]];
+                double best = 1e9;
+                uint32_t q;
+                for (q = o->first_shape; q < o->first_shape + o->n_shapes; q++) {
+                    const sim_shape_t *s = &w->shapes[q];
+                    double d = hypot(v->pos[0] - s->c[0], v->pos[1] - s->c[1]) - s->half[0];
+                    if (d < best) best = d;
+                }
+                if (best > worst_out) worst_out = best;
+            }
+        }
+        print_message("  %-7s tall grass: autocorrelation %.2f at the blade spacing, %.2f at 3/4 of it; %.0f triangles a clump;"
+                      " cards at most %.2f m outside their clump\n",
+                      sim_biome_name((sim_biome_t)b), r_spacing, r_off, min_tris_per_clump, worst_out);
+        assert_true(r_spacing > 0.2 && r_off < -0.05);
+        assert_true(min_tris_per_clump >= 4.0 * 5.0);      /* at least 5 two-sided cards */
+        assert_true(worst_out < 0.3);
+    }
+}
+
 /* Ground colour statistics per biome: material shares, and a 4x4x4 RGB
  * histogram of the ground textures weighted by those shares. */
 static void ground_stats(int b, double share[SIM_MAT_COUNT], double hist[64], double mean[3])
@@ -940,6 +1005,7 @@ int main(void)
         cmocka_unit_test(test_world_clearance_geometry),
         cmocka_unit_test(test_scene_buffers_in_range),
         cmocka_unit_test(test_texture_contrast_in_range),
+        cmocka_unit_test(test_tall_grass_structure),
         cmocka_unit_test(test_biomes_differ),
     };
     return cmocka_run_group_tests(tests, setup_worlds, teardown_worlds);

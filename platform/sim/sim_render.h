@@ -26,6 +26,11 @@
  * trilinear mipmapped and anisotropically filtered in the shader
  * (max_anisotropy trilinear probes along the pixel footprint's major axis:
  * llvmpipe's own anisotropic filter costs about 1000x a trilinear lookup).
+ * A texture with holes (any alpha < 255: the alpha-tested cards) gets
+ * coverage-preserving mipmaps instead of box-filtered ones: each level's
+ * alpha is scaled, row by row, so that the share of the card the 0.5 test
+ * keeps stays that of level 0, and its colour is the alpha-weighted mean,
+ * so thin blades and twigs do not fade out with distance.
  * An untextured material (textures[m].rgba NULL) has albedo 0.5 grey.
  * shadow in [0,1]: 3x3 bilinear PCF taps of a map covering a square of side
  * 2 shadow_half_m across the sun, centred on the camera position snapped to

@@ -20,7 +20,9 @@
 
 #include "sim/sim_render_internal.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define SR_STR2(x) #x
@@ -429,21 +431,280 @@ lrv_status_t sr_make_targets(sim_renderer_t *r)
     return st;
 }
 
+/* ---- coverage-preserving mipmaps of alpha-tested textures ---------------------
+ *
+ * Box-filtered alpha falls below the 0.5 test wherever thin opaque structure
+ * (blades, twigs) covers less than half of a texel's footprint, so plain
+ * mipmaps make alpha-tested cards fade out with distance.  A texture with
+ * any alpha below 255 gets its mip chain built here instead: each level is
+ * the 2x2 box filter of the one above, its colour alpha-weighted in linear
+ * light (what shows through the alpha test is blade, not hole), its alpha
+ * the box-filtered coverage of level 0 scaled by the factor that keeps the
+ * share passing the 0.5 test that of level 0 (Castano's coverage-preserving
+ * mipmaps).  Two refinements: the share is of area under bilinear filtering,
+ * as the sampler sees it, not of texels (a first guess from the texel count,
+ * then bisection on the scale); and it is kept row by row, each row of a
+ * level keeping the share of the level-0 rows it covers, since the cards'
+ * coverage changes with height (dense thatch at the foot, sparse tips at
+ * the top) and one scale per level would give the foot all of it.  Levels
+ * narrower than SR_COV_ROW texels take one scale.  About 40 ms for a 256 px
+ * card texture.  Opaque textures keep glGenerateMipmap. */
+#define SR_COV_ROW    4
+#define SR_COV_SWEEPS 3     /* Gauss-Seidel sweeps over the rows of a level */
+
+typedef struct {
+    float lin[256];          /* sRGB byte -> linear */
+    float mid[255];          /* linear midpoints between consecutive bytes */
+} srgb_lut_t;
+
+static void lut_init(srgb_lut_t *l)
+{
+    int i;
+    for (i = 0; i < 256; i++) l->lin[i] = (float)sr_srgb_to_linear(i / 255.0);
+    for (i = 0; i < 255; i++) l->mid[i] = 0.5f * (l->lin[i] + l->lin[i + 1]);
+}
+
+/* Nearest sRGB byte of a linear value (binary search: no pow, bit-exact). */
+static uint8_t lut_encode(const srgb_lut_t *l, float v)
+{
+    int lo = 0, hi = 255;
+    while (lo < hi) {
+        int m = (lo + hi) / 2;
+        if (v > l->mid[m]) lo = m + 1;
+        else hi = m;
+    }
+    return (uint8_t)lo;
+}
+
+static int cmp_desc(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? 1 : (x > y ? -1 : 0);
+}
+
+/* Scale for alphas a[0..n) so that as close to round(c0 * n) of them as
+ * ties allow reach 0.5 (tmp: n floats of scratch).  The threshold falls
+ * half-way between two neighbouring distinct values, so that 8-bit
+ * rounding of the scaled alphas keeps the same texels on either side. */
+static float coverage_scale(const float *a, size_t n, double c0, float *tmp)
+{
+    size_t m = (size_t)(c0 * (double)n + 0.5), i0, i1;
+    float upper, lower, t;
+    memcpy(tmp, a, n * sizeof *tmp);
+    qsort(tmp, n, sizeof *tmp, cmp_desc);
+    if (m > n) m = n;
+    if (m == 0) return tmp[0] > 0.0f ? 0.49f / tmp[0] : 1.0f;
+    /* The run of values equal to the m-th largest: [i0, i1]. */
+    i0 = m - 1;
+    i1 = m - 1;
+    while (i0 > 0 && tmp[i0 - 1] == tmp[m - 1]) i0--;
+    while (i1 + 1 < n && tmp[i1 + 1] == tmp[m - 1]) i1++;
+    if (i1 + 1 - m <= m - i0) {
+        /* The whole run passes (i1 + 1 texels). */
+        upper = tmp[i1];
+        lower = i1 + 1 < n ? tmp[i1 + 1] : 0.0f;
+    } else {
+        /* None of the run passes (i0 texels). */
+        if (i0 == 0) return tmp[0] > 0.0f ? 0.49f / tmp[0] : 1.0f;
+        upper = tmp[i0 - 1];
+        lower = tmp[i0];
+    }
+    if (!(upper > 0.0f)) return 1.0f;       /* nothing has any coverage */
+    t = 0.5f * (upper + lower);
+    return 0.5f / t;
+}
+
+/* Horizontal sample positions of a level lw texels wide: sub per texel (4,
+ * or 2 on levels at least 64 wide), each the pair of texels it interpolates
+ * (wrapping) and its weight. */
+#define SR_COV_SUB 4
+typedef struct {
+    int *xa, *xb;            /* SR_COV_SUB * (level-0 width) each */
+    float *tx;
+    int n, sub;
+} cov_cols_t;
+
+static void cov_cols(cov_cols_t *c, int lw)
+{
+    int x, i;
+    c->n = 0;
+    c->sub = lw >= 64 ? 2 : SR_COV_SUB;
+    for (x = 0; x < lw; x++)
+        for (i = 0; i < c->sub; i++) {
+            float fx = (float)x + (0.5f + (float)i) / (float)c->sub - 0.5f;   /* texel-centre coordinates */
+            int xa = (int)floorf(fx);
+            c->tx[c->n] = fx - (float)xa;
+            c->xb[c->n] = (xa + 1) % lw;
+            c->xa[c->n] = (xa % lw + lw) % lw;
+            c->n++;
+        }
+}
+
+/* Share of the area of rows [y0, y1) of an lw x lh level whose bilinear
+ * alpha (wrapping both ways, as GL_REPEAT samples it) reaches 0.5, with
+ * rows y0..y1-1 scaled by s and every other row y by sc[y] (sc NULL: by s
+ * too); sub^2 samples per texel.  Bilinear filtering spreads a high
+ * texel over its neighbours and shrinks a lone one, so the share of texels
+ * passing is not the share of the card that passes. */
+static double area_coverage(const float *al, int lw, int lh, const cov_cols_t *cc, const float *sc, int y0, int y1, float s)
+{
+    long hit = 0, all = 0;
+    int y, j, k;
+    for (y = y0; y < y1; y++)
+        for (j = 0; j < cc->sub; j++) {
+            float fy = (float)y + (0.5f + (float)j) / (float)cc->sub - 0.5f, ty, sa, sb;
+            int ya = (int)floorf(fy), yb;
+            const float *ra, *rb;
+            ty = fy - (float)ya;
+            yb = (ya + 1) % lh;
+            ya = (ya % lh + lh) % lh;
+            sa = !sc || (ya >= y0 && ya < y1) ? s : sc[ya];
+            sb = !sc || (yb >= y0 && yb < y1) ? s : sc[yb];
+            ra = al + (size_t)ya * (size_t)lw;
+            rb = al + (size_t)yb * (size_t)lw;
+            for (k = 0; k < cc->n; k++) {
+                float tx = cc->tx[k];
+                float va = (1.0f - tx) * fminf(1.0f, ra[cc->xa[k]] * sa) + tx * fminf(1.0f, ra[cc->xb[k]] * sa);
+                float vb = (1.0f - tx) * fminf(1.0f, rb[cc->xa[k]] * sb) + tx * fminf(1.0f, rb[cc->xb[k]] * sb);
+                hit += (1.0f - ty) * va + ty * vb >= 0.5f;
+            }
+            all += cc->n;
+        }
+    return all ? (double)hit / (double)all : 0.0;
+}
+
+/* Refines the scale of rows [y0, y1) so that their area coverage comes
+ * closest to target, the other rows scaled by sc (NULL: alike): iters
+ * bisection steps on log s within a factor exp(span) of s0. */
+static float refine_scale(const float *al, int lw, int lh, const cov_cols_t *cc, const float *sc, int y0, int y1, float s0,
+                          double target, double span, int iters)
+{
+    double lo = log((double)s0) - span, hi = log((double)s0) + span, best = log((double)s0), best_err = 2.0;
+    int it;
+    for (it = 0; it < iters; it++) {
+        double mid = 0.5 * (lo + hi), c = area_coverage(al, lw, lh, cc, sc, y0, y1, (float)exp(mid)), e = fabs(c - target);
+        if (e < best_err) { best_err = e; best = mid; }
+        if (c < target) lo = mid;
+        else hi = mid;
+    }
+    return (float)exp(best);
+}
+
+static lrv_status_t upload_alpha_mips(sim_renderer_t *r, const uint8_t *rgba, int w, int h)
+{
+    srgb_lut_t lut;
+    size_t n0 = (size_t)w * (size_t)h, k;
+    float *lin = malloc(n0 * 3u * sizeof *lin), *al = malloc(n0 * sizeof *al);
+    float *sorted = malloc(n0 * sizeof *sorted), *scale = malloc((size_t)h * sizeof *scale), *rscale = malloc((size_t)h * sizeof *rscale);
+    double *share = malloc((size_t)h * sizeof *share), *cov0 = malloc((size_t)h * sizeof *cov0), cov0_all = 0.0;
+    uint8_t *out = malloc(n0 * 4u);
+    uint32_t *pass_row = calloc((size_t)h, sizeof *pass_row), total = 0;
+    cov_cols_t cols, *cc = &cols;
+    int lw = w, lh = h, level = 0, y, it;
+    cols.xa = malloc((size_t)SR_COV_SUB * (size_t)w * sizeof *cols.xa);
+    cols.xb = malloc((size_t)SR_COV_SUB * (size_t)w * sizeof *cols.xb);
+    cols.tx = malloc((size_t)SR_COV_SUB * (size_t)w * sizeof *cols.tx);
+    if (!lin || !al || !sorted || !scale || !rscale || !share || !cov0 || !out || !pass_row || !cols.xa || !cols.xb || !cols.tx) {
+        free(lin); free(al); free(sorted); free(scale); free(rscale); free(share); free(cov0); free(out); free(pass_row);
+        free(cols.xa); free(cols.xb); free(cols.tx);
+        return sr_fail(r, LRV_ERR_SIZE, "texture upload", "out of memory for mipmaps");
+    }
+    lut_init(&lut);
+    for (k = 0; k < n0; k++) {
+        int q;
+        for (q = 0; q < 3; q++) lin[3 * k + q] = lut.lin[rgba[4 * k + q]];
+        al[k] = rgba[4 * k + 3] / 255.0f;
+        pass_row[k / (size_t)w] += rgba[4 * k + 3] >= 128;
+    }
+    for (y = 0; y < h; y++) total += pass_row[y];
+    /* What level 0 shows: the area share of each row the alpha test keeps. */
+    cov_cols(cc, w);
+    for (y = 0; y < h; y++) scale[y] = 1.0f;
+    for (y = 0; y < h; y++) {
+        cov0[y] = area_coverage(al, w, h, cc, scale, y, y + 1, 1.0f);
+        cov0_all += cov0[y] / h;
+    }
+    while (lw > 1 || lh > 1) {
+        int nw = lw > 1 ? lw / 2 : 1, nh = lh > 1 ? lh / 2 : 1, x, dx = lw > 1 ? 2 : 1, dy = lh > 1 ? 2 : 1;
+        size_t nn = (size_t)nw * (size_t)nh;
+        /* In place: destination texel k is read from source texels >= k. */
+        for (y = 0; y < nh; y++)
+            for (x = 0; x < nw; x++) {
+                double sa = 0.0, sc[3] = { 0.0, 0.0, 0.0 }, pc[3] = { 0.0, 0.0, 0.0 };
+                int i, j, q, cnt = 0;
+                for (j = 0; j < dy; j++)
+                    for (i = 0; i < dx; i++) {
+                        size_t p = (size_t)(dy * y + j) * (size_t)lw + (size_t)(dx * x + i);
+                        sa += al[p];
+                        for (q = 0; q < 3; q++) { sc[q] += (double)al[p] * lin[3 * p + q]; pc[q] += lin[3 * p + q]; }
+                        cnt++;
+                    }
+                k = (size_t)y * (size_t)nw + (size_t)x;
+                for (q = 0; q < 3; q++) lin[3 * k + q] = (float)(sa > 0.0 ? sc[q] / sa : pc[q] / cnt);
+                al[k] = (float)(sa / cnt);
+            }
+        lw = nw;
+        lh = nh;
+        level++;
+        cov_cols(cc, lw);
+        /* Texel-count scales first (rows, or the whole level when narrow),
+         * then each refined against the area the alpha test keeps. */
+        if (lw >= SR_COV_ROW) {
+            int span = h / lh;                   /* level-0 rows per row of this level */
+            for (y = 0; y < lh; y++) {
+                uint32_t pr = 0;
+                int j;
+                share[y] = 0.0;
+                for (j = 0; j < span; j++) {
+                    pr += pass_row[y * span + j];
+                    share[y] += cov0[y * span + j] / span;
+                }
+                scale[y] = coverage_scale(al + (size_t)y * (size_t)lw, (size_t)lw, (double)pr / ((double)span * w), sorted);
+            }
+            /* Each row alone (its neighbours scaled alike), then sweeps
+             * against the neighbours' own scales: filtering across rows
+             * couples them. */
+            for (y = 0; y < lh; y++) rscale[y] = refine_scale(al, lw, lh, cc, NULL, y, y + 1, scale[y], share[y], 3.0, 12);
+            for (it = 0; it < SR_COV_SWEEPS; it++)
+                for (y = 0; y < lh; y++) rscale[y] = refine_scale(al, lw, lh, cc, rscale, y, y + 1, rscale[y], share[y], 0.5, 8);
+        } else {
+            float s0 = coverage_scale(al, nn, (double)total / (double)n0, sorted);
+            for (y = 0; y < lh; y++) scale[y] = s0;
+            s0 = refine_scale(al, lw, lh, cc, NULL, 0, lh, s0, cov0_all, 3.0, 12);
+            for (y = 0; y < lh; y++) rscale[y] = s0;
+        }
+        for (k = 0; k < nn; k++) {
+            float a = al[k] * rscale[k / (size_t)lw];
+            int q;
+            for (q = 0; q < 3; q++) out[4 * k + q] = lut_encode(&lut, lin[3 * k + q]);
+            out[4 * k + 3] = (uint8_t)((a >= 1.0f ? 1.0f : a) * 255.0f + 0.5f);
+        }
+        glTexImage2D(GL_TEXTURE_2D, level, GL_SRGB8_ALPHA8, lw, lh, 0, GL_RGBA, GL_UNSIGNED_BYTE, out);
+    }
+    free(lin); free(al); free(sorted); free(scale); free(rscale); free(share); free(cov0); free(out); free(pass_row);
+    free(cols.xa); free(cols.xb); free(cols.tx);
+    return LRV_OK;
+}
+
 lrv_status_t sr_make_texture(sim_renderer_t *r, const uint8_t *rgba, int w, int h, unsigned *name)
 {
     GLuint t = 0;
-    lrv_status_t st;
+    lrv_status_t st = LRV_OK;
+    size_t k, np = (size_t)w * (size_t)h;
+    int holes = 0;
+    for (k = 0; k < np && !holes; k++) holes = rgba[4 * k + 3] != 255;
     glGenTextures(1, &t);
     glBindTexture(GL_TEXTURE_2D, t);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-    glGenerateMipmap(GL_TEXTURE_2D);
+    if (holes) st = upload_alpha_mips(r, rgba, w, h);
+    else glGenerateMipmap(GL_TEXTURE_2D);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
     glBindTexture(GL_TEXTURE_2D, 0);
-    st = sr_gl_check(r, "texture upload");
+    if (st == LRV_OK) st = sr_gl_check(r, "texture upload");
     if (st != LRV_OK) {
         glDeleteTextures(1, &t);
         return st;

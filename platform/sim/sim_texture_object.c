@@ -128,49 +128,123 @@ void tex_scrub(canvas_t *c, tex_ctx_t *x)
         }
 }
 
-/* Tall grass card: near-regular rows of long blades, alternating light and
- * dark, over a dense thatch at the foot.  Regular and self-similar on
- * purpose: it is the texture that makes stereo match the wrong blade. */
+/* One blade from its root (bx, 0): four tapering segments that lean and
+ * bend, graded from the shaded root colour to col, with a narrower lit
+ * stripe down one side (a rounded, keeled blade under a high sun).  Returns
+ * the point at height share t_at in *ax, *ay and the tip in *tx, *ty. */
+static void grass_blade(canvas_t *c, float bx, float h, float w, float lean, float bend, const float col[3], float lit,
+                        float t_at, float *ax, float *ay, float *tx, float *ty)
+{
+    float root[3], hi[3], x0 = bx, y0 = 0.0f;
+    int s;
+    scale3(col, 0.45f, root);
+    scale3(col, lit, hi);
+    *ax = bx + h * (lean * t_at + bend * t_at * t_at);
+    *ay = h * t_at;
+    for (s = 0; s < 4; s++) {
+        float t0 = (float)s / 4.0f, t1 = (float)(s + 1) / 4.0f, y1 = h * t1, x1 = bx + h * (lean * t1 + bend * t1 * t1);
+        /* Narrow at the sheath, widest at a third of its length, pointed. */
+        float w0 = w * (0.55f + 1.3f * t0 - 1.75f * t0 * t0), w1 = w * (0.55f + 1.3f * t1 - 1.75f * t1 * t1), c0[3], c1[3], h0[3], h1[3];
+        mix3(root, col, fminf(1.0f, 2.5f * t0), c0);
+        mix3(root, col, fminf(1.0f, 2.5f * t1), c1);
+        canvas_line(c, x0, y0, x1, y1, w0, w1, c0, c1, 1.0f);
+        if (lit > 0.0f) {
+            mix3(root, hi, fminf(1.0f, 2.5f * t0), h0);
+            mix3(root, hi, fminf(1.0f, 2.5f * t1), h1);
+            canvas_line(c, x0 + 0.22f * w0, y0, x1 + 0.22f * w1, y1, 0.35f * w0, 0.35f * w1, h0, h1, 1.0f);
+        }
+        x0 = x1;
+        y0 = y1;
+    }
+    *tx = x0;
+    *ty = y0;
+}
+
+/* A leaf arching out of a stem at (x0, y0): up and out to one side, then
+ * drooping, a quadratic curve in six segments tapering to a point. */
+static void grass_leaf(canvas_t *c, float x0, float y0, float side, float len, float w, const float col[3])
+{
+    float px = x0, py = y0, c1x = x0 + side * 0.3f * len, c1y = y0 + 0.8f * len, ex = x0 + side * len, ey = y0 + 0.45f * len;
+    float dim[3];
+    int s;
+    scale3(col, 0.8f, dim);
+    for (s = 1; s <= 6; s++) {
+        float t = (float)s / 6.0f, u = 1.0f - t, tp = (float)(s - 1) / 6.0f;
+        float qx = u * u * x0 + 2.0f * u * t * c1x + t * t * ex, qy = u * u * y0 + 2.0f * u * t * c1y + t * t * ey;
+        canvas_line(c, px, py, qx, qy, w * (1.0f - 0.8f * tp), w * (1.0f - 0.8f * t), col, dim, 1.0f);
+        px = qx;
+        py = qy;
+    }
+}
+
+/* Tall grass card, v = 0 at the foot: a ragged thatch of dead leaves, an
+ * under-storey of short dark blades and a middle layer of shaded ones, then
+ * TG_BLADES tall, nearly upright blades per metre on a near-regular 6.25 cm
+ * spacing, alternately sunlit straw-green and shaded dark green, some with a
+ * leaf arching off, open gaps between them and seed heads on most tips.  At
+ * 5-15 m a blade is 2-0.7 px wide and the spacing 5-1.6 px: a strongly
+ * periodic, high-contrast, self-similar pattern, and a clump's cards repeat
+ * it at several depths (sim_world_mesh.c), so that a block matcher finds
+ * many equally good, wrong blades, as it does in a real stand. */
+#define TG_BLADES 16
 void tex_tall_grass(canvas_t *c, tex_ctx_t *x)
 {
-    int n = c->n, k, layer, px, py;
-    const int count = 84;
-    float thatch[3], straw[3] = { 0.74f, 0.66f, 0.45f };
+    int n = c->n, k, q, px, py;
+    float sp = (float)n / (float)TG_BLADES;
+    float thatch[3], straw[3] = { 0.80f, 0.72f, 0.50f };
     canvas_fill(c, x->c1, 0.0f);
-    scale3(x->c1, 0.45f, thatch);
-    for (py = 0; py < n / 9; py++)
-        for (px = 0; px < n; px++) {
+    scale3(x->c1, 0.42f, thatch);
+    /* The thatch: dense dead leaves at the foot with a ragged top. */
+    for (px = 0; px < n; px++) {
+        float top = (float)n * (0.075f + 0.035f * pfbm(n, (float)px, 0.0f, 16, 2, x->salt + 7u));
+        for (py = 0; py < n && (float)py < top; py++) {
             float col[3];
-            scale3(thatch, 0.8f + 0.4f * pfbm(n, (float)px, (float)py, 16, 2, x->salt), col);
+            scale3(thatch, 0.75f + 0.5f * (0.5f + pfbm(n, (float)px, (float)py, 32, 2, x->salt)), col);
             set_px(c, px, py, col);
         }
-    for (layer = 0; layer < 2; layer++)
-        for (k = 0; k < count; k++) {
-            float bx = ((float)k + 0.5f * (float)layer + urand(x, -0.12f, 0.12f)) * (float)n / (float)count;
-            float h = (float)n * urand(x, 0.72f, 0.99f), lean = urand(x, -0.18f, 0.18f), bend = urand(x, -0.10f, 0.10f);
-            float w = urand(x, 2.0f, 2.8f), col[3], root[3];
-            float y0 = 0.0f, x0 = bx;
-            int s;
-            if (layer == 0) scale3(x->c1, urand(x, 0.55f, 0.7f), col);
-            else if (k & 1) scale3(x->c0, urand(x, 1.05f, 1.2f), col);
-            else scale3(x->c1, urand(x, 0.8f, 0.92f), col);
-            scale3(col, 0.55f, root);
-            for (s = 0; s < 4; s++) {
-                float t0 = (float)s / 4.0f, t1 = (float)(s + 1) / 4.0f;
-                float y1 = h * t1, x1 = bx + h * (lean * t1 + bend * t1 * t1);
-                float c0[3], c1[3];
-                mix3(root, col, t0, c0);
-                mix3(root, col, t1, c1);
-                canvas_line(c, x0, y0, x1, y1, w * (1.0f - 0.7f * t0), w * (1.0f - 0.7f * t1), c0, c1, 1.0f);
-                x0 = x1;
-                y0 = y1;
-            }
-            if (layer == 1 && urand(x, 0.0f, 1.0f) < 0.3f) {
-                float sc[3];
-                scale3(straw, urand(x, 0.8f, 1.1f), sc);
-                canvas_ellipse(c, x0, y0 - 4.0f, 1.6f, 5.0f, 1.5708f + lean, sc, 1.0f, 0.2f, 0.0f);
+    }
+    /* Under-storey: short, thin, dark blades between the tall ones. */
+    for (k = 0; k < TG_BLADES; k++) {
+        float bx = ((float)k + 0.5f + urand(x, -0.08f, 0.08f)) * sp, col[3], ax, ay, tx, ty;
+        scale3(x->c1, urand(x, 0.34f, 0.46f), col);
+        grass_blade(c, bx, (float)n * urand(x, 0.3f, 0.62f), urand(x, 2.2f, 3.2f), urand(x, -0.05f, 0.05f), urand(x, -0.06f, 0.06f), col,
+                    0.0f, 0.5f, &ax, &ay, &tx, &ty);
+    }
+    /* A middle layer half a spacing over: thinner blades in the shade of
+     * the stand, the dark between the tall ones. */
+    for (k = 0; k < TG_BLADES; k++) {
+        float bx = ((float)k + 0.5f + urand(x, -0.08f, 0.08f)) * sp, col[3], ax, ay, tx, ty;
+        scale3(x->c1, urand(x, 0.36f, 0.48f), col);
+        grass_blade(c, bx, (float)n * urand(x, 0.45f, 0.8f), urand(x, 3.0f, 4.0f), urand(x, -0.015f, 0.015f), urand(x, -0.03f, 0.03f), col,
+                    0.0f, 0.5f, &ax, &ay, &tx, &ty);
+    }
+    /* The tall blades, alternately lit and shaded, on a near-regular spacing. */
+    for (k = 0; k < TG_BLADES; k++) {
+        float bx = ((float)k + urand(x, -0.08f, 0.08f)) * sp, h = (float)n * urand(x, 0.66f, 0.95f);
+        float lean = urand(x, -0.015f, 0.015f), bend = urand(x, -0.03f, 0.03f), w = urand(x, 5.4f, 7.0f), col[3], ax, ay, tx, ty;
+        int lit = !(k & 1);
+        if (lit) {
+            mix3(x->c0, straw, 0.3f, col);
+            scale3(col, urand(x, 1.0f, 1.12f), col);
+        } else {
+            scale3(x->c1, urand(x, 0.5f, 0.62f), col);
+        }
+        grass_blade(c, bx, h, w, lean, bend, col, lit ? 1.22f : 1.1f, urand(x, 0.3f, 0.55f), &ax, &ay, &tx, &ty);
+        if (urand(x, 0.0f, 1.0f) < 0.4f)
+            grass_leaf(c, ax, ay, urand(x, 0.0f, 1.0f) < 0.5f ? -1.0f : 1.0f, urand(x, 0.1f, 0.16f) * (float)n, 0.5f * w, col);
+        if (urand(x, 0.0f, 1.0f) < 0.75f) {
+            /* A seed head: a narrow panicle along the tip, with spikelets. */
+            float sc[3], ang = 1.5708f - atanf(lean + 2.0f * bend), L = urand(x, 12.0f, 20.0f);
+            float dx = cosf(ang), dy = sinf(ang);
+            scale3(straw, urand(x, 0.85f, 1.1f), sc);
+            canvas_ellipse(c, tx + dx * 0.4f * L, ty + dy * 0.4f * L, L * 0.5f, 2.4f, ang, sc, 1.0f, 0.25f, 0.0f);
+            for (q = 0; q < 5; q++) {
+                float f = urand(x, 0.1f, 0.85f), side = (q & 1) ? 1.0f : -1.0f;
+                canvas_ellipse(c, tx + dx * f * L + side * dy * 2.5f, ty + dy * f * L - side * dx * 2.5f, 2.2f, 1.2f, ang + side * 0.6f, sc,
+                               1.0f, 0.2f, 0.0f);
             }
         }
+    }
 }
 
 void tex_rock(canvas_t *c, tex_ctx_t *x)

@@ -238,6 +238,37 @@ static void prim_card(mb_t *m, float cx, float cy, float z0, float yaw, float wi
     }
 }
 
+/* prim_card leaning over: the foot line moved by -lean/2 and the top edge
+ * by +lean/2 (metres, horizontal), so the card's middle stays on its line. */
+static void prim_card_lean(mb_t *m, float cx, float cy, float z0, float yaw, float width, float height, float tex_m, float u_off,
+                           float lean_x, float lean_y)
+{
+    float c = cosf(yaw), s = sinf(yaw), hw = 0.5f * width;
+    float u1 = u_off + width / tex_m;
+    int side;
+    for (side = 0; side < 2; side++) {
+        float sg = side ? 1.0f : -1.0f, n[3], ox = -s * sg * 0.001f, oy = c * sg * 0.001f, e1[3], e2[3];
+        float bl[3] = { cx - c * hw + ox - 0.5f * lean_x, cy - s * hw + oy - 0.5f * lean_y, z0 };
+        float br[3] = { cx + c * hw + ox - 0.5f * lean_x, cy + s * hw + oy - 0.5f * lean_y, z0 };
+        float tl[3] = { bl[0] + lean_x, bl[1] + lean_y, z0 + height }, tr[3] = { br[0] + lean_x, br[1] + lean_y, z0 + height };
+        uint32_t a, b, t1, t0;
+        int q;
+        for (q = 0; q < 3; q++) { e1[q] = br[q] - bl[q]; e2[q] = tl[q] - bl[q]; }
+        cross3(e1, e2, n);
+        norm3(n);
+        if (side) { n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2]; }
+        /* Tilted up like prim_card's, towards the side it faces. */
+        n[2] = fabsf(n[2]) + 0.6f;
+        norm3(n);
+        a = mb_vert(m, bl, n, u_off, 0.0f);
+        b = mb_vert(m, br, n, u1, 0.0f);
+        t1 = mb_vert(m, tr, n, u1, 1.0f);
+        t0 = mb_vert(m, tl, n, u_off, 1.0f);
+        if (side == 0) { mb_tri(m, a, b, t1); mb_tri(m, a, t1, t0); }
+        else { mb_tri(m, a, t1, b); mb_tri(m, a, t0, t1); }
+    }
+}
+
 /* Cone with a jagged, drooping rim (a conifer's tier). */
 static void prim_cone(mb_t *m, const float base[3], float r, float h, int sides, float jag, uint32_t salt, float tex_m)
 {
@@ -354,17 +385,37 @@ static void mesh_scrub(mb_t *m, const sim_obstacle_t *o)
     mb_end(m);
 }
 
+/* A clump of tall grass: TG_CARDS alpha-tested cards of blades at several
+ * depths inside the clump's cylinder (radius r): random yaws, centres up to
+ * 0.55 r off the axis, each card cut to stay within 1.1 r of it and leaning
+ * outwards by 6-14 degrees (the tuft fans out), so that a ray into the
+ * clump passes the gaps of one or two cards before it meets a blade and a
+ * matcher's window sees blades of several depths. */
+#define TG_CARDS 6
 static void mesh_tall_grass(mb_t *m, const sim_world_t *w, const sim_obstacle_t *o)
 {
     uint32_t k, salt = (uint32_t)o->seed;
     mb_begin(m, o->id, SIM_MAT_TALL_GRASS, SIM_CLASS_LETHAL, 1, 1);
     for (k = o->first_shape; k < o->first_shape + o->n_shapes; k++) {
         const sim_shape_t *s = &w->shapes[k];
-        float yaw0 = hash01(k, 1, salt) * 3.14f, h = 2.0f * s->half[2], z0 = s->c[2] - s->half[2];
-        int q;
-        for (q = 0; q < 3; q++)
-            prim_card(m, s->c[0], s->c[1], z0, yaw0 + (float)SIM_PI * (float)q / 3.0f, 2.2f * s->half[0], h,
-                      sim_texture_metres(SIM_MAT_TALL_GRASS), hash01(k, 2u + (uint32_t)q, salt));
+        float yaw0 = hash01(k, 1, salt) * 3.14159f, h = 2.0f * s->half[2], z0 = s->c[2] - s->half[2], r = s->half[0];
+        uint32_t q;
+        for (q = 0; q < TG_CARDS; q++) {
+            float a = hash01(k, 10u + q, salt) * 6.2832f, d = 0.55f * r * sqrtf(hash01(k, 20u + q, salt));
+            float yaw = yaw0 + 3.14159f * (float)q / (float)TG_CARDS + 0.35f * (hash01(k, 30u + q, salt) - 0.5f);
+            float cx = s->c[0] + d * cosf(a), cy = s->c[1] + d * sinf(a);
+            /* Distance from the axis to the card's line, and the half chord
+             * of the 1.1 r circle along it. */
+            float perp = d * sinf(a - yaw), chord = sqrtf(fmaxf(0.0f, 1.21f * r * r - perp * perp));
+            float along = d * cosf(a - yaw), hw = fminf(chord - fabsf(along), r * (0.75f + 0.3f * hash01(k, 40u + q, salt)));
+            float hq = h * (0.85f + 0.2f * hash01(k, 50u + q, salt));
+            /* Lean away from the axis (either way for a card through it). */
+            float sg = fabsf(perp) > 0.05f * r ? (perp > 0.0f ? 1.0f : -1.0f) : (hash01(k, 70u + q, salt) < 0.5f ? -1.0f : 1.0f);
+            float lean = sg * hq * (0.1f + 0.15f * hash01(k, 80u + q, salt));
+            if (hw < 0.25f * r) hw = 0.25f * r;
+            prim_card_lean(m, cx, cy, z0, yaw, 2.0f * hw, hq, sim_texture_metres(SIM_MAT_TALL_GRASS), hash01(k, 60u + q, salt),
+                           -sinf(yaw) * lean, cosf(yaw) * lean);
+        }
     }
     mb_end(m);
 }
