@@ -144,15 +144,34 @@ static void prim_blob(mb_t *m, const ico_t *ico, const float c[3], const float r
     }
 }
 
-/* Quad p0 p1 p2 p3 (counter-clockwise seen from the front) with uv corners. */
-static void prim_quad(mb_t *m, const float p0[3], const float p1[3], const float p2[3], const float p3[3], const float uv[8])
+/* Unit face normal of the triangle p0 p1 p2 (counter-clockwise from the front). */
+static void face_normal(const float p0[3], const float p1[3], const float p2[3], float n[3])
 {
-    float e1[3], e2[3], n[3];
-    uint32_t a, b, c, d;
+    float e1[3], e2[3];
     int q;
     for (q = 0; q < 3; q++) { e1[q] = p1[q] - p0[q]; e2[q] = p2[q] - p0[q]; }
     cross3(e1, e2, n);
     norm3(n);
+}
+
+/* Flat triangle p0 p1 p2 (counter-clockwise seen from the front), uv corners. */
+static void prim_tri(mb_t *m, const float p0[3], const float p1[3], const float p2[3], const float uv[6])
+{
+    float n[3];
+    uint32_t a, b, c;
+    face_normal(p0, p1, p2, n);
+    a = mb_vert(m, p0, n, uv[0], uv[1]);
+    b = mb_vert(m, p1, n, uv[2], uv[3]);
+    c = mb_vert(m, p2, n, uv[4], uv[5]);
+    mb_tri(m, a, b, c);
+}
+
+/* Quad p0 p1 p2 p3 (counter-clockwise seen from the front) with uv corners. */
+static void prim_quad(mb_t *m, const float p0[3], const float p1[3], const float p2[3], const float p3[3], const float uv[8])
+{
+    float n[3];
+    uint32_t a, b, c, d;
+    face_normal(p0, p1, p2, n);
     a = mb_vert(m, p0, n, uv[0], uv[1]);
     b = mb_vert(m, p1, n, uv[2], uv[3]);
     c = mb_vert(m, p2, n, uv[4], uv[5]);
@@ -457,18 +476,7 @@ static void mesh_building(mb_t *m, const sim_obstacle_t *o)
             local_pt(o->x, o->y, o->z, o->yaw, u, -hv * sg, ze, p0);
             local_pt(o->x, o->y, o->z, o->yaw, u, hv * sg, ze, p1);
             local_pt(o->x, o->y, o->z, o->yaw, u, 0.0f, ze + roof, p2);
-            {
-                float e1[3], e2[3], n[3];
-                uint32_t a, b, c;
-                int q;
-                for (q = 0; q < 3; q++) { e1[q] = p1[q] - p0[q]; e2[q] = p2[q] - p0[q]; }
-                cross3(e1, e2, n);
-                norm3(n);
-                a = mb_vert(m, p0, n, uv[0], uv[1]);
-                b = mb_vert(m, p1, n, uv[2], uv[3]);
-                c = mb_vert(m, p2, n, uv[4], uv[5]);
-                mb_tri(m, a, b, c);
-            }
+            prim_tri(m, p0, p1, p2, uv);
         }
     }
     mb_end(m);
