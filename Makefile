@@ -95,10 +95,10 @@ PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(B
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
-        bench timing fuzz simcheck supcheck weights sheets install clean help run
+        bench timing fuzz simcheck supcheck replaycheck ram ram-images weights deps-train sheets install clean help run
 
 help:
-	@echo "make run        simulate the default world, log it, write a contact sheet"
+	@echo "make run        log a held-out world, replay the long-range slow loop on it, print its error"
 	@echo "make test       install missing packages, build, run every CMocka suite"
 	@echo "make asan       the suite under AddressSanitizer + UBSan"
 	@echo "make cross      the suite cross-built for aarch64 and i686, run under qemu"
@@ -106,17 +106,22 @@ help:
 	@echo "make timing     timing budget report -> build/timing.md"
 	@echo "make fuzz       fuzz targets, FUZZ_SECONDS=$(FUZZ_SECONDS) each"
 	@echo "make simcheck   simulator realism report -> build/simcheck.md"
-	@echo "make weights    training datasets from simulator logs, RBF centres and W0 -> weights/"
+	@echo "make weights    training datasets from simulator logs, trained extractors and W0 -> weights/"
 	@echo "make supcheck   stereo supervisor vs ground truth, held-out worlds -> build/supcheck/supcheck.md"
+	@echo "make replaycheck long-range classifier vs ground truth, held-out worlds -> build/replaycheck/replaycheck.md"
+	@echo "make ram        static RAM of one eye's slow loop (.data + .bss, host and aarch64) -> build/ram.md"
 	@echo "make sheets     one contact sheet per biome -> build/sheets/"
 	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
-	@echo "make deps       install missing Debian packages (root)"
+	@echo "make deps       install missing Debian packages (root); deps-train adds PyTorch for make weights"
 
 deps:
 	@scripts/deps.sh
 
 deps-cross:
 	@scripts/deps.sh --cross
+
+deps-train:
+	@scripts/deps.sh --train
 
 all: deps
 	@$(MAKE) --no-print-directory T=host programs
@@ -161,13 +166,33 @@ simcheck: all
 
 # Training datasets from simulator logs of training seeds, then the RBF
 # centres and default weights W0 in weights/ (deterministic: git diff stays clean).
-weights: all
+weights: all deps-train
 	@scripts/make_datasets.sh $(BUILD)/datasets
 	@/usr/bin/python3 scripts/train_weights.py $(addprefix $(BUILD)/datasets/,meadow forest scrub park hills)
 
 # The stereo supervisor against ground truth on held-out worlds of every biome.
 supcheck: all
 	@scripts/supcheck.sh $(BUILD)/supcheck
+
+# The long-range classifier against ground truth on held-out worlds of every
+# biome, both extractors, online and fixed W0, and the adaptation runs.
+replaycheck: all
+	@scripts/replaycheck.sh $(BUILD)/replaycheck
+
+# Static RAM of the slow loop: size(1) of a minimal flight image of one eye
+# against the same image without it (platform/ram/lrv_ram_image.c).
+RAM_IMAGES := $(OUT)/ram/lrv_ram_image $(OUT)/ram/lrv_ram_baseline
+ram-images: $(RAM_IMAGES)
+$(OUT)/ram/lrv_ram_image: $(OUT)/obj/platform/ram/lrv_ram_image.o $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) $^ -o $@ -lm
+$(OUT)/ram/lrv_ram_baseline: platform/ram/lrv_ram_image.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -DLRV_RAM_BASELINE $< -o $@
+ram: all
+	@$(MAKE) --no-print-directory T=host ram-images
+	@if command -v aarch64-linux-gnu-gcc >/dev/null; then $(MAKE) --no-print-directory T=aarch64 ram-images; fi
+	@scripts/ram.sh $(BUILD) > $(BUILD)/ram.md && cat $(BUILD)/ram.md
 
 # One contact sheet per biome into build/sheets/ (the README's are in docs/sim/).
 sheets: all
@@ -176,14 +201,22 @@ sheets: all
 fuzz: deps
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh
 
-# The main job: a short log of the default world and a contact sheet of it.
+# The main job: a log of a held-out world (never used for training) and the
+# long-range slow loop replayed on it: the error summary, the triptychs and
+# a contact sheet of the log.
 RUN_DIR := $(BUILD)/run
+RUN_BIOME ?= forest
+RUN_SEED ?= 9002
+RUN_FRAMES ?= 30
+RUN_LOG := $(RUN_DIR)/$(RUN_BIOME)-$(RUN_SEED).lrv
 run: all
 	@mkdir -p $(RUN_DIR)
-	@$(BIN)/lrv-sim log --biome meadow --seed 1 --frames 24 -o $(RUN_DIR)/meadow-1.lrv
-	@$(BIN)/lrv-log sheet $(RUN_DIR)/meadow-1.lrv -o $(RUN_DIR)/meadow-1-sheet.png --frames 4
-	@echo "make run: log $(RUN_DIR)/meadow-1.lrv ($$(du -h $(RUN_DIR)/meadow-1.lrv | cut -f1)),"
-	@echo "          contact sheet $(RUN_DIR)/meadow-1-sheet.png"
+	@$(BIN)/lrv-sim log --biome $(RUN_BIOME) --seed $(RUN_SEED) --frames $(RUN_FRAMES) --no-low-res -o $(RUN_LOG)
+	@$(BIN)/lrv-log sheet $(RUN_LOG) -o $(RUN_DIR)/$(RUN_BIOME)-$(RUN_SEED)-sheet.png --frames 4
+	@rm -rf $(RUN_DIR)/replay && mkdir -p $(RUN_DIR)/replay
+	@$(BIN)/lrv-replay $(RUN_LOG) --quiet --png $(RUN_DIR)/replay --json $(RUN_DIR)/replay.json
+	@echo "make run: log $(RUN_LOG) ($$(du -h $(RUN_LOG) | cut -f1)), contact sheet $(RUN_DIR)/$(RUN_BIOME)-$(RUN_SEED)-sheet.png"
+	@echo "          triptychs (input | stereo labels | classifier) $(RUN_DIR)/replay/, summary $(RUN_DIR)/replay.json"
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin
@@ -229,6 +262,10 @@ $(OUT)/tests/test_host_%: $(OUT)/obj/tests/test_host_%.o $(call obj,$(TEST_SUPPO
 
 # Host programs link the C++ OpenCV shim, so they link with g++.
 HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(LIBS_HOST)
+
+# lrv-replay picks the conv weights up when they exist (__has_include): rebuild
+# it when they appear (its .d file cannot name a header that did not exist).
+$(OUT)/obj/platform/tools/lrv_replay_main.o: $(wildcard weights/conv_sup.h weights/w0_conv.h)
 
 $(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# deps.sh [--cross] - install the Debian packages lrv needs, only when missing.
+# deps.sh [--cross|--train] - install the Debian packages lrv needs, only when
+# missing.
 #
 # Idempotent: when every package is present it prints one line and changes
 # nothing.  Runs as root with no terminal (CI); as another user it names the
 # missing packages and fails.  --cross adds the cross compilers, qemu-user and
-# the arm64/i386 multiarch libraries that `make cross` links against.
+# the arm64/i386 multiarch libraries that `make cross` links against; --train
+# adds Debian's CPU PyTorch for the offline trainers in scripts/ (`make
+# weights`; ~200 MB, not needed to build, run or test lrv).
 set -euo pipefail
 
 host_pkgs=(
@@ -23,9 +26,19 @@ cross_pkgs=(
   libcmocka-dev:i386 libzstd-dev:i386
 )
 
+train_pkgs=(
+  python3 python3-numpy python3-torch
+)
+
 want=("${host_pkgs[@]}")
 cross=0
-if [[ "${1:-}" == "--cross" ]]; then cross=1; want=("${cross_pkgs[@]}"); fi
+kind=host
+case "${1:-}" in
+  --cross) cross=1; kind=cross; want=("${cross_pkgs[@]}") ;;
+  --train) kind=train; want=("${train_pkgs[@]}") ;;
+  "") ;;
+  *) echo "deps: unknown option '$1' (use --cross or --train)" >&2; exit 2 ;;
+esac
 
 # A package counts as present when its native (or arch-independent) instance
 # is installed; an explicit :arch names that architecture's instance.
@@ -42,7 +55,7 @@ for p in "${want[@]}"; do
 done
 
 if [[ ${#missing[@]} -eq 0 ]]; then
-  echo "deps: all ${#want[@]} $([[ $cross == 1 ]] && echo cross || echo host) packages present"
+  echo "deps: all ${#want[@]} $kind packages present"
   exit 0
 fi
 

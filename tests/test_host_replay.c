@@ -1,13 +1,24 @@
 /* test_host_replay.c - the lrv-replay evaluation (platform/eval/lrv_replay_eval.h)
- * on synthetic cases whose answers are counted by hand:
+ * and its replay driver (platform/eval/lrv_replay_run.h), on synthetic cases
+ * whose answers are counted by hand:
  *  - bands: the edges of 0-12, 12-30, 30-60, 60-100, 100+ m;
- *  - painting: axis-aligned unit-scale window quads, where window j's strip
- *    is exactly image columns 4j + 10 .. 4j + 13 (pixel centres in
- *    [4j + 10.5, 4j + 14.5)), rows 100..111; nearer rows win; SUP_NONE paints
- *    nothing; a rotated window maps its strip through the quad;
+ *  - classifier painting: axis-aligned unit-scale window quads, every pixel
+ *    a row's windows reach painted by the window of nearest centre column
+ *    (ties to the lower), the row of nearest anchor line owning overlaps
+ *    (the farthest row's anchor: its bottom edge),
+ *    an owner without a class painting nothing; a rotated window;
+ *  - stereo-label tiles: the central w/2 x h/2 tile of the capped label
+ *    rectangle, overlaps to the nearest tile centre, each pixel once; a
+ *    known label error, coverage and classifier-on-label-pixels figure;
  *  - GT range: a level rig 1.5 m up, pixels at known depth and bearing;
  *  - error: a GT class image vs painted images with a known number of
- *    disagreeing pixels in each band. */
+ *    disagreeing pixels in each band and class;
+ *  - adaptation: levels and frames-to-recover of known per-frame series;
+ *  - the driver on logs written here (a ray-cast box scene of the slow
+ *    loop's suite with analytic ground truth): state carried from one log
+ *    into the next, the per-frame series, a corrupt record (CRC) and an
+ *    undecodable one reported and skipped, a log of another rig refused,
+ *    the label rectangles the same as the ones the loop labelled. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -15,9 +26,16 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "eval/lrv_replay_eval.h"
+#include "eval/lrv_replay_run.h"
+#include "lrv_test_scene.h"
+#include "rbf_centres.h"
+#include "w0_rbf.h"
 
 #define TW 64
 #define TH 128
@@ -56,16 +74,22 @@ static void axis_window(pyr_window_t *w, int row, int j, float x0, float y0)
 
 static uint8_t img[TW * TH];
 
-static void test_paint_tiles(void **state)
+/* Row 0: windows j = 0, 1, 2 at (0, 100) (image columns 0..32, rows
+ * 100..111); row 1: window 0 at (0, 94) (columns 0..24, rows 94..105).
+ * Owning window in a row: centre columns 12.5, 16.5, 20.5 -> pixel centre
+ * u + 0.5 <= 14.5 (tie) -> j 0: u 0..14; u 15..18 -> j 1 (18.5 ties to 1);
+ * u 19..32 -> j 2 (the last window owns the row's end).  Owning row: row 0's
+ * centre line is image v 106, row 1's v 100, both 6 pixels half height, so
+ * v + 0.5 - 100 vs 106: rows 94..102 to row 1 where it reaches (u <= 24),
+ * 103..111 to row 0; rows 100..102 of u 25..32 only row 0 reaches.
+ * A row-2 window of class SUP_NONE owns pixels and paints none. */
+static void test_paint_owner(void **state)
 {
     (void)state;
     pyr_window_t win[5];
     uint8_t cls[5] = { SUP_GROUND, SUP_OBSTACLE, SUP_SUPER_GROUND, SUP_FOOTLINE, SUP_NONE };
     for (int j = 0; j < 3; j++) axis_window(&win[j], 0, j, 0.0f, 100.0f);
-    /* a farther row's window overlapping rows 106..111 of the first two
-     * strips and then 6 rows above (its strip: columns 10..13) */
     axis_window(&win[3], 1, 0, 0.0f, 94.0f);
-    /* SUP_NONE window elsewhere: must not paint */
     axis_window(&win[4], 2, 0, 30.0f, 10.0f);
     lrv_rp_paint(win, cls, 5, TW, TH, img);
     int64_t painted = 0;
@@ -73,23 +97,100 @@ static void test_paint_tiles(void **state)
         for (int u = 0; u < TW; u++) {
             const uint8_t c = img[v * TW + u];
             uint8_t want = SUP_NONE;
-            if (v >= 100 && v <= 111 && u >= 10 && u <= 21) want = cls[(u - 10) / 4];
-            else if (v >= 94 && v <= 99 && u >= 10 && u <= 13) want = SUP_FOOTLINE;
+            const uint8_t row0 = u <= 14 ? SUP_GROUND : u <= 18 ? SUP_OBSTACLE : SUP_SUPER_GROUND;
+            if (v >= 94 && v <= 102 && u <= 24) want = SUP_FOOTLINE;
+            else if (v >= 100 && v <= 111 && u <= 32) want = row0;
             if (c != want) fail_msg("pixel (%d, %d) is %d, not %d", u, v, c, want);
             painted += c != SUP_NONE;
         }
-    assert_int_equal(painted, 12 * 12 + 6 * 4);
+    assert_int_equal(painted, 9 * 25 + 3 * 8 + 9 * 33);
+    /* an owner without a class leaves its pixels unpainted: no fall-back to a neighbour */
+    cls[1] = SUP_NONE;
+    lrv_rp_paint(win, cls, 4, TW, TH, img);
+    for (int u = 0; u < TW; u++) assert_int_equal(img[108 * TW + u], u <= 14 ? SUP_GROUND : u <= 18 ? SUP_NONE : u <= 32 ? SUP_SUPER_GROUND : SUP_NONE);
+    /* the table order does not matter: the row of lowest col gives the map */
+    pyr_window_t rev[3] = { win[2], win[1], win[0] };
+    const uint8_t rc[3] = { SUP_SUPER_GROUND, SUP_OBSTACLE, SUP_GROUND };
+    lrv_rp_paint(rev, rc, 3, TW, TH, img);
+    for (int u = 0; u < TW; u++) assert_int_equal(img[104 * TW + u], u <= 14 ? SUP_GROUND : u <= 18 ? SUP_OBSTACLE : u <= 32 ? SUP_SUPER_GROUND : SUP_NONE);
+    /* the farthest row's anchor is its bottom edge (the 112 m line): row 6 at
+     * (0, 80) (rows 80..91, line at v 92, extent 12 above it), row 5 at
+     * (0, 88) (rows 88..99, centre line v 94, half height 6).  Over the
+     * overlap 88..91, (92 - (v + 0.5)) / 12 < (94 - (v + 0.5)) / 6: row 6
+     * owns all it reaches (a symmetric rule about y = 6 would give 90, 91
+     * to row 5). */
+    pyr_window_t far[2];
+    axis_window(&far[0], 6, 0, 0.0f, 80.0f);
+    axis_window(&far[1], 5, 0, 0.0f, 88.0f);
+    const uint8_t fc[2] = { SUP_SUPER_OBSTACLE, SUP_GROUND };
+    lrv_rp_paint(far, fc, 2, TW, TH, img);
+    for (int v = 70; v < 110; v++)
+        assert_int_equal(img[v * TW + 3], v < 80 ? SUP_NONE : v <= 91 ? SUP_SUPER_OBSTACLE : v <= 99 ? SUP_GROUND : SUP_NONE);
     /* NULL and empty inputs: all unclassified */
     memset(img, 7, sizeof img);
     lrv_rp_paint(NULL, cls, 3, TW, TH, img);
     for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+    memset(img, 7, sizeof img);
+    lrv_rp_paint(win, cls, 0, TW, TH, img);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+}
+
+/* The painting's floor and the all-traversable reference on a hand-counted
+ * case: two row-0 windows; window 0 owns columns 0..14 of rows 100..111,
+ * window 1 columns 15..28.  GT lethal on columns 0..4 (window 0: 5 of 15,
+ * majority traversable: 5 x 12 wrong) and 18..28 (window 1: 11 of 14,
+ * majority lethal: its 3 traversable columns x 12 wrong); lethal pixels
+ * outside every window are not counted. */
+static void test_eval_floor(void **state)
+{
+    (void)state;
+    static uint8_t gt[TW * TH];
+    static float range[TW * TH];
+    static int16_t owner[TW * TH];
+    int32_t scratch[4];
+    pyr_window_t win[2];
+    for (int j = 0; j < 2; j++) axis_window(&win[j], 0, j, 0.0f, 100.0f);
+    for (int i = 0; i < TW * TH; i++) {
+        const int u = i % TW;
+        gt[i] = (u <= 4 || u >= 18) ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
+        range[i] = 5.0f;
+    }
+    lrv_rp_paint_owner(win, 2, TW, TH, owner);
+    int64_t owned[2] = { 0, 0 };
+    for (int i = 0; i < TW * TH; i++)
+        if (owner[i] >= 0) owned[owner[i]]++;
+    assert_int_equal(owned[0], 15 * 12);
+    assert_int_equal(owned[1], 14 * 12);
+    lrv_rp_eval_t e;
+    memset(&e, 0, sizeof e);
+    lrv_rp_eval_floor(gt, range, owner, 2, TW * TH, scratch, &e);
+    assert_int_equal(e.floor.px, 29 * 12);
+    assert_int_equal(e.floor.wrong, (5 + 3) * 12);
+    assert_int_equal(e.floor.band_wrong[0], (5 + 3) * 12);
+    assert_int_equal(e.trav.px, 29 * 12);
+    assert_int_equal(e.trav.wrong, (5 + 11) * 12);
+    /* a tie goes to traversable: window 1 with 7 lethal of 14 columns */
+    for (int i = 0; i < TW * TH; i++) {
+        const int u = i % TW;
+        gt[i] = (u >= 22) ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
+    }
+    memset(&e, 0, sizeof e);
+    lrv_rp_eval_floor(gt, range, owner, 2, TW * TH, scratch, &e);
+    assert_int_equal(e.floor.wrong, 7 * 12);
+    /* uncounted ranges drop out; NULL inputs add nothing */
+    for (int i = 0; i < TW * TH; i++) range[i] = -1.0f;
+    memset(&e, 0, sizeof e);
+    lrv_rp_eval_floor(gt, range, owner, 2, TW * TH, scratch, &e);
+    assert_int_equal(e.floor.px, 0);
+    lrv_rp_eval_floor(NULL, range, owner, 2, TW * TH, scratch, &e);
+    lrv_rp_eval_floor(gt, range, owner, 2, TW * TH, NULL, &e);
+    assert_int_equal(e.floor.px + e.trav.px, 0);
 }
 
 /* A window rotated by 90 degrees: pyramid x runs down the image, y runs
- * left.  TL (40, 0), TR (40, 25), BR (28, 25), BL (28, 0): the strip
- * x in [10.5, 14.5) is image v in [10.5, 14.5) -> rows 10..13, and y in
- * [0, 12) is image u in (28, 40] -> pixel centres 28.5 .. 39.5 -> columns
- * 28..39. */
+ * left.  TL (40, 0), TR (40, 25), BR (28, 25), BL (28, 0): x in [0, 25) is
+ * image v in [0, 25) -> rows 0..24, and y in [0, 12) is image u in (28, 40]
+ * -> pixel centres 28.5 .. 39.5 -> columns 28..39: 300 pixels. */
 static void test_paint_rotated(void **state)
 {
     (void)state;
@@ -102,11 +203,88 @@ static void test_paint_rotated(void **state)
     int n = 0;
     for (int v = 0; v < TH; v++)
         for (int u = 0; u < TW; u++) {
-            const int in = v >= 10 && v <= 13 && u >= 28 && u <= 39;
+            const int in = v <= 24 && u >= 28 && u <= 39;
             assert_int_equal(img[v * TW + u], in ? SUP_SUPER_OBSTACLE : SUP_NONE);
             n += in;
         }
-    assert_int_equal(n, 48);
+    assert_int_equal(n, 300);
+    /* a degenerate quad paints nothing */
+    memset(w.quad, 0, sizeof w.quad);
+    lrv_rp_paint(&w, &c, 1, TW, TH, img);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+}
+
+static void rect_window(pyr_window_t *w, int row, int j, int x, int y, int rw, int rh)
+{
+    memset(w, 0, sizeof *w);
+    w->row = (int8_t)row;
+    w->col = (int16_t)j;
+    w->rect.x = (int16_t)x;
+    w->rect.y = (int16_t)y;
+    w->rect.w = (int16_t)rw;
+    w->rect.h = (int16_t)rh;
+}
+
+/* The label rectangle: capped at 255 around the same centre (slowloop.c's
+ * cap_rect), at least 1. */
+static void test_label_rect(void **state)
+{
+    (void)state;
+    const sup_rect_t a = lrv_rp_label_rect((sup_rect_t){ -30, 5, 300, 40 });
+    assert_int_equal(a.x, -30 + 22);
+    assert_int_equal(a.w, 255);
+    assert_int_equal(a.y, 5);
+    assert_int_equal(a.h, 40);
+    const sup_rect_t b = lrv_rp_label_rect((sup_rect_t){ 0, 10, 8, 260 });
+    assert_int_equal(b.y, 12);
+    assert_int_equal(b.h, 255);
+    assert_int_equal(b.w, 8);
+    const sup_rect_t c = lrv_rp_label_rect((sup_rect_t){ 3, 4, 0, -2 });
+    assert_int_equal(c.w, 1);
+    assert_int_equal(c.h, 1);
+}
+
+static uint8_t lab_tile[TW * TH];
+static float tile_dist[TW * TH];
+
+/* Window A rect (0, 40, 32, 16): tile columns 8..23, rows 44..51, centre
+ * (16, 48); window B rect (12, 40, 32, 16): tile 20..35, rows 44..51, centre
+ * (28, 48).  Same sizes, so the overlap 20..23 splits at the midpoint 22:
+ * u + 0.5 < 22 -> A (u 20, 21), > 22 -> B (u 22, 23).  Window C of another
+ * row, rect (40, 0, 300, 30): capped to x 62, w 255 -> tile 125.. : off this
+ * 64-wide image; rows 7..21 hold nothing either.  Window D: SUP_NONE, no
+ * tile.  Window E rect (-20, 100, 40, 20): tile -10..9 clipped to 0..9,
+ * rows 105..114. */
+static void test_paint_label_tiles(void **state)
+{
+    (void)state;
+    pyr_window_t win[5];
+    rect_window(&win[0], 0, 0, 0, 40, 32, 16);
+    rect_window(&win[1], 0, 1, 12, 40, 32, 16);
+    rect_window(&win[2], 1, 0, 40, 0, 300, 30);
+    rect_window(&win[3], 1, 1, 0, 60, 32, 16);
+    rect_window(&win[4], 2, 0, -20, 100, 40, 20);
+    const uint8_t cls[5] = { SUP_OBSTACLE, SUP_GROUND, SUP_FOOTLINE, SUP_NONE, SUP_SUPER_GROUND };
+    lrv_rp_paint_tiles(win, cls, 5, TW, TH, lab_tile, tile_dist);
+    int n = 0;
+    for (int v = 0; v < TH; v++)
+        for (int u = 0; u < TW; u++) {
+            uint8_t want = SUP_NONE;
+            if (v >= 44 && v <= 51 && u >= 8 && u <= 21) want = SUP_OBSTACLE;
+            else if (v >= 44 && v <= 51 && u >= 22 && u <= 35) want = SUP_GROUND;
+            else if (v >= 105 && v <= 114 && u <= 9) want = SUP_SUPER_GROUND;
+            if (lab_tile[v * TW + u] != want) fail_msg("pixel (%d, %d) is %d, not %d", u, v, lab_tile[v * TW + u], want);
+            n += want != SUP_NONE;
+        }
+    assert_int_equal(n, 8 * 28 + 10 * 10);
+    /* an exact tie (tile centres 16 and 19, pixel 17 at 17.5): the earlier window */
+    rect_window(&win[1], 0, 1, 3, 40, 32, 16);
+    lrv_rp_paint_tiles(win, cls, 2, TW, TH, lab_tile, tile_dist);
+    for (int u = 0; u < TW; u++)
+        assert_int_equal(lab_tile[48 * TW + u], u >= 8 && u <= 17 ? SUP_OBSTACLE : u >= 18 && u <= 26 ? SUP_GROUND : SUP_NONE);
+    /* NULL scratch: nothing */
+    lrv_rp_paint_tiles(win, cls, 5, TW, TH, lab_tile, NULL);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(lab_tile[i], SUP_NONE);
 }
 
 /* Level rig: camera 1.5 m above the body origin looking along body x;
@@ -203,6 +381,31 @@ static void test_error_counts(void **state)
     assert_int_equal(acc.lab.px, 2 * 60);
     assert_float_equal(lrv_rp_error(&acc.lab, 0, 4), 14.0 / 60.0, 1e-12);
     assert_float_equal(lrv_rp_error(&acc.lab, -3, 99), 14.0 / 60.0, 1e-12);   /* clamped */
+    /* by painted class: ground in even columns, super-ground in odd ones, wrong
+     * on the lethal columns 0 .. 9 + b: 31 even and 29 odd of them over b */
+    assert_int_equal(acc.cls.class_px[SUP_GROUND], 2 * 5 * 20);
+    assert_int_equal(acc.cls.class_wrong[SUP_GROUND], 2 * 31);
+    assert_int_equal(acc.cls.class_px[SUP_SUPER_GROUND], 2 * 5 * 20);
+    assert_int_equal(acc.cls.class_wrong[SUP_SUPER_GROUND], 2 * 29);
+    assert_float_equal(lrv_rp_class_error(&acc.cls, SUP_GROUND), 31.0 / 100.0, 1e-12);
+    assert_float_equal(lrv_rp_class_error(&acc.cls, SUP_OBSTACLE), 0.0, 0.0);
+    assert_float_equal(lrv_rp_class_error(&acc.cls, 9), 0.0, 0.0);
+    assert_int_equal(acc.lab.class_px[SUP_FOOTLINE], 2 * 46);
+    assert_int_equal(acc.lab.class_wrong[SUP_FOOTLINE], 0);
+    assert_int_equal(acc.lab.class_wrong[SUP_GROUND], 2 * 14);
+    /* the classifier on the label pixels: ground on lethal pixels, all wrong */
+    assert_int_equal(acc.cls_on_lab.px, 2 * 60);
+    assert_int_equal(acc.cls_on_lab.wrong, 2 * 60);
+    /* adding evaluations adds counts */
+    lrv_rp_eval_t sum;
+    memset(&sum, 0, sizeof sum);
+    lrv_rp_eval_add(&sum, &acc);
+    lrv_rp_eval_add(&sum, &acc);
+    assert_int_equal(sum.frames, 4);
+    assert_int_equal(sum.gt_px, 4 * 5 * TW);
+    assert_int_equal(sum.cls.band_wrong[3], 4 * 13);
+    assert_int_equal(sum.lab.class_px[SUP_GROUND], 4 * 14);
+    assert_int_equal(sum.cls_on_lab.wrong, 4 * 60);
     /* nothing covered: error 0, not NaN */
     lrv_rp_eval_t none;
     memset(&none, 0, sizeof none);
@@ -212,14 +415,447 @@ static void test_error_counts(void **state)
     assert_float_equal(lrv_rp_error(&none.cls, 0, 4), 0.0, 0.0);
 }
 
+/* The stereo-label figure on a known case: window A (rect (0, 40, 32, 16),
+ * tile columns 8..23, rows 44..51: 128 pixels) labelled obstacle over GT
+ * lethal in columns 8..15 and traversable in 16..23; window B (rect
+ * (32, 40, 32, 16), tile 40..55) labelled ground over traversable except
+ * lethal columns 52..55.  Wrong: A's 64 traversable pixels, B's 32 lethal
+ * ones: 96 of 256.  Every pixel is GT at 5 m, so coverage is 256 / (64 128).
+ * The classifier says obstacle everywhere: on the label pixels it is wrong
+ * on the 64 + 96 traversable ones; over the image on every traversable
+ * pixel (all but the 64 + 32 lethal). */
+static void test_label_error_known(void **state)
+{
+    (void)state;
+    pyr_window_t win[2];
+    rect_window(&win[0], 0, 0, 0, 40, 32, 16);
+    rect_window(&win[1], 0, 1, 32, 40, 32, 16);
+    const uint8_t cls[2] = { SUP_OBSTACLE, SUP_GROUND };
+    lrv_rp_paint_tiles(win, cls, 2, TW, TH, lab_tile, tile_dist);
+    for (int v = 0; v < TH; v++)
+        for (int u = 0; u < TW; u++) {
+            const int lethal = v >= 44 && v <= 51 && ((u >= 8 && u <= 15) || (u >= 52 && u <= 55));
+            gtc[v * TW + u] = lethal ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
+            range_img[v * TW + u] = 5.0f;
+            cls_img[v * TW + u] = SUP_OBSTACLE;
+        }
+    lrv_rp_eval_t acc;
+    memset(&acc, 0, sizeof acc);
+    lrv_rp_eval_frame(gtc, range_img, cls_img, lab_tile, TW * TH, &acc);
+    assert_int_equal(acc.lab.px, 256);
+    assert_int_equal(acc.lab.wrong, 96);
+    assert_float_equal(lrv_rp_error(&acc.lab, 0, 4), 96.0 / 256.0, 1e-12);
+    assert_int_equal(acc.lab.band_px[0], 256);
+    assert_int_equal(acc.lab.class_px[SUP_OBSTACLE], 128);
+    assert_int_equal(acc.lab.class_wrong[SUP_OBSTACLE], 64);
+    assert_int_equal(acc.lab.class_wrong[SUP_GROUND], 32);
+    assert_int_equal(acc.gt_px, TW * TH);
+    assert_int_equal(acc.cls_on_lab.px, 256);
+    assert_int_equal(acc.cls_on_lab.wrong, 160);
+    assert_int_equal(acc.cls.px, TW * TH);
+    assert_int_equal(acc.cls.wrong, TW * TH - 96);
+}
+
+static void test_median(void **state)
+{
+    (void)state;
+    const double a[5] = { 0.3, 0.1, 0.5, 0.2, 0.4 };
+    assert_float_equal(lrv_rp_median(a, 5), 0.3, 0.0);
+    assert_float_equal(lrv_rp_median(a, 4), 0.25, 1e-15);   /* 0.1 0.2 0.3 0.5 */
+    assert_float_equal(lrv_rp_median(a, 1), 0.3, 0.0);
+    assert_float_equal(a[0], 0.3, 0.0);                      /* not changed */
+    assert_float_equal(lrv_rp_median(a, 0), 0.0, 0.0);
+    assert_float_equal(lrv_rp_median(NULL, 3), 0.0, 0.0);
+}
+
+/* Before: last five 0.2 0.25 0.2 0.22 0.18 -> median 0.2, threshold 0.24.
+ * After: 0.6 0.5 0.23 0.3 0.22 0.21 0.239 0.35 0.3 0.32 0.31 0.3: first
+ * within 0.24 at index 2 (two frames outside before it), three in a row
+ * from index 4.  Own level: median of 0.35 0.3 0.32 0.31 0.3 = 0.31, within
+ * 0.372 first at index 2, and three in a row (0.23 0.3 0.22) from 2. */
+static void test_adapt_known(void **state)
+{
+    (void)state;
+    const double before[7] = { 0.5, 0.3, 0.2, 0.25, 0.2, 0.22, 0.18 };
+    const double after[12] = { 0.6, 0.5, 0.23, 0.3, 0.22, 0.21, 0.239, 0.35, 0.3, 0.32, 0.31, 0.3 };
+    lrv_rp_adapt_t a;
+    assert_int_equal(lrv_rp_adapt(before, 7, after, 12, 1.2, 5, 3, &a), 0);
+    assert_int_equal(a.n_before, 7);
+    assert_int_equal(a.n_after, 12);
+    assert_float_equal(a.pre_level, 0.2, 0.0);
+    assert_float_equal(a.own_level, 0.31, 0.0);
+    assert_float_equal(a.first_error, 0.6, 0.0);
+    assert_float_equal(a.peak_error, 0.6, 0.0);
+    assert_int_equal(a.to_pre, 2);
+    assert_int_equal(a.to_pre_sustained, 4);
+    assert_int_equal(a.to_own, 2);
+    assert_int_equal(a.to_own_sustained, 2);
+    /* never: the new world stays above 1.2x the old level; its own level is
+     * reached at once */
+    const double hard[4] = { 0.5, 0.45, 0.5, 0.48 };
+    assert_int_equal(lrv_rp_adapt(before, 7, hard, 4, 1.2, 5, 3, &a), 0);
+    assert_int_equal(a.to_pre, -1);
+    assert_int_equal(a.to_pre_sustained, -1);
+    assert_float_equal(a.own_level, 0.49, 1e-15);            /* 4 frames: mean of 0.48, 0.5 */
+    assert_int_equal(a.to_own, 0);
+    assert_int_equal(a.to_own_sustained, 0);
+    assert_float_equal(a.peak_error, 0.5, 0.0);
+    /* fewer than 5 frames before: the median of what there is; fewer than
+     * `sustain` frames after: never sustained */
+    const double two[2] = { 0.1, 0.3 };
+    const double one[1] = { 0.2 };
+    assert_int_equal(lrv_rp_adapt(two, 2, one, 1, 1.2, 5, 3, &a), 0);
+    assert_float_equal(a.pre_level, 0.2, 1e-15);
+    assert_int_equal(a.to_pre, 0);
+    assert_int_equal(a.to_pre_sustained, -1);
+    /* bad arguments */
+    assert_int_equal(lrv_rp_adapt(before, 0, after, 12, 1.2, 5, 3, &a), -1);
+    assert_int_equal(a.to_pre, -1);
+    assert_float_equal(a.pre_level, 0.0, 0.0);
+    assert_int_equal(lrv_rp_adapt(before, 7, NULL, 12, 1.2, 5, 3, &a), -1);
+    assert_int_equal(lrv_rp_adapt(before, 7, after, 12, 0.9, 5, 3, &a), -1);
+    assert_int_equal(lrv_rp_adapt(before, 7, after, 12, 1.2, 0, 3, &a), -1);
+    assert_int_equal(lrv_rp_adapt(before, 7, after, 12, 1.2, 5, 0, &a), -1);
+    assert_int_equal(lrv_rp_adapt(before, 7, after, 12, 1.2, 5, 3, NULL), -1);
+}
+
+/* ---- the driver on logs written here ------------------------------------ */
+
+#define LW 512
+#define LH 384
+/* the slow loop suite's scene: a box face x = 7 m, |y| <= 1 m, 0 <= z <= 1.5 m
+ * on flat ground z = 0, value-noise textured */
+#define BOX_X 7.0
+#define BOX_HW 1.0
+#define BOX_H 1.5
+
+static uint8_t g_l[LW * LH * 3], g_r[LW * LH * 3];
+static float g_depth[LW * LH];
+static uint16_t g_obj[LW * LH];
+static uint8_t g_mat[LW * LH], g_gcls[LW * LH];
+static int g_rendered;
+
+/* Ray from c along d: 0 sky, 1 ground, 2 box; *s the ray parameter. */
+static int cast_hit(const double c[3], const double d[3], double *s_out)
+{
+    double best = 1e30;
+    int what = 0;
+    if (d[2] < -1e-9) {
+        best = -c[2] / d[2];
+        what = 1;
+    }
+    if (d[0] > 1e-9) {
+        const double s = (BOX_X - c[0]) / d[0];
+        const double y = c[1] + s * d[1], z = c[2] + s * d[2];
+        if (s > 0 && s < best && fabs(y) <= BOX_HW && z >= 0 && z <= BOX_H) {
+            best = s;
+            what = 2;
+        }
+    }
+    *s_out = best;
+    return what;
+}
+
+static uint8_t cast_grey(const double c[3], const double d[3])
+{
+    double s;
+    const int what = cast_hit(c, d, &s);
+    const double x = c[0] + s * d[0], y = c[1] + s * d[1], z = c[2] + s * d[2];
+    double v;
+    switch (what) {
+    case 1: v = 0.7 * lrv_test_vnoise(y, x, 0.04, 0.40, 1) + 0.3 * lrv_test_vnoise(y, x, 0.16, 1.6, 2); break;
+    case 2: v = 0.7 * lrv_test_vnoise(y, z, 0.04, 0.10, 3) + 0.3 * lrv_test_vnoise(y, z, 0.16, 0.4, 4); break;
+    default: return 200;
+    }
+    return (uint8_t)lround(30.0 + 190.0 * v);
+}
+
+static void ray(const sup_cam_t *cam, double u, double v, double d[3])
+{
+    const double dc[3] = { (u - cam->cx) / cam->fx, (v - cam->cy) / cam->fy, 1.0 };
+    for (int k = 0; k < 3; k++)
+        d[k] = cam->R_body_cam[k * 3] * dc[0] + cam->R_body_cam[k * 3 + 1] * dc[1] + cam->R_body_cam[k * 3 + 2] * dc[2];
+}
+
+/* Both views (3x3 supersampled) and the left view's ground truth: depth
+ * along the optical axis = the ray parameter (the camera ray has z = 1). */
+static void render_scene(void)
+{
+    if (g_rendered) return;
+    sup_cam_t cam;
+    lrv_test_rig_cam(&cam);
+    for (int eye = 0; eye < 2; eye++) {
+        uint8_t *im = eye ? g_r : g_l;
+        double c[3];
+        for (int k = 0; k < 3; k++) c[k] = cam.t_body_cam[k] + (eye ? cam.baseline_m * cam.R_body_cam[k * 3] : 0.0);
+        for (int v = 0; v < LH; v++)
+            for (int u = 0; u < LW; u++) {
+                int acc = 0;
+                for (int sy = 0; sy < 3; sy++)
+                    for (int sx = 0; sx < 3; sx++) {
+                        double d[3];
+                        ray(&cam, u + (sx - 1) / 3.0, v + (sy - 1) / 3.0, d);
+                        acc += cast_grey(c, d);
+                    }
+                uint8_t *o = &im[3 * (v * LW + u)];
+                o[0] = o[1] = o[2] = (uint8_t)((acc + 4) / 9);
+                if (eye) continue;
+                double d[3], s;
+                ray(&cam, u, v, d);
+                const int what = cast_hit(c, d, &s);
+                const int i = v * LW + u;
+                g_depth[i] = what && s < 1000.0 ? (float)s : 0.0f;
+                g_obj[i] = what == 2;
+                g_mat[i] = (uint8_t)what;
+                g_gcls[i] = what == 0 || s >= 1000.0 ? LRV_GT_SKY : what == 2 ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
+            }
+    }
+    g_rendered = 1;
+}
+
+static const char *tmp_path(const char *name)
+{
+    static char p[4][512];
+    static int k;
+    const char *d = getenv("LRV_TEST_TMP");
+    k = (k + 1) & 3;
+    snprintf(p[k], sizeof p[k], "%s/lrv-test-replay-%ld-%s", d ? d : "/tmp", (long)getpid(), name);
+    return p[k];
+}
+
+/* A log of `frames` left-eye frames (stereo + GT each) of the scene; with
+ * corrupt: after frame 0 an undecodable stereo record (intact CRC), and the
+ * GT record of frame 1 damaged after writing (a payload byte flipped: its
+ * CRC fails).  fx_delta changes the rig. */
+static void write_log(const char *path, int frames, int corrupt, float fx_delta)
+{
+    render_scene();
+    sup_cam_t cam;
+    lrv_test_rig_cam(&cam);
+    lrv_log_header_t hdr;
+    lrv_log_default_rig(&hdr);
+    for (int eye = 0; eye < 2; eye++) {
+        lrv_cam_calib_t *cc = &hdr.cam[eye][LRV_RES_HIGH];
+        cc->width = LW;
+        cc->height = LH;
+        cc->fx = cam.fx + fx_delta;
+        cc->fy = cam.fy;
+        cc->cx = cam.cx;
+        cc->cy = cam.cy;
+        cc->baseline_m = cam.baseline_m;
+        memcpy(cc->R_body_cam, cam.R_body_cam, sizeof cc->R_body_cam);
+        memcpy(cc->t_body_cam, cam.t_body_cam, sizeof cc->t_body_cam);
+    }
+    static lrv_log_writer_t w;
+    const lrv_log_writer_cfg_t wc = LRV_LOG_WRITER_CFG_DEFAULT;
+    assert_int_equal(lrv_log_writer_open(&w, path, &hdr, &wc), LRV_OK);
+    uint64_t gt1_at = 0;
+    for (int k = 0; k < frames; k++) {
+        const lrv_stereo_frame_t sf = { LRV_EYE_LEFT, LRV_RES_HIGH, LW, LH, (uint32_t)k, 1.0f, g_l, g_r };
+        assert_int_equal(lrv_log_write_stereo(&w, (uint64_t)k * 500000000u, &sf), LRV_OK);
+        if (k == 1) gt1_at = w.bytes;
+        const lrv_gt_frame_t gt = { LRV_EYE_LEFT, LRV_RES_HIGH, LW, LH, (uint32_t)k, g_depth, g_obj, g_mat, g_gcls };
+        assert_int_equal(lrv_log_write_gt(&w, (uint64_t)k * 500000000u + 1u, &gt), LRV_OK);
+        if (corrupt && k == 0) {
+            static const uint8_t junk[20] = { 0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12 };
+            assert_int_equal(lrv_log_write_record(&w, LRV_REC_STEREO, 1u, junk, sizeof junk, 0), LRV_OK);
+        }
+    }
+    assert_int_equal(lrv_log_writer_close(&w), LRV_OK);
+    if (corrupt) {
+        FILE *f = fopen(path, "r+b");
+        assert_non_null(f);
+        assert_int_equal(fseek(f, (long)gt1_at + 100, SEEK_SET), 0);
+        const int c = fgetc(f);
+        assert_true(c >= 0);
+        assert_int_equal(fseek(f, (long)gt1_at + 100, SEEK_SET), 0);
+        assert_int_equal(fputc(c ^ 0x5a, f), c ^ 0x5a);
+        assert_int_equal(fclose(f), 0);
+    }
+}
+
+static lrv_rp_run_t g_run;
+static k_rbf_model_t g_rbf;
+
+typedef struct {
+    int n;
+    int log[16];
+    uint32_t frame[16];
+    int32_t loop_frame[16];
+    int live[16], gt[16], supervised[16];
+    int rect_mismatch;
+    const lrv_rp_run_t *run;
+} seen_t;
+
+static int on_frame(void *ctx, const lrv_rp_frame_t *f)
+{
+    seen_t *s = ctx;
+    assert_int_equal(f->status, LRV_OK);
+    if (s->n < 16) {
+        s->log[s->n] = f->log;
+        s->frame[s->n] = f->frame;
+        s->loop_frame[s->n] = f->out->frame;
+        s->live[s->n] = f->live;
+        s->gt[s->n] = f->gt != NULL;
+        s->supervised[s->n] = f->out->supervised;
+        s->n++;
+    }
+    /* the tiles are of the rectangles the loop labelled */
+    if (f->out->supervised)
+        for (int i = 0; i < f->n_win; i++) {
+            const sup_rect_t a = lrv_rp_label_rect(f->win[i].rect), b = s->run->sl[f->eye].rect[i];
+            s->rect_mismatch += a.x != b.x || a.y != b.y || a.w != b.w || a.h != b.h;
+        }
+    return 0;
+}
+
+static void run_init(int fixed_w0)
+{
+    assert_int_equal(k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf), LRV_OK);
+    const lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, fixed_w0, 3, -1, NULL, &g_rbf, &lrv_w0_rbf, 1 };
+    assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_OK);
+}
+
+static void test_run_bad_cfg(void **state)
+{
+    (void)state;
+    lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, 0, 3, -1, NULL, NULL, &lrv_w0_rbf, 1 };
+    assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);   /* no RBF model */
+    cfg.features = SL_FEATURES_CONV;
+    assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);   /* no conv weights */
+    cfg.features = SL_FEATURES_RBF;
+    cfg.rbf = &g_rbf;
+    cfg.eye_mask = 0;
+    assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);
+    cfg.eye_mask = 3;
+    cfg.w0 = NULL;
+    assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);
+    assert_int_equal(lrv_rp_run_init(NULL, &cfg), LRV_ERR_ARG);
+}
+
+/* Log A: 3 frames; log B: the same 3 frames with an undecodable record and
+ * a damaged GT record.  The scene is static, so every frame labels the same
+ * windows and adds the same samples (none expire within 20 frames): after
+ * the loop's frame g the live samples are (g + 1) times frame 0's.  Replayed
+ * A then B, B's frames are loop frames 3..5 with 4..6 times the samples;
+ * B alone starts again at 1 time. */
+static void test_run_carry_over(void **state)
+{
+    (void)state;
+    char pa[512], pb[512], pc[512];
+    snprintf(pa, sizeof pa, "%s", tmp_path("a.lrv"));
+    snprintf(pb, sizeof pb, "%s", tmp_path("b.lrv"));
+    snprintf(pc, sizeof pc, "%s", tmp_path("c.lrv"));
+    write_log(pa, 3, 0, 0.0f);
+    write_log(pb, 3, 1, 0.0f);
+    write_log(pc, 2, 0, 1.0f);
+
+    /* A then B, state carried */
+    run_init(0);
+    seen_t s;
+    memset(&s, 0, sizeof s);
+    s.run = &g_run;
+    assert_int_equal(lrv_rp_run_log(&g_run, pa, on_frame, &s), LRV_OK);
+    assert_int_equal(lrv_rp_run_log(&g_run, pb, on_frame, &s), LRV_OK);
+    assert_int_equal(s.n, 6);
+    assert_int_equal(s.rect_mismatch, 0);
+    assert_true(s.live[0] > 0);
+    for (int k = 0; k < 6; k++) {
+        assert_int_equal(s.log[k], k / 3);
+        assert_int_equal(s.frame[k], (uint32_t)(k % 3));
+        assert_int_equal(s.loop_frame[k], k);
+        assert_true(s.supervised[k]);
+        assert_int_equal(s.live[k], (k + 1) * s.live[0]);
+        assert_int_equal(s.gt[k], k != 4);   /* B's frame 1 lost its GT record */
+    }
+    assert_int_equal(g_run.n_logs, 2);
+    assert_int_equal(g_run.per_log[0].frames, 3);
+    assert_int_equal(g_run.per_log[0].frames_gt, 3);
+    assert_int_equal(g_run.per_log[0].bad_records, 0);
+    assert_int_equal(g_run.per_log[1].frames, 3);
+    assert_int_equal(g_run.per_log[1].frames_gt, 2);
+    assert_int_equal(g_run.per_log[1].bad_records, 2);   /* undecodable stereo, damaged GT */
+    assert_int_equal(g_run.total.frames, 6);
+    assert_int_equal(g_run.total.frames_trained, 6);
+    assert_int_equal(g_run.total.bad_records, 2);
+    assert_int_equal(g_run.total.ev.frames, 5);
+    assert_int_equal(g_run.total.ev.gt_px, g_run.per_log[0].ev.gt_px + g_run.per_log[1].ev.gt_px);
+    assert_true(g_run.total.ev.cls.px > 0 && g_run.total.ev.lab.px > 0);
+    assert_true(g_run.total.ev.lab.px < g_run.total.ev.cls.px);
+    assert_int_equal(g_run.n_times, 6);
+    print_message("carry-over: %d live samples after frame 0; errors A %.4f %.4f %.4f, B %.4f - %.4f; labels %.4f of %lld px\n",
+                  s.live[0], lrv_rp_frame_error(&g_run.series[0]), lrv_rp_frame_error(&g_run.series[1]),
+                  lrv_rp_frame_error(&g_run.series[2]), lrv_rp_frame_error(&g_run.series[3]),
+                  lrv_rp_frame_error(&g_run.series[5]), lrv_rp_error(&g_run.total.ev.lab, 0, 4),
+                  (long long)g_run.total.ev.lab.px);
+    assert_true(lrv_rp_run_ms_median(&g_run) > 0.0);
+    /* the series: one entry per frame, B's frame 1 without an error */
+    assert_int_equal(g_run.n_series, 6);
+    for (int k = 0; k < 6; k++) {
+        assert_int_equal(g_run.series[k].log, k / 3);
+        assert_int_equal(g_run.series[k].frame, (uint32_t)(k % 3));
+        assert_int_equal(g_run.series[k].eyes, 1);
+        assert_int_equal(g_run.series[k].eyes_gt, k != 4);
+        if (k == 4) assert_true(lrv_rp_frame_error(&g_run.series[k]) < 0.0);
+        else assert_true(lrv_rp_frame_error(&g_run.series[k]) >= 0.0);
+    }
+    lrv_rp_adapt_t ad;
+    assert_int_equal(lrv_rp_run_adapt(&g_run, 1, &ad), 0);
+    assert_int_equal(ad.n_before, 3);
+    assert_int_equal(ad.n_after, 2);
+    assert_int_equal(lrv_rp_run_adapt(&g_run, 2, &ad), -1);
+    assert_int_equal(lrv_rp_run_adapt(&g_run, 0, &ad), -1);
+    /* a log of another rig cannot continue this run; nothing of it counts */
+    assert_int_equal(lrv_rp_run_log(&g_run, pc, on_frame, &s), LRV_ERR_ARG);
+    assert_non_null(strstr(g_run.err, "differs"));
+    assert_int_equal(g_run.n_logs, 2);
+    assert_int_equal(s.n, 6);
+    /* a missing file neither */
+    assert_int_equal(lrv_rp_run_log(&g_run, tmp_path("missing.lrv"), on_frame, &s), LRV_ERR_IO);
+    assert_int_equal(g_run.n_logs, 2);
+    static k_logreg_weights_t w_ab;
+    memcpy(&w_ab, sl_weights(&g_run.sl[0]), sizeof w_ab);
+
+    /* B alone: a fresh loop */
+    run_init(0);
+    memset(&s, 0, sizeof s);
+    s.run = &g_run;
+    assert_int_equal(lrv_rp_run_log(&g_run, pb, on_frame, &s), LRV_OK);
+    assert_int_equal(s.n, 3);
+    assert_int_equal(s.loop_frame[0], 0);
+    assert_int_equal(s.live[2], 3 * s.live[0]);
+    assert_int_equal(g_run.total.bad_records, 2);
+    assert_true(memcmp(&w_ab, sl_weights(&g_run.sl[0]), sizeof w_ab) != 0);   /* A's training carried */
+    assert_int_equal(lrv_rp_run_adapt(&g_run, 1, &ad), -1);                  /* one log: no change */
+
+    /* fixed W0: no training, the weights stay W0 */
+    run_init(1);
+    memset(&s, 0, sizeof s);
+    s.run = &g_run;
+    assert_int_equal(lrv_rp_run_log(&g_run, pa, on_frame, &s), LRV_OK);
+    assert_int_equal(g_run.total.frames_trained, 0);
+    assert_memory_equal(sl_weights(&g_run.sl[0]), &lrv_w0_rbf, sizeof lrv_w0_rbf);
+    remove(pa);
+    remove(pb);
+    remove(pc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bands),
-        cmocka_unit_test(test_paint_tiles),
+        cmocka_unit_test(test_paint_owner),
         cmocka_unit_test(test_paint_rotated),
+        cmocka_unit_test(test_eval_floor),
+        cmocka_unit_test(test_label_rect),
+        cmocka_unit_test(test_paint_label_tiles),
         cmocka_unit_test(test_gt_range),
         cmocka_unit_test(test_error_counts),
+        cmocka_unit_test(test_label_error_known),
+        cmocka_unit_test(test_median),
+        cmocka_unit_test(test_adapt_known),
+        cmocka_unit_test(test_run_bad_cfg),
+        cmocka_unit_test(test_run_carry_over),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

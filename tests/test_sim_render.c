@@ -1,7 +1,8 @@
 /* test_sim_render.c - the OSMesa renderer against known answers: plane depth
  * at both rig resolutions, a box's footprint in the ground truth, stereo
  * consistency, shadows and their absence (no acne), alpha-tested cards in
- * every layer and at every distance (coverage-preserving mipmaps), determinism, bad input, and the time of a 200k-triangle
+ * every layer and at every distance (coverage-preserving mipmaps), determinism, bad input, the lighting
+ * presets (sim_light.h: noon, dusk, overcast) on a box and its shadow, and the time of a 200k-triangle
  * frame. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,6 +17,7 @@
 #include <time.h>
 
 #include "lrv_heap_guard.h"
+#include "sim/sim_light.h"
 #include "sim/sim_render.h"
 #include "sim/sim_render_internal.h"
 #include "sim/sim_scene.h"
@@ -977,6 +979,340 @@ static void test_sim_render_sky_and_exposure(void **state)
     assert_true(sum2 < sum1);
 }
 
+/* ---- 8. lighting presets ------------------------------------------------------------------ */
+
+/* The shadow map's lookup (sim_render_gl.c, shadow_at): the receiver point
+ * is lifted one texel along its normal and its depth lowered by a
+ * slope-scaled bias of texel * (0.5 + 2 tan(theta)), theta the sun's angle
+ * off the normal (tan at most 8); texel = 2 shadow_half_m / shadow_size of
+ * SIM_RENDER_CFG_DEFAULT. */
+static void shadow_lookup(const float s[3], double *lift_m, double *bias_m)
+{
+    const sim_render_cfg_t cfg = SIM_RENDER_CFG_DEFAULT;
+    double texel = 2.0 * cfg.shadow_half_m / cfg.shadow_size, ndl = s[2];
+    double tan_t = sqrt(1.0 - ndl * ndl) / (ndl > 0.05 ? ndl : 0.05);
+    *lift_m = texel;
+    *bias_m = texel * (0.5 + 2.0 * (tan_t < 8.0 ? tan_t : 8.0));
+}
+
+/* 1 when level ground at p (z = 0) is in the shadow of box [lo, hi] under
+ * the unit sun direction s, as the shadow map sees it: the ray from the
+ * lifted point towards the sun meets the box, and the box's sun-side face
+ * is more than the bias from it (nearer: the bias lets the light in). */
+static int box_shadows(const double lo[3], const double hi[3], const double p[3], const float s[3])
+{
+    double t0 = -1e30, t1 = 1e30, lift, bias, q[3];
+    int k;
+    shadow_lookup(s, &lift, &bias);
+    q[0] = p[0]; q[1] = p[1]; q[2] = p[2] + lift;
+    for (k = 0; k < 3; k++) {
+        double a, b;
+        if (fabs((double)s[k]) < 1e-12) {
+            if (q[k] < lo[k] || q[k] > hi[k])
+                return 0;
+            continue;
+        }
+        a = (lo[k] - q[k]) / s[k];
+        b = (hi[k] - q[k]) / s[k];
+        if (a > b) { double t = a; a = b; b = t; }
+        if (a > t0) t0 = a;
+        if (b < t1) t1 = b;
+    }
+    return t0 <= t1 && t1 > bias;
+}
+
+/* -1 surely lit, +1 surely in shadow, 0 near an edge: p and the points of a
+ * 5 x 5 grid around it agree, out to 0.4 m across the sun and 0.2 m /
+ * sin(elevation) along it (x here: a shadow map texel and the PCF taps
+ * stretch along the ground by that). */
+static int shadow_state(const double lo[3], const double hi[3], const double p[3], const float s[3])
+{
+    double along = 0.2 / (s[2] > 0.1f ? s[2] : 0.1f);
+    int i, j, n = 0;
+    for (j = -2; j <= 2; j++)
+        for (i = -2; i <= 2; i++) {
+            double q[3] = { p[0] + along * 0.5 * i, p[1] + 0.4 * 0.5 * j, 0.0 };
+            n += box_shadows(lo, hi, q, s);
+        }
+    return n == 0 ? -1 : n == 25 ? 1 : 0;
+}
+
+/* What one preset's frame showed of the ground near the box and of the sky. */
+typedef struct {
+    sim_lighting_t l;
+    float gain;
+    int lit[3], dark[3];          /* expected 8-bit values of sunlit and shadowed ground */
+    int n_lit, n_dark, n_ground;  /* surely lit / surely shadowed (own sun) / all ground px within 40 m */
+    int worst;                    /* largest |measured - expected| over the sure pixels */
+    int n_dark_px;                /* ground px whose colour is nearer dark than lit */
+    int n_shadow_expect;          /* ground px whose point is in the box's shadow (own sun) */
+    double mean_lit[3], mean_dark[3];      /* over surely lit / surely shadowed px */
+    double rb_sum, rb_expect;     /* sum of R/B over the ground px, and of its expected value */
+    double noon_lit_y, noon_dark_y;        /* mean luma over noon's surely lit / shadowed px */
+    int n_noon_lit, n_noon_dark;
+    int sky[3], sky_expect[3];    /* the sky 8 deg above the northern horizon */
+    double shadow_end_x, shadow_end_expect;   /* where the shadow ends along y = 8 m, z = 0 */
+} light_probe_t;
+
+static double luma(const uint8_t *p)
+{
+    return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+}
+
+/* Renders the ground + box scene under preset p of the test's light (sun
+ * from the west, 40 deg up), at the preset's exposure gain, and measures. */
+static void light_probe(sim_light_preset_t p, const sim_lighting_t *noon, light_probe_t *o)
+{
+    const int a8 = 150;
+    const double lo[3] = { -4.0, 6.5, 0.0 }, hi[3] = { -2.0, 9.5, 1.0 }, up[3] = { 0.0, 0.0, 1.0 };
+    sim_view_t v = view_at(calib(W_HI, H_HI, 390.0f, 255.5f, 191.5f), 0.0, 0.0, 1.0, 90.0 * DEG, 12.0 * DEG, 0.0);
+    sim_frame_t f = frame_all();
+    scene_b_t b;
+    double d[3], sz, e, lift, bias;
+    int c, u, w, px;
+    memset(o, 0, sizeof *o);
+    assert_int_equal(sim_light_apply(p, noon, &o->l, &o->gain), LRV_OK);
+    sb_init(&b, 64 * 64 + 24, 6 * 63 * 63 + 36, 2);
+    sb_grid(&b, 500.0, 40, 1.0);
+    sb_batch(&b, 0, SIM_MAT_DIRT, SIM_CLASS_TRAVERSABLE, 1, 0);
+    sb_box(&b, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    sb_batch(&b, 3, SIM_MAT_ROCK, SIM_CLASS_LETHAL, 1, 0);
+    tex_const(&b.s, SIM_MAT_DIRT, a8, a8, a8);
+    b.s.light = o->l;
+    upload_and_free(&b);
+    v.exposure = o->gain;
+    assert_int_equal(sim_render_view(&g_r, &v, &f), LRV_OK);
+    sz = o->l.sun_dir[2] > 0.0f ? o->l.sun_dir[2] : 0.0;
+    for (c = 0; c < 3; c++) {
+        o->lit[c] = expect_u8(a8, o->l.ambient_rgb[c] + o->l.sun_rgb[c] * sz, o->gain);
+        o->dark[c] = expect_u8(a8, o->l.ambient_rgb[c], o->gain);
+    }
+    for (w = 0; w < H_HI; w++)
+        for (u = 0; u < W_HI; u++) {
+            double z = plane_z(&v, u, w, up, 0.0), q[3];
+            const uint8_t *rgb;
+            int st, st_noon, dl = 0, dd = 0, shadowed;
+            px = w * W_HI + u;
+            if (g_cls[px] != SIM_CLASS_TRAVERSABLE || g_id[px] != 0 || !(z > 0.0 && z < 40.0))
+                continue;
+            pixel_ray(&v, u, w, d);
+            for (c = 0; c < 3; c++)
+                q[c] = v.t_world_cam[c] + z * d[c];
+            rgb = &g_rgb[px * 3];
+            o->n_ground++;
+            st = shadow_state(lo, hi, q, o->l.sun_dir);
+            st_noon = shadow_state(lo, hi, q, noon->sun_dir);
+            shadowed = box_shadows(lo, hi, q, o->l.sun_dir) && o->l.sun_rgb[0] + o->l.sun_rgb[1] + o->l.sun_rgb[2] > 0.0f;
+            o->n_shadow_expect += shadowed;
+            for (c = 0; c < 3; c++) {
+                dl += abs(rgb[c] - o->lit[c]);
+                dd += abs(rgb[c] - o->dark[c]);
+            }
+            o->n_dark_px += dd < dl;
+            o->rb_sum += (double)rgb[0] / (rgb[2] > 0 ? rgb[2] : 1);
+            o->rb_expect += shadowed ? (double)o->dark[0] / o->dark[2] : (double)o->lit[0] / o->lit[2];
+            if (st == -1 || st == 1) {
+                const int *ex = st == -1 ? o->lit : o->dark;
+                double *m = st == -1 ? o->mean_lit : o->mean_dark;
+                for (c = 0; c < 3; c++) {
+                    int err = abs(rgb[c] - ex[c]);
+                    if (err > o->worst) o->worst = err;
+                    m[c] += rgb[c];
+                }
+                if (st == -1) o->n_lit++; else o->n_dark++;
+            }
+            if (st_noon == -1) { o->noon_lit_y += luma(rgb); o->n_noon_lit++; }
+            if (st_noon == 1) { o->noon_dark_y += luma(rgb); o->n_noon_dark++; }
+        }
+    for (c = 0; c < 3; c++) {
+        o->mean_lit[c] /= o->n_lit > 0 ? o->n_lit : 1;
+        o->mean_dark[c] /= o->n_dark > 0 ? o->n_dark : 1;
+    }
+    o->noon_lit_y /= o->n_noon_lit > 0 ? o->n_noon_lit : 1;
+    o->noon_dark_y /= o->n_noon_dark > 0 ? o->n_noon_dark : 1;
+    /* the shadow's end along the line y = 8 m (the box's middle): the last
+     * point of the first run of pixels nearer dark than lit east of the box
+     * (from where the bias lets the light in at its foot); the box's top
+     * edge x = -2, z = 1 puts it at -2 + (1 - lift) / tan(elevation) */
+    shadow_lookup(o->l.sun_dir, &lift, &bias);
+    o->shadow_end_expect = -2.0 + (o->l.sun_dir[2] < 0.99f ? (1.0 - lift) / tan(asin((double)o->l.sun_dir[2])) : 0.0);
+    o->shadow_end_x = -2.0;
+    for (e = -2.0; e < 5.0; e += 0.01) {
+        int dl = 0, dd = 0;
+        if (!project(&v, e, 8.0, 0.0, &u, &w, NULL))
+            break;
+        px = w * W_HI + u;
+        for (c = 0; c < 3; c++) {
+            dl += abs(g_rgb[px * 3 + c] - o->lit[c]);
+            dd += abs(g_rgb[px * 3 + c] - o->dark[c]);
+        }
+        if (g_id[px] != 0 || dl <= dd) {
+            if (o->shadow_end_x > -2.0) break;   /* lit after the shadow */
+            continue;                            /* lit before it: the bias at its foot */
+        }
+        o->shadow_end_x = e;
+    }
+    /* the sky due north, 8 deg up: S(d) of sim_render.h at the preset's gain */
+    assert_true(project(&v, 0.0, 1000.0, 1.0 + 1000.0 * tan(8.0 * DEG), &u, &w, NULL));
+    px = w * W_HI + u;
+    assert_int_equal(g_cls[px], SIM_CLASS_SKY);
+    pixel_ray(&v, u, w, d);
+    e = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (c = 0; c < 3; c++) {
+        double ds = (d[0] * o->l.sun_dir[0] + d[1] * o->l.sun_dir[1] + d[2] * o->l.sun_dir[2]) / e, t = sqrt(d[2] / e);
+        double hz = sr_srgb_to_linear(o->l.sky_horizon_rgb[c]), zn = sr_srgb_to_linear(o->l.sky_zenith_rgb[c]);
+        double sky = (hz + (zn - hz) * t) * (1.0 + SR_GLOW * pow(ds > 0.0 ? ds : 0.0, 8.0)) * o->gain;
+        sky = sky < 0.0 ? 0.0 : sky > 1.0 ? 1.0 : sky;
+        sky = sky <= 0.0031308 ? 12.92 * sky : 1.055 * pow(sky, 1.0 / 2.4) - 0.055;
+        o->sky_expect[c] = (int)lround(sky * 255.0);
+        o->sky[c] = g_rgb[px * 3 + c];
+    }
+}
+
+static void print_probe(const char *name, const light_probe_t *o)
+{
+    print_message("light %-8s gain %.3f sun (%.3f %.3f %.3f) el %.1f deg rgb (%.2f %.2f %.2f) ambient (%.3f %.3f %.3f)\n",
+                  name, (double)o->gain, (double)o->l.sun_dir[0], (double)o->l.sun_dir[1], (double)o->l.sun_dir[2],
+                  asin((double)o->l.sun_dir[2]) / DEG, (double)o->l.sun_rgb[0], (double)o->l.sun_rgb[1],
+                  (double)o->l.sun_rgb[2], (double)o->l.ambient_rgb[0], (double)o->l.ambient_rgb[1],
+                  (double)o->l.ambient_rgb[2]);
+    print_message("      lit %d px mean (%.1f %.1f %.1f) expect (%d %d %d); shadow %d px mean (%.1f %.1f %.1f) expect "
+                  "(%d %d %d); worst %d\n", o->n_lit, o->mean_lit[0], o->mean_lit[1], o->mean_lit[2], o->lit[0],
+                  o->lit[1], o->lit[2], o->n_dark, o->mean_dark[0], o->mean_dark[1], o->mean_dark[2], o->dark[0],
+                  o->dark[1], o->dark[2], o->worst);
+    print_message("      ground %d px: %d dark (box shadow %d expected), mean R/B %.3f (expect %.3f); noon's shadow/lit "
+                  "luma %.1f / %.1f = %.3f; sky N 8 deg (%d %d %d) expect (%d %d %d)\n", o->n_ground, o->n_dark_px,
+                  o->n_shadow_expect, o->rb_sum / o->n_ground, o->rb_expect / o->n_ground, o->noon_dark_y,
+                  o->noon_lit_y, o->noon_dark_y / o->noon_lit_y, o->sky[0], o->sky[1], o->sky[2], o->sky_expect[0],
+                  o->sky_expect[1], o->sky_expect[2]);
+    print_message("      shadow ends at x %.2f m along y = 8 m (expect %.2f)\n", o->shadow_end_x, o->shadow_end_expect);
+}
+
+/* The presets on a grey ground with a 2 x 2 x 1.5 m box, the test's own
+ * light (sun from the west, 40 deg up) as the world's: every surely lit and
+ * surely shadowed ground pixel has the value the image model gives under
+ * the preset's light and exposure gain (known answers, 1 DN), and in the
+ * expected direction from noon: overcast has no shadow (noon's shadowed
+ * ground as bright as noon's sunlit ground), dusk's shadow is long
+ * (1.5 m / tan 9 deg = 9.5 m against 1.8 m) and its ground red. */
+static void test_sim_render_light_presets(void **state)
+{
+    sim_lighting_t base, same;
+    light_probe_t pn, pd, po;
+    sim_light_preset_t got = SIM_LIGHT_DUSK;
+    scene_b_t b;
+    float g = 0.0f;
+    int c;
+    (void)state;
+    /* names: unknown ones refused, *out untouched */
+    assert_int_equal(sim_light_count(), 3);
+    assert_int_equal(sim_light_from_name("dawn", &got), LRV_ERR_NOT_FOUND);
+    assert_int_equal(got, SIM_LIGHT_DUSK);
+    assert_int_equal(sim_light_from_name("", &got), LRV_ERR_NOT_FOUND);
+    assert_int_equal(sim_light_from_name("Dusk", &got), LRV_ERR_NOT_FOUND);
+    assert_int_equal(sim_light_from_name(NULL, &got), LRV_ERR_ARG);
+    assert_int_equal(sim_light_from_name("overcast", NULL), LRV_ERR_ARG);
+    for (c = 0; c < SIM_LIGHT_COUNT; c++) {
+        assert_int_equal(sim_light_from_name(sim_light_name((sim_light_preset_t)c), &got), LRV_OK);
+        assert_int_equal(got, c);
+        assert_non_null(sim_light_description((sim_light_preset_t)c));
+    }
+    assert_string_equal(sim_light_name(SIM_LIGHT_NOON), "noon");
+    assert_null(sim_light_name(SIM_LIGHT_COUNT));
+    assert_null(sim_light_description((sim_light_preset_t)-1));
+
+    sb_init(&b, 4, 6, 1);
+    set_light(&b.s, -cos(40 * DEG), 0.0, sin(40 * DEG), 700.0f);
+    base = b.s.light;
+    sim_scene_free(&b.s);
+    /* bad presets refused, nothing written */
+    memset(&same, 0x5a, sizeof same);
+    assert_int_equal(sim_light_apply(SIM_LIGHT_COUNT, &base, &same, &g), LRV_ERR_RANGE);
+    assert_int_equal(sim_light_apply((sim_light_preset_t)-1, &base, &same, &g), LRV_ERR_RANGE);
+    assert_int_equal(sim_light_apply(SIM_LIGHT_DUSK, NULL, &same, &g), LRV_ERR_ARG);
+    assert_int_equal(sim_light_apply(SIM_LIGHT_DUSK, &base, NULL, &g), LRV_ERR_ARG);
+    assert_true(g == 0.0f);
+    assert_int_equal(((const uint8_t *)&same)[0], 0x5a);
+    /* noon is the world's light bit for bit, gain exactly 1 */
+    assert_int_equal(sim_light_apply(SIM_LIGHT_NOON, &base, &same, &g), LRV_OK);
+    assert_memory_equal(&same, &base, sizeof base);
+    assert_true(g == 1.0f);
+    /* the transforms' own numbers: dusk keeps the azimuth, 9 deg up, more haze;
+     * overcast no sun; gains from the ground irradiance (sim_light.h) */
+    assert_int_equal(sim_light_apply(SIM_LIGHT_DUSK, &base, &same, &g), LRV_OK);
+    assert_true(fabs(asin((double)same.sun_dir[2]) / DEG - SIM_LIGHT_DUSK_EL_DEG) < 1e-4);
+    assert_true(fabs(atan2((double)same.sun_dir[1], (double)same.sun_dir[0]) / DEG - 180.0) < 1e-4 ||
+                fabs(atan2((double)same.sun_dir[1], (double)same.sun_dir[0]) / DEG + 180.0) < 1e-4);
+    assert_true(fabs(same.haze_m - 700.0f * 0.45f) < 1e-3f);
+    assert_true(same.sun_rgb[0] > 3.0f * same.sun_rgb[2]);
+    assert_true(fabs(g - SIM_LIGHT_DUSK_AE_TARGET * sim_light_ground_irradiance(&base) /
+                         sim_light_ground_irradiance(&same)) < 1e-5);
+    assert_int_equal(sim_light_apply(SIM_LIGHT_OVERCAST, &base, &same, &g), LRV_OK);
+    assert_true(same.sun_rgb[0] == 0.0f && same.sun_rgb[1] == 0.0f && same.sun_rgb[2] == 0.0f);
+    assert_true(fabs(sim_light_ground_irradiance(&same) / sim_light_ground_irradiance(&base) -
+                     SIM_LIGHT_OVERCAST_AMBIENT_SHARE) < 1e-5);
+    assert_true(fabs(g - SIM_LIGHT_OVERCAST_AE_TARGET / SIM_LIGHT_OVERCAST_AMBIENT_SHARE) < 1e-5);
+    /* in place */
+    same = base;
+    assert_int_equal(sim_light_apply(SIM_LIGHT_DUSK, &same, &same, &g), LRV_OK);
+    assert_true(same.sun_dir[2] < base.sun_dir[2]);
+
+    /* the frames; no haze, so the ground's values are exact */
+    base.haze_m = 0.0f;
+    light_probe(SIM_LIGHT_NOON, &base, &pn);
+    light_probe(SIM_LIGHT_DUSK, &base, &pd);
+    light_probe(SIM_LIGHT_OVERCAST, &base, &po);
+    print_probe("noon", &pn);
+    print_probe("dusk", &pd);
+    print_probe("overcast", &po);
+    /* known answers: each sure pixel within 1 DN of the image model */
+    assert_true(pn.n_lit > 20000 && pn.n_dark > 300);
+    assert_true(pd.n_lit > 20000 && pd.n_dark > 1500);
+    assert_true(po.n_lit > 20000);
+    assert_true(pn.worst <= 1);
+    assert_true(pd.worst <= 1);
+    assert_true(po.worst <= 1);
+    for (c = 0; c < 3; c++) {
+        assert_true(fabs(pn.mean_lit[c] - pn.lit[c]) < 0.5 && fabs(pn.mean_dark[c] - pn.dark[c]) < 0.5);
+        assert_true(fabs(pd.mean_lit[c] - pd.lit[c]) < 0.5 && fabs(pd.mean_dark[c] - pd.dark[c]) < 0.5);
+        assert_true(po.lit[c] == po.dark[c]);     /* no sun: one value for all the ground */
+    }
+    /* overcast: noon's shadowed ground as bright as noon's sunlit ground
+     * (ratio 1 within 1%); at noon the same regions differ by far */
+    assert_true(pn.noon_dark_y / pn.noon_lit_y < 0.6);
+    assert_true(fabs(po.noon_dark_y / po.noon_lit_y - 1.0) < 0.01);
+    assert_true(po.n_noon_dark == pn.n_noon_dark && po.n_noon_dark > 300);
+    assert_int_equal(po.n_dark_px, 0);
+    /* dusk: long shadows.  The box's shadow ends where the shadow map's
+     * geometry puts it (within 0.25 m: PCF), 1.1 m past the box at noon and
+     * 5.7 m at dusk; the dark ground pixels are the geometric shadow's within
+     * 10% (the soft PCF edge), 5x as many at dusk as at noon. */
+    assert_true(fabs(pn.shadow_end_x - pn.shadow_end_expect) < 0.25);
+    assert_true(fabs(pd.shadow_end_x - pd.shadow_end_expect) < 0.25);
+    assert_true(pd.shadow_end_x > pn.shadow_end_x + 4.0);
+    assert_true(pd.n_shadow_expect > 4 * pn.n_shadow_expect);
+    assert_true(fabs((double)pd.n_dark_px - pd.n_shadow_expect) < 0.10 * pd.n_shadow_expect);
+    assert_true(fabs((double)pn.n_dark_px - pn.n_shadow_expect) < 0.10 * pn.n_shadow_expect);
+    /* dusk: the ground is red (mean R/B as the model predicts within 1%, at
+     * least 1.25x noon's); overcast: grey (R/B no more than noon's) */
+    assert_true(fabs(pd.rb_sum / pd.rb_expect - 1.0) < 0.01);
+    assert_true(fabs(pn.rb_sum / pn.rb_expect - 1.0) < 0.01);
+    assert_true(pd.rb_sum / pd.n_ground > 1.25 * pn.rb_sum / pn.n_ground);
+    assert_true(po.rb_sum / po.n_ground < pn.rb_sum / pn.n_ground + 0.01);
+    /* the sky: noon blue, dusk orange on the horizon, overcast grey; each as S(d) within 2 DN */
+    for (c = 0; c < 3; c++) {
+        assert_true(abs(pn.sky[c] - pn.sky_expect[c]) <= 2);
+        assert_true(abs(pd.sky[c] - pd.sky_expect[c]) <= 2);
+        assert_true(abs(po.sky[c] - po.sky_expect[c]) <= 2);
+    }
+    assert_true(pn.sky[2] > pn.sky[0] + 20);
+    assert_true(pd.sky[0] > pd.sky[2] + 40);
+    /* overcast: bright and grey, its saturation (max - min) / max under 0.1 (noon's 0.27) */
+    assert_true(po.sky[1] > 150);
+    assert_true(po.sky[2] - po.sky[0] < 0.1 * po.sky[2] && po.sky[2] >= po.sky[1] && po.sky[1] >= po.sky[0]);
+    assert_true(pn.sky[2] - pn.sky[0] > 0.2 * pn.sky[2]);
+}
+
 /* ---- 7. bad input ---------------------------------------------------------------------- */
 
 static void test_sim_render_bad_input(void **state)
@@ -1158,6 +1494,7 @@ int main(void)
         cmocka_unit_test(test_sim_render_partial_layers),
         cmocka_unit_test(test_sim_render_sky_and_exposure),
         cmocka_unit_test(test_sim_render_bad_input),
+        cmocka_unit_test(test_sim_render_light_presets),
         cmocka_unit_test(test_sim_render_timing_200k),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);

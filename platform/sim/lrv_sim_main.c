@@ -3,6 +3,7 @@
 #include "log/lrv_log.h"
 #include "sim/sim_biome.h"
 #include "sim/sim_course.h"
+#include "sim/sim_light.h"
 #include "sim/sim_run.h"
 #include "vis/lrv_vis.h"
 
@@ -23,7 +24,7 @@ static void usage(FILE *o)
     fprintf(o,
         "usage: lrv-sim COMMAND [options]\n"
         "\n"
-        "  list                         the biomes and the courses every world has\n"
+        "  list                         the biomes, the courses every world has and the lights\n"
         "  log -o FILE [options]        drive a course's reference route and record an lrv\n"
         "                               log: poses and 160x120 pairs of both eyes at 10 Hz,\n"
         "                               512x384 pairs at 2 Hz, and at 2 Hz the ground truth\n"
@@ -40,9 +41,14 @@ static void usage(FILE *o)
         "      --course C               default, cul-de-sac or barrier (default default)\n"
         "      --noise DN               sensor noise sigma in 8-bit DN (default 0.5, 0 = off)\n"
         "      --blur PX                optics blur sigma in pixels at 512x384 (default 1)\n"
-        "      --fixed-exposure         keep the exposure constant\n"
+        "      --fixed-exposure         keep the exposure constant (the light's auto-exposure\n"
+        "                               gain still applies)\n"
+        "      --light L                noon, dusk or overcast (default noon: the biome's own\n"
+        "                               light); the same world and route under another light\n"
         "\n"
-        "The same biome, seed, course and options give a byte-identical log.\n");
+        "The same biome, seed, course, light and options give a byte-identical log.  A\n"
+        "lighting crossing is two logs of one world and route: record the first, then\n"
+        "the second with --at (the metres the first drove, in its summary) and --light.\n");
 }
 
 typedef struct {
@@ -77,6 +83,9 @@ static int cmd_list(void)
     printf("courses (every world has all of them):\n");
     for (c = 0; c < sim_course_name_count(); c++)
         printf("  %s\n", sim_course_name(c));
+    printf("lights (--light):\n");
+    for (c = 0; c < sim_light_count(); c++)
+        printf("  %-8s %s\n", sim_light_name((sim_light_preset_t)c), sim_light_description((sim_light_preset_t)c));
     return 0;
 }
 
@@ -171,6 +180,11 @@ static int cmd_log(const opts_t *o)
     snprintf(text, sizeof text, "biome %s seed %llu course %s route %.1f m goal (%.1f, %.1f) noise %.2f DN",
              sim_biome_name(o->biome), o->seed, sim.course->name, (double)sim.course->length_m,
              (double)sim.course->goal_x, (double)sim.course->goal_y, (double)o->run.noise_dn);
+    if (o->run.light != SIM_LIGHT_NOON) {   /* noon: the text logs had before there were presets */
+        size_t n = strlen(text);
+        snprintf(text + n, sizeof text - n, " light %s at %.1f m exposure gain %.3f", sim_light_name(o->run.light),
+                 sim.veh.odometer_m, (double)sim.exposure_gain);
+    }
     if (annotate(&w, 0, "world", text) != 0)
         st = LRV_ERR_IO;
     fprintf(stderr, "lrv-sim: %s -> %s, %ld frames at 2 Hz\n", text, o->out, o->frames);
@@ -307,6 +321,11 @@ int main(int argc, char **argv)
             o.frames = strtol(v, &end, 10);
             if (!end || *end || o.frames < 1 || o.frames > 100000) {
                 fprintf(stderr, "lrv-sim: --frames wants 1..100000, not '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--light")) {
+            if (sim_light_from_name(v, &o.run.light) != LRV_OK) {
+                fprintf(stderr, "lrv-sim: unknown light '%s' (noon, dusk, overcast; see lrv-sim list)\n", v);
                 return 2;
             }
         } else if (!strcmp(a, "--course")) o.course = v;

@@ -25,8 +25,16 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
     memset(s, 0, sizeof *s);
     s->cfg = cfg ? *cfg : def;
     s->seed = seed;
+    if ((unsigned)s->cfg.light >= SIM_LIGHT_COUNT)
+        return LRV_ERR_RANGE;
     if ((st = sim_world_generate(&s->world, biome, seed)) != LRV_OK)
         return st;
+    s->exposure_gain = 1.0f;
+    if (s->cfg.light != SIM_LIGHT_NOON &&
+        (st = sim_light_apply(s->cfg.light, &s->world.light, &s->world.light, &s->exposure_gain)) != LRV_OK) {
+        sim_world_free(&s->world);
+        return st;
+    }
     if ((st = sim_world_find_course(&s->world, course ? course : SIM_COURSE_DEFAULT, &s->course)) != LRV_OK) {
         sim_world_free(&s->world);
         return st;
@@ -68,8 +76,12 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
         return st;
     }
     lrv_log_default_rig(&s->rig);
-    snprintf(s->rig.description, sizeof s->rig.description, "lrv-sim %s seed %llu course %s",
-             sim_biome_name(biome), (unsigned long long)seed, s->course->name);
+    if (s->cfg.light == SIM_LIGHT_NOON)
+        snprintf(s->rig.description, sizeof s->rig.description, "lrv-sim %s seed %llu course %s",
+                 sim_biome_name(biome), (unsigned long long)seed, s->course->name);
+    else
+        snprintf(s->rig.description, sizeof s->rig.description, "lrv-sim %s seed %llu course %s light %s",
+                 sim_biome_name(biome), (unsigned long long)seed, s->course->name, sim_light_name(s->cfg.light));
     sim_pose_noise_init(&s->pnoise, NULL, seed ^ 0x5eed5eedull);
     s->exp_rng = seed * 0x9e3779b97f4a7c15ull + 17u;
     for (e = 0; e < LRV_EYE_COUNT; e++)
@@ -181,6 +193,8 @@ lrv_status_t sim_run_render(sim_run_t *s, sim_eye_frame_t *out)
     out->height = cal->height;
     out->frame = s->frames[out->eye][out->res]++;
     out->exposure = s->exposure[out->eye];
+    if (s->cfg.light != SIM_LIGHT_NOON)
+        out->exposure *= s->exposure_gain;
     n = (size_t)cal->width * cal->height * 3u;
     for (cam = 0; cam < 2; cam++) {
         memset(&v, 0, sizeof v);

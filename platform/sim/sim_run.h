@@ -9,9 +9,11 @@
  * Camera model.  Each view is rendered with the calibration of the rig
  * (lrv_log_default_rig: SPEC section 2) from the vehicle's true pose.  The
  * exposure of each eye wanders slowly between frames (auto-exposure chasing
- * the scene, +-25%).  The optics blur the image a little (a Gaussian point
- * spread of blur_px pixels: GL renders are sharper than any real lens and
- * Bayer camera), and optional sensor noise adds Gaussian read noise of
+ * the scene, +-25%), around the gain the auto-exposure settles to under the
+ * light (1 for the world's own; see sim_light.h for the presets).  The
+ * optics blur the image a little (a Gaussian point spread of blur_px
+ * pixels: GL renders are sharper than any real lens and Bayer camera), and
+ * optional sensor noise adds Gaussian read noise of
  * noise_dn digital numbers per channel, independent per pixel and camera.
  * Ground-truth depth is rounded to 1/1024 m.  All of it is deterministic
  * from the seed and the step count.
@@ -27,6 +29,7 @@
 
 #include "log/lrv_log.h"
 #include "lrv_status.h"
+#include "sim/sim_light.h"
 #include "sim/sim_render.h"
 #include "sim/sim_vehicle.h"
 #include "sim/sim_world.h"
@@ -36,9 +39,10 @@ typedef struct {
     float noise_dn;            /* sensor read noise sigma, 8-bit DN; 0 = off */
     int vary_exposure;         /* 1: exposure wanders between frames */
     double speed_mps;          /* scripted driving speed along the route */
+    sim_light_preset_t light;  /* lighting preset applied to the world's own light (sim_light.h) */
 } sim_run_cfg_t;
 
-#define SIM_RUN_CFG_DEFAULT { 1.0f, 0.5f, 1, 1.0 }
+#define SIM_RUN_CFG_DEFAULT { 1.0f, 0.5f, 1, 1.0, SIM_LIGHT_NOON }
 
 /* One eye's rectified pair at one resolution, and the ground truth of its
  * left view.  Caller-owned buffers of width*height pixels (rgb 3 bytes); any
@@ -69,17 +73,22 @@ typedef struct {
     uint64_t seed;
     uint64_t step;             /* steps taken */
     double t;                  /* simulated time, s */
-    float exposure[LRV_EYE_COUNT];
+    float exposure[LRV_EYE_COUNT];   /* the wandering part, around 1 */
+    float exposure_gain;       /* auto-exposure gain of the light preset (1 at noon) */
     uint64_t exp_rng;
     uint32_t frames[LRV_EYE_COUNT][LRV_RES_COUNT];
     float *blur_tmp;           /* 512*384*3 floats for the separable blur */
     int open;
 } sim_run_t;
 
-/* Generates the world of (biome, seed), renders it with a fresh renderer,
- * and puts the robot at the start of the named course ("default" if NULL).
- * Errors: LRV_ERR_NOT_FOUND for an unknown course, the world's and the
- * renderer's statuses otherwise (the renderer's message on stderr). */
+/* Generates the world of (biome, seed), applies cfg->light to its lighting
+ * (s->world.light is the result), renders it with a fresh renderer, and puts
+ * the robot at the start of the named course ("default" if NULL).  The rig's
+ * description names biome, seed, course and, unless noon, the light
+ * ("lrv-sim forest seed 9002 course default light dusk").
+ * Errors: LRV_ERR_NOT_FOUND for an unknown course, LRV_ERR_RANGE for a light
+ * that is not a preset, the world's and the renderer's statuses otherwise
+ * (the renderer's message on stderr). */
 lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const char *course,
                           const sim_run_cfg_t *cfg);
 /* Advances dt seconds with wheel speed commands (m/s); updates s->pose. */
@@ -89,7 +98,8 @@ void sim_run_route_command(sim_run_t *s, double *cmd_l, double *cmd_r);
 /* 1 once the scripted driver has reached the goal. */
 int sim_run_route_done(const sim_run_t *s);
 /* Renders eye/res at the current pose into *out (eye, res and the buffers set
- * by the caller; width, height, frame and exposure filled in). */
+ * by the caller; width, height, frame and exposure filled in: exposure is
+ * the eye's wandering exposure times the light's gain). */
 lrv_status_t sim_run_render(sim_run_t *s, sim_eye_frame_t *out);
 void sim_run_close(sim_run_t *s);
 

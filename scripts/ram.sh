@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# ram.sh BUILD - static RAM of one eye's long-range slow loop, as Markdown.
+#
+# For each target with images in BUILD/<target>/ram/ (make ram-images): the
+# .data, .bss and .rodata of the slow-loop image and of the baseline image
+# (same main, no slow loop), their difference, and the largest objects the
+# slow loop brings (nm -S).  See platform/ram/lrv_ram_image.c.
+set -euo pipefail
+BUILD=${1:-build}
+echo "# Static RAM of one eye's slow loop"
+echo
+echo "size(1) of platform/ram/lrv_ram_image.c (sl_init + sl_step on the conv extractor, linked"
+echo "against the flight library only) minus the same image without the slow loop.  The"
+echo "image's own 512x384 stereo pair (589,824 B of .bss) is subtracted: frames are the"
+echo "transport's.  .rodata (weights, tables) is flash on a flight target, listed apart."
+echo
+echo "| target | .data | .bss | .data + .bss | .rodata |"
+echo "|---|---:|---:|---:|---:|"
+found=0
+for t in host aarch64 i686; do
+  img=$BUILD/$t/ram/lrv_ram_image base=$BUILD/$t/ram/lrv_ram_baseline
+  [[ -x $img && -x $base ]] || continue
+  found=1
+  sz=size
+  [[ $t == host ]] || sz=$t-linux-gnu-size
+  sec() { "$sz" -A "$1" | awk -v s="$2" '$1 == s {print $2}'; }
+  d=$(( $(sec "$img" .data) - $(sec "$base" .data) ))
+  b=$(( $(sec "$img" .bss) - $(sec "$base" .bss) - 589824 ))
+  r=$(( $(sec "$img" .rodata) - $(sec "$base" .rodata) ))
+  awk -v t="$t" -v d="$d" -v b="$b" -v r="$r" \
+    'BEGIN { printf "| %s | %d | %d | %d (%.2f MiB) | %d |\n", t, d, b, d + b, (d + b) / 1048576, r }'
+done
+if [[ $found == 0 ]]; then
+  echo "ram.sh: no images under $BUILD/*/ram/ (run make ram-images)" >&2
+  exit 1
+fi
+echo
+echo "Largest writable objects (host image):"
+echo
+echo '```'
+nm -S --size-sort -t d "$BUILD/host/ram/lrv_ram_image" | awk '$3 ~ /^[bBdD]$/' | tail -8 |
+  awk '{printf "%10d  %s %s\n", $2, $3, $4}'
+echo '```'
