@@ -106,7 +106,8 @@ help:
 	@echo "make timing     timing budget report -> build/timing.md"
 	@echo "make fuzz       fuzz targets, FUZZ_SECONDS=$(FUZZ_SECONDS) each"
 	@echo "make simcheck   simulator realism report -> build/simcheck.md"
-	@echo "make weights    training datasets from simulator logs, trained extractors and W0 -> weights/"
+	@echo "make weights    datasets from training-seed simulator logs; RBF centres, the conv extractor (PyTorch)"
+	@echo "                and their W0s -> weights/, tests/golden_conv_sup.h"
 	@echo "make supcheck   stereo supervisor vs ground truth, held-out worlds -> build/supcheck/supcheck.md"
 	@echo "make replaycheck long-range classifier vs ground truth, held-out worlds -> build/replaycheck/replaycheck.md"
 	@echo "make ram        static RAM of one eye's slow loop (.data + .bss, host and aarch64) -> build/ram.md"
@@ -164,11 +165,15 @@ timing: all
 simcheck: all
 	@$(BIN)/lrv-simcheck -o $(BUILD)/simcheck.md && echo "simcheck: wrote $(BUILD)/simcheck.md"
 
-# Training datasets from simulator logs of training seeds, then the RBF
-# centres and default weights W0 in weights/ (deterministic: git diff stays clean).
+# Training datasets from simulator logs of training seeds (never the held-out
+# 9000+), then the RBF centres, the supervised conv extractor and each one's
+# default weights W0 in weights/ (deterministic: git diff stays clean).
+BIOMES := meadow forest scrub park hills
 weights: all deps-train
 	@scripts/make_datasets.sh $(BUILD)/datasets
-	@/usr/bin/python3 scripts/train_weights.py $(addprefix $(BUILD)/datasets/,meadow forest scrub park hills)
+	@/usr/bin/python3 scripts/train_weights.py $(addprefix $(BUILD)/datasets/,$(BIOMES))
+	@SEEDS="4 5 6 7 8 9 10 11 12" scripts/make_datasets.sh $(BUILD)/datasets_conv
+	@/usr/bin/python3 scripts/train_conv.py $(addprefix $(BUILD)/datasets/,$(BIOMES)) $(addprefix $(BUILD)/datasets_conv/,$(BIOMES))
 
 # The stereo supervisor against ground truth on held-out worlds of every biome.
 supcheck: all

@@ -17,7 +17,10 @@
  *
  * Second mode, --features-rbf: the 100 RBF features of every 10x10 patch of
  * a patch file, by k_rbf_u8 itself, so the features that train W0 are the
- * robot's own (scripts/train_weights.py calls it). */
+ * robot's own (scripts/train_weights.py calls it).  Third mode,
+ * --features-conv: the same for the convolutional extractor, k_convfeat_s16
+ * on every 3x12x25 window with quantised weights from a binary file
+ * (scripts/train_conv.py calls it). */
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
@@ -28,6 +31,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "k_convfeat_s16.h"
 #include "k_rbf_u8.h"
 #include "log/lrv_log.h"
 #include "pyramid.h"
@@ -44,12 +48,16 @@
 #define RBF_COL0 7          /* columns 7..16 (window-relative) */
 #define DEFAULT_UNLABELLED_EVERY 8
 #define DEFAULT_MAX_WINDOWS 1000000L
+#define CONV_MAGIC "LRVCONV1"
+#define CONV_BIN_BYTES (8 + 4 + 4 + K_CONVFEAT_MAPS1 * K_CONVFEAT_K1_H * K_CONVFEAT_K1_W + 4 * K_CONVFEAT_MAPS1 \
+                        + K_CONVFEAT_KERNELS2 * K_CONVFEAT_K2_H * K_CONVFEAT_K2_W + 4 * K_CONVFEAT_FEATURES)
 
 static void usage(FILE *f)
 {
     fprintf(f,
             "usage: lrv-dataset LOG... -o DIR [options]\n"
             "       lrv-dataset --features-rbf CENTRES.npy BETA.npy PATCHES.npy -o FEAT.npy\n"
+            "       lrv-dataset --features-conv WEIGHTS.bin WINDOWS.npy -o FEAT.npy\n"
             "\n"
             "Builds a training set from lrv logs by running lrv's own stereo supervisor and\n"
             "long-range pyramid on every 512x384 stereo pair: for each supervised frame, every\n"
@@ -96,8 +104,20 @@ static void usage(FILE *f)
             "\n"
             "--features-rbf: CENTRES.npy uint8 (100,300) or (100,3,10,10), BETA.npy uint32\n"
             "(100,) Q0.32, PATCHES.npy uint8 (N,3,10,10) or (N,300) -> FEAT.npy int16 (N,100)\n"
-            "Q1.14, computed by k_rbf_u8 (kernels/k_rbf_u8.h) on each patch.\n",
-            DEFAULT_MAX_WINDOWS, DEFAULT_UNLABELLED_EVERY);
+            "Q1.14, computed by k_rbf_u8 (kernels/k_rbf_u8.h) on each patch.\n"
+            "\n"
+            "--features-conv: WINDOWS.npy int16 (N,3,12,25) Q5.10 (yuv_q10.npy) -> FEAT.npy int16\n"
+            "(N,100) Q1.14, computed by k_convfeat_s16 (kernels/k_convfeat_s16.h) with row_w = 25\n"
+            "on each window.  WEIGHTS.bin is k_convfeat_weights_t in exactly %d bytes, all\n"
+            "little-endian, no padding, in this order:\n"
+            "  char[8]   magic \"" CONV_MAGIC "\"\n"
+            "  int32     w1_frac (4..15)\n"
+            "  int32     w2_frac (0..15)\n"
+            "  int8      w1[20][7][6]      layer-1 kernels, map-major, real * 2^w1_frac\n"
+            "  int32     b1[20]            real * 2^(10 + w1_frac)\n"
+            "  int8      w2[369][6][5]     layer-2 kernels in k_convfeat_table order, real * 2^w2_frac\n"
+            "  int32     b2[100]           real * 2^(14 + w2_frac)\n",
+            DEFAULT_MAX_WINDOWS, DEFAULT_UNLABELLED_EVERY, CONV_BIN_BYTES);
 }
 
 /* ---- .npy writer ---------------------------------------------------------- */
@@ -276,8 +296,9 @@ static int npy_read(const char *path, npy_in_t *a)
     size_t elem;
     if (!strcmp(a->descr, "|u1") || !strcmp(a->descr, "<u1") || !strcmp(a->descr, "u1")) elem = 1;
     else if (!strcmp(a->descr, "<u4")) elem = 4;
+    else if (!strcmp(a->descr, "<i2")) elem = 2;
     else {
-        fprintf(stderr, PROG ": %s: dtype '%s' is not supported here (uint8 or little-endian uint32)\n", path,
+        fprintf(stderr, PROG ": %s: dtype '%s' is not supported here (uint8, little-endian int16 or uint32)\n", path,
                 a->descr);
         goto out;
     }
@@ -364,6 +385,85 @@ out:
     return rc;
 }
 
+static int32_t get_s32(const uint8_t *p)
+{
+    return (int32_t)((uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24);
+}
+
+/* Reads WEIGHTS.bin (layout in usage()) into w; 0 on success. */
+static int conv_weights_read(const char *path, k_convfeat_weights_t *w)
+{
+    static uint8_t buf[CONV_BIN_BYTES + 1];
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, PROG ": cannot open %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    const size_t got = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    if (got != CONV_BIN_BYTES || memcmp(buf, CONV_MAGIC, 8)) {
+        fprintf(stderr, PROG ": %s: not a conv weights file (%zu bytes, want %d starting \"" CONV_MAGIC "\")\n",
+                path, got, CONV_BIN_BYTES);
+        return -1;
+    }
+    const uint8_t *p = buf + 8;
+    memset(w, 0, sizeof *w);
+    w->w1_frac = (int)get_s32(p);
+    w->w2_frac = (int)get_s32(p + 4);
+    p += 8;
+    memcpy(w->w1, p, sizeof w->w1);   /* int8: no byte order */
+    p += sizeof w->w1;
+    for (int m = 0; m < K_CONVFEAT_MAPS1; m++, p += 4) w->b1[m] = get_s32(p);
+    memcpy(w->w2, p, sizeof w->w2);
+    p += sizeof w->w2;
+    for (int o = 0; o < K_CONVFEAT_FEATURES; o++, p += 4) w->b2[o] = get_s32(p);
+    return 0;
+}
+
+static int features_conv(const char *wpath, const char *xpath, const char *opath)
+{
+    static k_convfeat_weights_t wt;
+    static int16_t win[K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W];
+    static int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
+    const long per = K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W;
+    npy_in_t x;
+    int rc = 1;
+    if (conv_weights_read(wpath, &wt)) return 1;
+    if (npy_read(xpath, &x)) return 1;
+    if (strcmp(x.descr, "<i2") || x.ndim != 4 || x.shape[1] != K_CONVFEAT_IN_C || x.shape[2] != K_CONVFEAT_IN_H ||
+        x.shape[3] != K_CONVFEAT_WIN_W) {
+        fprintf(stderr, PROG ": %s: windows must be int16 (N, 3, 12, 25) Q5.10\n", xpath);
+        goto out;
+    }
+    npy_t o;
+    char dir[4096];   /* npy_open wants a directory and a name */
+    const char *slash = strrchr(opath, '/');
+    if (slash) snprintf(dir, sizeof dir, "%.*s", (int)(slash - opath), opath);
+    else snprintf(dir, sizeof dir, ".");
+    if (npy_open(&o, dir, slash ? slash + 1 : opath, "<i2", 2, 1, K_CONVFEAT_FEATURES, 0, 0)) goto out;
+    for (long i = 0; i < x.shape[0]; i++) {
+        const uint8_t *q = x.data + (size_t)i * (size_t)per * 2;
+        int16_t feat[K_CONVFEAT_FEATURES];
+        uint8_t row[2 * K_CONVFEAT_FEATURES];
+        int n_out = 0;
+        for (long k = 0; k < per; k++) win[k] = (int16_t)(uint16_t)((unsigned)q[2 * k] | (unsigned)q[2 * k + 1] << 8);
+        /* One window is a pyramid row of width 25: one feature vector. */
+        lrv_status_t st = k_convfeat_s16(&wt, K_CONVFEAT_WIN_W, win, scratch, sizeof scratch, feat, &n_out);
+        if (st != LRV_OK || n_out != 1) {
+            fprintf(stderr, PROG ": k_convfeat_s16 failed on window %ld: %s\n", i, lrv_status_str(st));
+            npy_close(&o);
+            goto out;
+        }
+        for (int j = 0; j < K_CONVFEAT_FEATURES; j++) put_u16(row + 2 * j, (uint16_t)feat[j]);
+        if (npy_row(&o, row)) { npy_close(&o); goto out; }
+    }
+    if (npy_close(&o)) goto out;
+    rc = 0;
+out:
+    free(x.data);
+    return rc;
+}
+
 /* ---- options -------------------------------------------------------------- */
 
 typedef struct {
@@ -373,6 +473,7 @@ typedef struct {
     int eye_mask, every, unl_every, quiet;
     long max_windows;
     const char *feat_rbf[3];    /* --features-rbf C B P */
+    const char *feat_conv[2];   /* --features-conv W X */
 } opts_t;
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -404,6 +505,12 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 return -1;
             }
             for (int k = 0; k < 3; k++) o->feat_rbf[k] = argv[++i];
+        } else if (!strcmp(a, "--features-conv")) {
+            if (i + 2 >= argc) {
+                fprintf(stderr, PROG ": --features-conv needs WEIGHTS.bin WINDOWS.npy\n");
+                return -1;
+            }
+            for (int k = 0; k < 2; k++) o->feat_conv[k] = argv[++i];
         } else if (!strcmp(a, "-o") || !strcmp(a, "--eye") || !strcmp(a, "--every") || !strcmp(a, "--max-windows") ||
                    !strcmp(a, "--unlabelled-every")) {
             if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
@@ -440,8 +547,15 @@ static int parse_args(int argc, char **argv, opts_t *o)
         else { fprintf(stderr, PROG ": at most %d logs\n", MAX_LOGS); return -1; }
     }
     if (!o->out) { fprintf(stderr, PROG ": no output given (-o, see --help)\n"); return -1; }
-    if (o->feat_rbf[0]) {
-        if (o->n_logs) { fprintf(stderr, PROG ": --features-rbf takes no LOG\n"); return -1; }
+    if (o->feat_rbf[0] && o->feat_conv[0]) {
+        fprintf(stderr, PROG ": --features-rbf and --features-conv are separate runs\n");
+        return -1;
+    }
+    if (o->feat_rbf[0] || o->feat_conv[0]) {
+        if (o->n_logs) {
+            fprintf(stderr, PROG ": %s takes no LOG\n", o->feat_rbf[0] ? "--features-rbf" : "--features-conv");
+            return -1;
+        }
         return 0;
     }
     if (!o->n_logs) { fprintf(stderr, PROG ": no LOG given (see --help)\n"); return -1; }
@@ -791,6 +905,7 @@ int main(int argc, char **argv)
     opts_t o;
     if (parse_args(argc, argv, &o)) return 2;
     if (o.feat_rbf[0]) return features_rbf(o.feat_rbf[0], o.feat_rbf[1], o.feat_rbf[2], o.out);
+    if (o.feat_conv[0]) return features_conv(o.feat_conv[0], o.feat_conv[1], o.out);
     for (int i = 0; i < o.n_logs; i++) {   /* refuse a missing log before writing anything */
         FILE *f = fopen(o.logs[i], "rb");
         if (!f) {

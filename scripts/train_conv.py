@@ -1,0 +1,881 @@
+#!/usr/bin/python3
+"""train_conv.py - the convolutional feature extractor's weights (a first,
+supervised training run) and the default regression weights W0 over its
+features, from datasets written by lrv-dataset, as weights/*.c|h.
+
+usage: scripts/train_conv.py DATASET_DIR... [--out weights] [--tests tests]
+                             [--bin build/bin] [--work build/train_work/conv]
+                             [--check] [options]
+
+Runs with Debian's /usr/bin/python3, numpy and python3-torch (CPU).
+Deterministic: the same datasets and options give byte-identical files on
+the same machine and library versions (torch.manual_seed and a torch
+Generator for every random choice, one thread, use_deterministic_algorithms,
+BLAS pinned to one thread, a fixed order of mini-batches; no clock, path or
+host name reaches the output; dataset names are the last two components of
+their directories).  --check regenerates into WORK/check and fails if the
+outputs differ.  A different CPU (another oneDNN/BLAS code path) may round
+differently and so train different weights: --check says so.
+
+Network (kernels/k_convfeat_s16.h, whose header is the specification): input
+x[N, 3, 12, 25], the windows of yuv_q10.npy as real values (q / 1024, exact);
+layer 1 three Conv2d(1, n, (7, 6)), n = 8, 6, 6 on Y, U, V, concatenated;
+Hardtanh(-1, 1); MaxPool2d((1, 4)); layer 2 Conv2d(20, 100, (6, 5)) whose
+weight is multiplied by the 0/1 mask of k_convfeat_table (parsed from
+kernels/k_convfeat_s16.c); Hardtanh(-1, 1) -> the 100 features.  For this
+supervised run only, a temporary output layer Linear(100, 5) and softmax
+cross-entropy over the five classes (super-ground, ground, footline,
+obstacle, super-obstacle = label - 1), class-balanced (class c weighs
+n / (5 n_c)).  The output layer is not exported; the features are.
+
+Data.  Labelled windows only.  A window's world seed is that of its log
+(meta.json "logs"[frame_id[frame_index][0]].description "... seed S ...");
+windows of seed --val-seed (default 3) are the validation split, the rest
+train.  Logs of held-out worlds (seed >= 9000) are refused.  `make weights`
+passes the datasets of training seeds 1..3 (build/datasets, which
+train_weights.py uses too) and 4..12 (build/datasets_conv, made by
+SEEDS="4 ... 12" scripts/make_datasets.sh): going from 20k to 74k to 118k
+training windows raised the validation figures each time.
+
+Training.  The power-of-two scales are fixed first (--w1-frac 9, --w2-frac
+7: w1 in [-128, 127] / 512, w2 in [-128, 127] / 128) and every weight is
+projected into its scale's int8 range after every step, so the float network
+is trained inside what the kernel can store (int8 with one scale per layer
+is coarse: U and V are ~0.03 rms, Y ~1 +- 0.12, and a layer-1 sum of 42 taps
+amplified by up to ~100 layer-2 taps makes layer-1 rounding the main error;
+measured, see the banner).  w1_frac 9 was chosen on the validation split of
+the first run: 8 gave 0.7 points less class-balanced accuracy and 3.5
+times the error of quantising the stage-1 network, 10 (|w1| <= 1/8) 2.7
+points less.  --w1-frac auto --w2-frac auto instead trains
+unconstrained and takes the largest f in 4..15 (0..15) with round(max|w|
+2^f) <= 127 from the stage-1 weights.  Stage 1 (float): --epochs passes of
+AdamW (--lr, --wd; weights, biases and the output layer alike) over
+mini-batches of --batch in an order drawn from the seed, learning rate
+cosine from --lr to 0 by epoch; each window is mirrored left-right with
+probability 1/2 (--no-flip: never; the terrain classes do not depend on left
+and right).  Stage 2 (quantisation-aware): --qat-epochs passes (lr cosine
+from --qat-lr) in which the forward pass uses fake-quantised weights (clamp
+to [-128, 127] / 2^frac, round ties away from zero, straight-through
+gradient) and biases (2^-(10 + w1_frac), 2^-(14 + w2_frac)), and rounds
+every layer-1 and layer-2 value to Q1.14 (straight-through) before the
+hardtanh clamp, which is the kernel's saturation.  The float weights at the
+end (the latent weights of stage 2) are "the trained float weights" below;
+the network the robot runs is their rounding.
+
+Export (k_convfeat_weights_t): w1[m][i][j] = round(w1 2^w1_frac),
+b1[m] = round(b1 2^(10 + w1_frac)), w2[t][i][j] = round(w2[o, m] 2^w2_frac)
+for table entry t = {m, o}, b2[o] = round(b2 2^(14 + w2_frac)), round ties
+away from zero; biases are checked against K_CONVFEAT_BIAS_MAX.
+
+Features.  Three computations of the 100 features, compared:
+  float model    the trained float weights, float64, no quantisation (what
+                 k_convfeat_ref computes: the ref weights in
+                 tests/golden_conv_sup.h)
+  integer model  this script's exact model of k_convfeat_s16: int32
+                 accumulators (exact in float64), max pooling on the
+                 layer-1 accumulators, then round(acc / 2^shift) ties away
+                 from zero and clamp to +-16384
+  C kernel       `lrv-dataset --features-conv` runs k_convfeat_s16 itself on
+                 every window of each yuv_q10.npy (the weights go to it as
+                 WORK/conv_sup.bin; layout in lrv-dataset --help).
+The integer model must equal the C kernel exactly on every labelled window
+(else this script fails).  Reported on the validation windows, against the C
+kernel's features: max and mean absolute error (1.0 = 16384 LSB) and the
+share of windows whose 5-way arg-max of the temporary output layer changes,
+for three float models: the trained float weights; the stored weights as
+reals (int / 2^frac: only the kernel's own rounding differs); and the
+stage-1 float network quantised without stage 2 (post-training
+quantisation, what stage 2 is for).
+
+W0 (k_logreg_s16.h) is trained exactly as scripts/train_weights.py trains
+it (its train_w0: modified one-against-the-rest, class-balanced, full-batch
+Adam, float64, --w0-epochs, --w0-lr, --w0-l2, hard targets) on the C
+kernel's features (Q1.14 / 16384) of the training split, stored Q8.23 with
+ties away from zero, clamped to +-128.0.  Its accuracy (arg-max of the five
+regressions, stored weights) is reported on both splits.
+
+Scratch files in WORK: conv_sup.bin (the weights for lrv-dataset), the C
+kernel's features of each dataset (*.feat_conv.npy) and conv_float.npz (the
+trained float weights, the integers, the stage-1 weights).
+
+Outputs: weights/conv_sup.c|h (lrv_conv_sup, a k_convfeat_weights_t),
+weights/w0_conv.c|h (lrv_w0_conv, a k_logreg_weights_t), `alignas(16)
+const`, each with a size symbol and a banner (this script, datasets,
+configuration, SHA-256 of configuration + data, validation accuracies,
+scales, float-vs-fixed error), and tests/golden_conv_sup.h for
+tests/test_conv_weights.c: a few validation windows (one per class, then
+random ones, chosen by the seed), their C-kernel features, their float-model
+features, the float weights as a k_convfeat_weights_ref_t, the bound on the
+float-vs-fixed error and the W0 logits and arg-max of those windows.
+"""
+import os
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS"):
+    os.environ[_v] = "1"   # one summation order, so one result
+
+import argparse
+import hashlib
+import json
+import re
+import struct
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import train_weights as tw   # noqa: E402  (W0 training, rounding, C and banner helpers)
+
+try:
+    import torch               # noqa: E402
+    import torch.nn.functional as Fn   # noqa: E402
+except ImportError:
+    print("train_conv: error: PyTorch is missing (Debian python3-torch: make deps-train)", file=sys.stderr)
+    sys.exit(1)
+
+GENERATOR = "scripts/train_conv.py"
+CLASSES = 5
+CLASS_NAMES = tw.CLASS_NAMES
+NF = 100          # K_CONVFEAT_FEATURES
+MAPS1 = 20
+K1 = (7, 6)
+K2 = (6, 5)
+NK2 = 369         # K_CONVFEAT_KERNELS2
+GROUPS = (8, 6, 6)
+ONE = 16384       # K_CONVFEAT_ONE
+BIAS_MAX = 1 << 30
+CONV_MAGIC = b"LRVCONV1"
+KERNEL_SRC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "kernels", "k_convfeat_s16.c")
+
+
+def log(msg):
+    print("train_conv: " + msg, file=sys.stderr, flush=True)
+
+
+def die(msg):
+    log("error: " + msg)
+    sys.exit(1)
+
+
+def read_table(path):
+    """k_convfeat_table from the kernel's source: (369, 2) {input map, output}."""
+    try:
+        with open(path) as f:
+            src = f.read()
+    except OSError as e:
+        die("cannot read %s: %s" % (path, e))
+    m = re.search(r"k_convfeat_table\s*\[K_CONVFEAT_KERNELS2\]\s*\[2\]\s*=\s*\{(.*?)\n\};", src, re.S)
+    if not m:
+        die("%s: no k_convfeat_table" % path)
+    tab = np.array([[int(a), int(b)] for a, b in re.findall(r"\{\s*(\d+)\s*,\s*(\d+)\s*\}", m.group(1))], np.int64)
+    if tab.shape != (NK2, 2) or (np.diff(tab[:, 1] * 64 + tab[:, 0]) <= 0).any():
+        die("%s: k_convfeat_table is not %d sorted entries" % (path, NK2))
+    return tab
+
+
+def log_seed(desc):
+    toks = desc.split()
+    if "seed" in toks and toks.index("seed") + 1 < len(toks) and toks[toks.index("seed") + 1].isdigit():
+        return int(toks[toks.index("seed") + 1])
+    return -1
+
+
+def load_dataset(d):
+    try:
+        with open(os.path.join(d, "meta.json")) as f:
+            meta = json.load(f)
+    except (OSError, ValueError) as e:
+        die("%s: not a dataset (meta.json: %s)" % (d, e))
+    parts = os.path.normpath(os.path.abspath(d)).split(os.sep)
+    ds = {"dir": d, "name": "/".join(parts[-2:]), "meta": meta}
+    for k in ("yuv_q10", "label", "p_q15", "frame_index", "frame_id"):
+        path = os.path.join(d, k + ".npy")
+        try:
+            ds[k] = np.load(path)
+        except (OSError, ValueError) as e:
+            die("%s: %s" % (path, e))
+    n = ds["label"].shape[0]
+    if (ds["yuv_q10"].shape != (n, 3, 12, 25) or ds["yuv_q10"].dtype != np.int16 or ds["p_q15"].shape != (n, 5)
+            or ds["frame_index"].shape != (n,) or ds["frame_id"].ndim != 2 or ds["frame_id"].shape[1] != 5):
+        die("%s: array shapes disagree" % d)
+    if n and ds["label"].max() > CLASSES:
+        die("%s: label out of range" % d)
+    logs = meta.get("logs", [])
+    seeds = np.array([log_seed(lg.get("description", "")) for lg in logs], np.int64)
+    for lg, s in zip(logs, seeds):
+        if s >= 9000:
+            die("%s: log %s is a held-out world (seed %d): never train on it" % (d, lg["name"], s))
+    li = ds["frame_id"][ds["frame_index"], 0]
+    if n and (li.min() < 0 or li.max() >= len(logs)):
+        die("%s: frame_id names a log meta.json does not list" % d)
+    ds["seed"] = seeds[li] if n else np.zeros(0, np.int64)
+    ds["log_index"] = li
+    return ds
+
+
+# ---- the network -------------------------------------------------------------
+
+def round_away_t(x):
+    return torch.sign(x) * torch.floor(torch.abs(x) + 0.5)
+
+
+def ste(x, q):
+    """q in the forward pass, the gradient of x in the backward one."""
+    return x + (q - x).detach()
+
+
+class ConvNet(torch.nn.Module):
+    def __init__(self, mask):
+        super().__init__()
+        self.c1 = torch.nn.ModuleList([torch.nn.Conv2d(1, n, K1) for n in GROUPS])
+        self.c2 = torch.nn.Conv2d(MAPS1, NF, K2)
+        self.head = torch.nn.Linear(NF, CLASSES)
+        self.register_buffer("mask", mask)
+        self.fracs = None          # (w1_frac, w2_frac): the box project() keeps the weights in
+        self.qat = False           # fake-quantised forward pass
+
+    def w1(self):
+        return torch.cat([c.weight for c in self.c1], 0)
+
+    def b1(self):
+        return torch.cat([c.bias for c in self.c1], 0)
+
+    def qparams(self):
+        w1, b1, w2, b2 = self.w1(), self.b1(), self.c2.weight * self.mask, self.c2.bias
+        if not self.qat:
+            return w1, b1, w2, b2
+        f1, f2 = self.fracs
+        s1, s2 = 2.0 ** f1, 2.0 ** f2
+        w1c = torch.clamp(w1, -128 / s1, 127 / s1)
+        w2c = torch.clamp(w2, -128 / s2, 127 / s2)
+        return (ste(w1c, round_away_t(w1c * s1) / s1), ste(b1, round_away_t(b1 * 2.0 ** (10 + f1)) / 2.0 ** (10 + f1)),
+                ste(w2c, round_away_t(w2c * s2) / s2), ste(b2, round_away_t(b2 * 2.0 ** (14 + f2)) / 2.0 ** (14 + f2)))
+
+    def features(self, x):
+        w1, b1, w2, b2 = self.qparams()
+        a = torch.cat([Fn.conv2d(x[:, c:c + 1], w1[o:o + n], b1[o:o + n])
+                       for c, (o, n) in enumerate(zip((0, 8, 14), GROUPS))], 1)
+        if self.qat:
+            a = ste(a, round_away_t(a * ONE) / ONE)
+        a = Fn.max_pool2d(Fn.hardtanh(a), (1, 4))
+        a = Fn.conv2d(a, w2, b2)
+        if self.qat:
+            a = ste(a, round_away_t(a * ONE) / ONE)
+        return Fn.hardtanh(a).flatten(1)
+
+    def forward(self, x):
+        return self.head(self.features(x))
+
+    @torch.no_grad()
+    def project(self):
+        """Keeps the float weights inside the range their scale can store."""
+        f1, f2 = self.fracs
+        for c in self.c1:
+            c.weight.clamp_(-128 / 2.0 ** f1, 127 / 2.0 ** f1)
+        self.c2.weight.clamp_(-128 / 2.0 ** f2, 127 / 2.0 ** f2)
+
+
+def pick_frac(wmax, lo, hi):
+    """Largest f in lo..hi with round(wmax 2^f) <= 127 (lo if none)."""
+    for f in range(hi, lo - 1, -1):
+        if np.floor(wmax * 2.0 ** f + 0.5) <= 127:
+            return f
+    return lo
+
+
+def scores(pred, y):
+    per = [float((pred[y == c] == c).mean()) if (y == c).any() else float("nan") for c in range(CLASSES)]
+    return {"acc": float((pred == y).mean()), "balanced": float(np.nanmean(per)),
+            "lethal": float((np.isin(pred, (2, 3, 4)) == np.isin(y, (2, 3, 4))).mean()), "per": per}
+
+
+def fmt_scores(s):
+    return "5-way %.2f%% (class-balanced %.2f%%), binarised lethal/traversable %.2f%%" % (
+        100 * s["acc"], 100 * s["balanced"], 100 * s["lethal"])
+
+
+@torch.no_grad()
+def predict(net, X, idx, chunk=4096):
+    net.eval()
+    out = [net(X[idx[i:i + chunk]]).argmax(1) for i in range(0, len(idx), chunk)]
+    net.train()
+    return torch.cat(out).numpy() if out else np.zeros(0, np.int64)
+
+
+class Trainer:
+    def __init__(self, net, X, Y, tr, va, cfg):
+        self.net, self.X, self.Y, self.tr, self.va, self.cfg = net, X, Y, tr, va, cfg
+        self.g = torch.Generator()
+        self.g.manual_seed(cfg["seed"])
+        counts = torch.bincount(Y[tr], minlength=CLASSES).double()
+        self.cw = (len(tr) / (CLASSES * torch.clamp(counts, min=1))).float()
+        self.sub = tr[::max(1, len(tr) // 8192)]      # a fixed share of the training windows, for the progress lines
+
+    def run(self, stage, epochs, lr, wd):
+        net, X, Y, tr, cfg = self.net, self.X, self.Y, self.tr, self.cfg
+        opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=wd)
+        for ep in range(epochs):
+            t0 = time.time()
+            for pg in opt.param_groups:
+                pg["lr"] = lr * 0.5 * (1.0 + np.cos(np.pi * ep / epochs))
+            perm = tr[torch.randperm(len(tr), generator=self.g)]
+            flip = torch.rand(len(perm), generator=self.g) < 0.5
+            tot = 0.0
+            for i in range(0, len(perm), cfg["batch"]):
+                b = perm[i:i + cfg["batch"]]
+                x = X[b]
+                if cfg["flip"]:
+                    x = torch.where(flip[i:i + cfg["batch"], None, None, None], x.flip(3), x)
+                loss = Fn.cross_entropy(net(x), Y[b], weight=self.cw)
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+                if net.fracs is not None:
+                    net.project()
+                tot += float(loss) * len(b)
+            st = scores(predict(net, X, self.sub), Y[self.sub].numpy())
+            sv = scores(predict(net, X, self.va), Y[self.va].numpy())
+            log("  %s epoch %2d/%d: loss %.4f; train (%d windows) %s; val %s; %.1f s"
+                % (stage, ep + 1, epochs, tot / len(tr), len(self.sub), fmt_scores(st), fmt_scores(sv),
+                   time.time() - t0))
+        return scores(predict(net, X, self.va), Y[self.va].numpy())
+
+
+# ---- export and the three feature computations ---------------------------------
+
+def export(net, tab):
+    f1, f2 = net.fracs
+    with torch.no_grad():
+        w1 = net.w1().double().numpy()[:, 0]                       # (20, 7, 6)
+        b1 = net.b1().double().numpy()
+        W2 = net.c2.weight.double().numpy()                         # (100, 20, 6, 5)
+        b2 = net.c2.bias.double().numpy()
+    w2 = W2[tab[:, 1], tab[:, 0]]                                   # (369, 6, 5) table order
+    q = {"w1_frac": f1, "w2_frac": f2,
+         "w1": tw.round_away(w1 * 2.0 ** f1).astype(np.int64),
+         "b1": tw.round_away(b1 * 2.0 ** (10 + f1)).astype(np.int64),
+         "w2": tw.round_away(w2 * 2.0 ** f2).astype(np.int64),
+         "b2": tw.round_away(b2 * 2.0 ** (14 + f2)).astype(np.int64)}
+    if q["w1"].min() < -128 or q["w1"].max() > 127 or q["w2"].min() < -128 or q["w2"].max() > 127:
+        die("internal: a quantised weight is outside int8")
+    if np.abs(q["b1"]).max() > BIAS_MAX or np.abs(q["b2"]).max() > BIAS_MAX:
+        die("a bias exceeds K_CONVFEAT_BIAS_MAX at these scales")
+    ref = {"w1": net.w1().detach().numpy()[:, 0].astype(np.float32), "b1": net.b1().detach().numpy().astype(np.float32),
+           "w2": net.c2.weight.detach().numpy()[tab[:, 1], tab[:, 0]].astype(np.float32),
+           "b2": net.c2.bias.detach().numpy().astype(np.float32)}
+    return q, ref
+
+
+def weights_bin(q):
+    b = bytearray(CONV_MAGIC)
+    b += struct.pack("<ii", q["w1_frac"], q["w2_frac"])
+    b += q["w1"].astype(np.int8).tobytes()
+    b += q["b1"].astype("<i4").tobytes()
+    b += q["w2"].astype(np.int8).tobytes()
+    b += q["b2"].astype("<i4").tobytes()
+    return bytes(b)
+
+
+def dense_w2(w2_tab, tab):
+    W = np.zeros((NF, MAPS1) + K2, np.float64)
+    W[tab[:, 1], tab[:, 0]] = w2_tab
+    return torch.from_numpy(W)
+
+
+def layer1_groups(x, w1, b1):
+    return torch.cat([Fn.conv2d(x[:, c:c + 1], w1[o:o + n], b1[o:o + n])
+                      for c, (o, n) in enumerate(zip((0, 8, 14), GROUPS))], 1)
+
+
+@torch.no_grad()
+def int_model(yuv_q10, q, tab, chunk=4096):
+    """Exact k_convfeat_s16 on windows (N, 3, 12, 25) int16 -> (N, 100) int16."""
+    w1 = torch.from_numpy(q["w1"].astype(np.float64))[:, None]
+    b1 = torch.from_numpy(q["b1"].astype(np.float64))
+    w2 = dense_w2(q["w2"].astype(np.float64), tab)
+    b2 = torch.from_numpy(q["b2"].astype(np.float64))
+    s1, s2 = 2.0 ** (q["w1_frac"] - 4), 2.0 ** q["w2_frac"]
+    out = []
+    for i in range(0, yuv_q10.shape[0], chunk):
+        x = torch.from_numpy(yuv_q10[i:i + chunk].astype(np.float64))
+        a = Fn.max_pool2d(layer1_groups(x, w1, b1), (1, 4))           # int32 sums, exact in float64
+        p = torch.clamp(round_away_t(a / s1), -ONE, ONE)
+        a = Fn.conv2d(p, w2, b2)
+        out.append(torch.clamp(round_away_t(a / s2), -ONE, ONE).flatten(1))
+    return torch.cat(out).numpy().astype(np.int16) if out else np.zeros((0, NF), np.int16)
+
+
+@torch.no_grad()
+def float_model(yuv_q10, ref, tab, chunk=4096):
+    """k_convfeat_ref with the float weights, in float64 -> (N, 100) float64."""
+    w1 = torch.from_numpy(ref["w1"].astype(np.float64))[:, None]
+    b1 = torch.from_numpy(ref["b1"].astype(np.float64))
+    w2 = dense_w2(ref["w2"].astype(np.float64), tab)
+    b2 = torch.from_numpy(ref["b2"].astype(np.float64))
+    out = []
+    for i in range(0, yuv_q10.shape[0], chunk):
+        x = torch.from_numpy(yuv_q10[i:i + chunk].astype(np.float64) / 1024.0)
+        a = Fn.max_pool2d(Fn.hardtanh(layer1_groups(x, w1, b1)), (1, 4))
+        out.append(Fn.hardtanh(Fn.conv2d(a, w2, b2)).flatten(1))
+    return torch.cat(out).numpy() if out else np.zeros((0, NF))
+
+
+# ---- output files -----------------------------------------------------------------
+
+def fmt_f(v):
+    s = "%.9g" % float(v)
+    if "e" not in s and "." not in s and "n" not in s:
+        s += ".0"
+    return s + "f"
+
+
+def write_file(path, text):
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def outputs(q, ref, w_q23, b_q23, run, golden):
+    files = {}
+    sha = run["sha256"]
+    ban = lambda fn, what: tw.banner(fn, what, run, GENERATOR)   # noqa: E731
+    what = ["Convolutional feature extractor weights (kernels/k_convfeat_s16.h): the",
+            "params of k_convfeat_s16(&lrv_conv_sup, ...).  Trained supervised (a",
+            "temporary 5-way output layer, not stored), quantisation-aware at the",
+            "scales below; network, data split and rules: the docstring of",
+            "%s." % GENERATOR]
+    files["weights/conv_sup.h"] = (
+        ban("conv_sup.h", what)
+        + "#ifndef LRV_WEIGHTS_CONV_SUP_H\n#define LRV_WEIGHTS_CONV_SUP_H\n\n"
+        + "#include <stddef.h>\n\n#include \"k_convfeat_s16.h\"\n\n"
+        + "#define LRV_CONV_SUP_SHA256 \"%s\"\n\n" % sha
+        + "extern const k_convfeat_weights_t lrv_conv_sup;   /* w1_frac %d, w2_frac %d */\n"
+        % (q["w1_frac"], q["w2_frac"])
+        + "extern const size_t lrv_conv_sup_size;            /* bytes of lrv_conv_sup */\n\n"
+        + "#endif\n")
+    body = [ban("conv_sup.c", what), "#include \"conv_sup.h\"\n\n#include <stdalign.h>\n\n",
+            "alignas(16) const k_convfeat_weights_t lrv_conv_sup = {\n    .w1 = {\n"]
+    for m in range(MAPS1):
+        body.append("        { /* map %d (%s) */\n" % (m, "YUV"[0 if m < 8 else 1 if m < 14 else 2]))
+        for i in range(K1[0]):
+            body.append("            { " + ", ".join("%d" % v for v in q["w1"][m, i]) + " },\n")
+        body.append("        },\n")
+    body.append("    },\n    .b1 = {\n" + tw.c_array(q["b1"], 10, "        ") + "\n    },\n")
+    body.append("    .w1_frac = %d,\n    .w2 = {\n" % q["w1_frac"])
+    for t in range(NK2):
+        body.append("        { /* %d: map %d -> feature %d */ " % (t, run["table"][t][0], run["table"][t][1])
+                    + " ".join("{ " + ", ".join("%d" % v for v in q["w2"][t, i]) + " }," for i in range(K2[0]))
+                    + " },\n")
+    body.append("    },\n    .b2 = {\n" + tw.c_array(q["b2"], 10, "        ") + "\n    },\n")
+    body.append("    .w2_frac = %d,\n};\n\n" % q["w2_frac"])
+    body.append("const size_t lrv_conv_sup_size = sizeof lrv_conv_sup;\n")
+    files["weights/conv_sup.c"] = "".join(body)
+
+    what = ["Default regression weights W0 (Q8.23) of the five logistic regressions",
+            "(kernels/k_logreg_s16.h, classes super-ground, ground, footline, obstacle,",
+            "super-obstacle) over the conv features of conv_sup.c (same training run,",
+            "features by k_convfeat_s16 itself).  Rule: the docstring of %s." % GENERATOR]
+    files["weights/w0_conv.h"] = (
+        ban("w0_conv.h", what)
+        + "#ifndef LRV_WEIGHTS_W0_CONV_H\n#define LRV_WEIGHTS_W0_CONV_H\n\n"
+        + "#include <stddef.h>\n\n#include \"k_logreg_s16.h\"\n\n"
+        + "#define LRV_W0_CONV_SHA256 \"%s\"   /* equals LRV_CONV_SUP_SHA256 of its extractor */\n\n" % sha
+        + "extern const k_logreg_weights_t lrv_w0_conv;   /* Q8.23 */\n"
+        + "extern const size_t lrv_w0_conv_size;          /* bytes of lrv_w0_conv */\n\n"
+        + "#endif\n")
+    body = [ban("w0_conv.c", what), "#include \"w0_conv.h\"\n\n#include <stdalign.h>\n\n",
+            "alignas(16) const k_logreg_weights_t lrv_w0_conv = {\n    .w = {\n"]
+    for c in range(CLASSES):
+        body.append("        { /* %s */\n" % CLASS_NAMES[c] + tw.c_array(w_q23[c], 8, "            ")
+                    + "\n        },\n")
+    body.append("    },\n    .b = { " + ", ".join("%d" % v for v in b_q23) + " },\n};\n\n")
+    body.append("const size_t lrv_w0_conv_size = sizeof lrv_w0_conv;\n")
+    files["weights/w0_conv.c"] = "".join(body)
+
+    g = golden
+    n = len(g["index"])
+    L = ["/* golden_conv_sup.h - GENERATED by %s; do not edit (regenerate it)." % GENERATOR,
+         " *",
+         " * Golden vectors for tests/test_conv_weights.c, from the training run of",
+         " * weights/conv_sup.c and weights/w0_conv.c (GOLDEN_CONV_SHA256): %d validation" % n,
+         " * windows (one per class, then random ones, chosen by the seed; a window whose",
+         " * two best W0 logits are within %g is passed over), as int16 Q5.10" % g["margin"],
+         " * [3][12][25]; their features by k_convfeat_s16 with lrv_conv_sup (this",
+         " * script's integer model, equal to lrv-dataset --features-conv), Q1.14; their",
+         " * features by the float model (k_convfeat_ref with golden_conv_ref_weights, in",
+         " * float64, rounded to float); the float weights themselves; the W0 logits",
+         " * (sum w x + b with lrv_w0_conv's Q8.23 values, float64) and their arg-max.",
+         " *",
+         " * GOLDEN_CONV_REF_MAX_ERR bounds |fixed / 16384 - float| per feature: the",
+         " * largest error over all %d validation windows was %.6f (mean %.6f),"
+         % (g["n_val"], g["max_err"], g["mean_err"]),
+         " * rounded up to the next 1/1024.",
+         " */",
+         "#ifndef LRV_TESTS_GOLDEN_CONV_SUP_H\n#define LRV_TESTS_GOLDEN_CONV_SUP_H\n",
+         "#include <stdint.h>\n\n#include \"k_convfeat_s16.h\"\n#include \"k_logreg_s16.h\"\n",
+         "#define GOLDEN_CONV_SHA256 \"%s\"" % sha,
+         "#define GOLDEN_CONV_N %d" % n,
+         "#define GOLDEN_CONV_REF_MAX_ERR %.10f   /* %d / 1024 */" % (g["bound"] / 1024.0, g["bound"]),
+         "",
+         "/* Validation-split labels (sup_class_t, 1..5) of the windows. */",
+         "static const int golden_conv_label[GOLDEN_CONV_N] = { %s };" % ", ".join("%d" % v for v in g["label"]),
+         "",
+         "static const int16_t golden_conv_windows[GOLDEN_CONV_N][K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * "
+         "K_CONVFEAT_WIN_W] = {"]
+    for k in range(n):
+        L.append("    { /* window %d: %s/yuv_q10.npy[%d], label %d */"
+                 % (k, g["where"][k], g["index"][k], g["label"][k]))
+        L.append(tw.c_array(g["windows"][k].reshape(-1), 25, "        "))
+        L.append("    },")
+    L.append("};\n")
+    L.append("static const int16_t golden_conv_features[GOLDEN_CONV_N][K_CONVFEAT_FEATURES] = {")
+    for k in range(n):
+        L.append("    {\n" + tw.c_array(g["features"][k], 20, "        ") + "\n    },")
+    L.append("};\n")
+    L.append("static const float golden_conv_ref_features[GOLDEN_CONV_N][K_CONVFEAT_FEATURES] = {")
+    for k in range(n):
+        L.append("    {\n" + tw.c_array(g["ref_features"][k], 10, "        ", "%s") + "\n    },")
+    L.append("};\n")
+    L.append("static const double golden_w0_logits[GOLDEN_CONV_N][K_LOGREG_CLASSES] = {")
+    for k in range(n):
+        L.append("    { " + ", ".join("%.17g" % v for v in g["logits"][k]) + " },")
+    L.append("};\n")
+    L.append("static const int golden_w0_argmax[GOLDEN_CONV_N] = { %s };\n" % ", ".join("%d" % v for v in g["argmax"]))
+    L.append("/* The float weights of the training run (latent values of lrv_conv_sup). */")
+    L.append("static const k_convfeat_weights_ref_t golden_conv_ref_weights = {\n    .w1 = {")
+    for m in range(MAPS1):
+        L.append("        {")
+        for i in range(K1[0]):
+            L.append("            { " + ", ".join(fmt_f(v) for v in ref["w1"][m, i]) + " },")
+        L.append("        },")
+    L.append("    },\n    .b1 = {\n" + tw.c_array([fmt_f(v) for v in ref["b1"]], 5, "        ", "%s") + "\n    },")
+    L.append("    .w2 = {")
+    for t in range(NK2):
+        L.append("        { "
+                 + " ".join("{ " + ", ".join(fmt_f(v) for v in ref["w2"][t, i]) + " }," for i in range(K2[0]))
+                 + " },")
+    L.append("    },\n    .b2 = {\n" + tw.c_array([fmt_f(v) for v in ref["b2"]], 5, "        ", "%s")
+             + "\n    },\n};\n")
+    L.append("#endif")
+    files["tests/golden_conv_sup.h"] = "\n".join(L) + "\n"
+    return files
+
+
+def dequantised(q):
+    """The stored integers as the real weights they stand for (exact in float)."""
+    for k in ("b1", "b2"):
+        if np.abs(q[k]).max() >= 1 << 24:
+            die("a bias needs more than float's 24 bits: the float twin of the stored weights would not be exact")
+    return {"w1": (q["w1"] / 2.0 ** q["w1_frac"]).astype(np.float32),
+            "b1": (q["b1"] / 2.0 ** (10 + q["w1_frac"])).astype(np.float32),
+            "w2": (q["w2"] / 2.0 ** q["w2_frac"]).astype(np.float32),
+            "b2": (q["b2"] / 2.0 ** (14 + q["w2_frac"])).astype(np.float32)}
+
+
+def compare(Fi_q14, ref, Xv, yv, net, tab):
+    """Float model with weights ref vs fixed-point features Fi_q14 (int16) on
+    windows Xv, and the temporary output layer's 5-way decisions on both."""
+    Fi = Fi_q14.astype(np.float64) / ONE
+    Ff = float_model(Xv, ref, tab)
+    err = np.abs(Fi - Ff)
+    with torch.no_grad():
+        hw, hb = net.head.weight.double().numpy(), net.head.bias.double().numpy()
+    df, di = np.argmax(Ff @ hw.T + hb, 1), np.argmax(Fi @ hw.T + hb, 1)
+    return {"max": float(err.max()), "mean": float(err.mean()), "changed": float((df != di).mean()),
+            "nchanged": int((df != di).sum()), "float": scores(df, yv), "fixed": scores(di, yv), "err": err, "Ff": Ff,
+            "sat": float((np.abs(Fi) == 1.0).mean())}
+
+
+def pick_golden(y_val, logits, n, margin, rng):
+    """Validation rows: one per class, then random; skipping near-tied W0 logits."""
+    top2 = np.sort(logits, 1)[:, -2:]
+    ok = (top2[:, 1] - top2[:, 0]) > margin
+    chosen = []
+    for c in range(CLASSES):
+        cand = np.nonzero((y_val == c) & ok)[0]
+        if len(cand):
+            chosen.append(int(cand[rng.integers(len(cand))]))
+    rest = np.setdiff1d(np.nonzero(ok)[0], chosen)
+    k = max(0, n - len(chosen))
+    if k and len(rest):
+        chosen += [int(v) for v in rng.choice(rest, min(k, len(rest)), replace=False)]
+    return np.array(sorted(chosen), np.int64)
+
+
+def main():
+    ap = argparse.ArgumentParser(
+        description="Convolutional extractor weights (supervised, quantisation-aware) and W0 over its features, "
+                    "from lrv-dataset directories, as weights/*.c|h (see the module docstring for every rule).")
+    ap.add_argument("datasets", nargs="+", metavar="DATASET_DIR")
+    ap.add_argument("--out", default="weights", help="weights directory (default weights)")
+    ap.add_argument("--tests", default="tests", help="where golden_conv_sup.h goes (default tests)")
+    ap.add_argument("--bin", default="build/bin", help="where lrv-dataset is (default build/bin)")
+    ap.add_argument("--work", default="build/train_work/conv", help="scratch directory (default build/train_work/conv)")
+    ap.add_argument("--check", action="store_true",
+                    help="write into WORK/check and compare with --out and --tests: exit 1 if they differ")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--val-seed", type=int, default=3, help="world seed of the validation split (default 3)")
+    ap.add_argument("--epochs", type=int, default=16)
+    ap.add_argument("--lr", type=float, default=3e-3)
+    ap.add_argument("--wd", type=float, default=1e-4)
+    ap.add_argument("--batch", type=int, default=128)
+    ap.add_argument("--no-flip", action="store_true")
+    ap.add_argument("--w1-frac", default="9", metavar="4..15|auto",
+                    help="w1_frac, fixed before training: |w1| stays within its int8 range throughout (default 9); "
+                         "auto: the largest that fits the stage-1 weights")
+    ap.add_argument("--w2-frac", default="7", metavar="0..15|auto", help="the same for w2_frac (default 7)")
+    ap.add_argument("--qat-epochs", type=int, default=5)
+    ap.add_argument("--qat-lr", type=float, default=2e-4)
+    ap.add_argument("--w0-epochs", type=int, default=1500)
+    ap.add_argument("--w0-lr", type=float, default=0.05)
+    ap.add_argument("--w0-l2", type=float, default=1e-4)
+    ap.add_argument("--golden", type=int, default=8, help="validation windows in the test header (default 8)")
+    a = ap.parse_args()
+    for k, lo in (("w1_frac", 4), ("w2_frac", 0)):
+        v = getattr(a, k)
+        if v == "auto":
+            setattr(a, k, None)
+        elif v.isdigit() and lo <= int(v) <= 15:
+            setattr(a, k, int(v))
+        else:
+            ap.error("--%s must be auto or %d..15, not %r" % (k.replace("_", "-"), lo, v))
+    if (a.w1_frac is None) != (a.w2_frac is None):
+        ap.error("--w1-frac and --w2-frac are both auto or both numbers")
+    t_all = time.time()
+    torch.set_num_threads(1)
+    torch.use_deterministic_algorithms(True)
+    torch.manual_seed(a.seed)
+
+    tab = read_table(KERNEL_SRC)
+    mask = torch.zeros(NF, MAPS1, 1, 1)
+    mask[tab[:, 1], tab[:, 0]] = 1.0
+    dsets = [load_dataset(d) for d in a.datasets]
+    names = [d["name"] for d in dsets]
+    if len(set(names)) != len(names):
+        die("dataset names (last two directory components) must differ: %s" % names)
+    cfg = {"seed": a.seed, "val_seed": a.val_seed, "epochs": a.epochs, "lr": a.lr, "wd": a.wd, "batch": a.batch,
+           "flip": not a.no_flip, "w1_frac": "auto" if a.w1_frac is None else a.w1_frac,
+           "w2_frac": "auto" if a.w2_frac is None else a.w2_frac, "qat_epochs": a.qat_epochs, "qat_lr": a.qat_lr,
+           "optimizer": "adamw, cosine lr",
+           "loss": "class-balanced softmax cross-entropy, temporary Linear(100, 5)",
+           "w0": {"epochs": a.w0_epochs, "lr": a.w0_lr, "l2": a.w0_l2, "target": "hard", "balance": True,
+                  "optimizer": "full-batch adam(0.9,0.999,1e-8)"},
+           "torch": torch.__version__, "threads": 1, "datasets": names}
+    h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
+    h.update(tab.astype("<i4").tobytes())
+    summary, Xs, Ys, Ss, Ps, where = [], [], [], [], [], []
+    for ds in dsets:
+        for k in ("yuv_q10", "label", "p_q15", "frame_index", "frame_id"):
+            h.update(ds["name"].encode() + b"\0" + k.encode() + b"\0")
+            h.update(np.ascontiguousarray(ds[k]).tobytes())
+        sel = np.nonzero(ds["label"] > 0)[0]
+        Xs.append(ds["yuv_q10"][sel])
+        Ys.append(ds["label"][sel].astype(np.int64) - 1)
+        Ss.append(ds["seed"][sel])
+        Ps.append(ds["p_q15"][sel].astype(np.int64))
+        where += [(len(summary), int(i)) for i in sel]
+        cls = np.bincount(ds["label"], minlength=CLASSES + 1)
+        summary.append({"name": ds["name"], "windows": int(ds["label"].shape[0]), "labelled": int(len(sel)),
+                        "class": [int(v) for v in cls], "logs": [lg["name"] for lg in ds["meta"].get("logs", [])],
+                        "val_logs": [lg["name"] for lg, s in zip(ds["meta"].get("logs", []),
+                                                                  [log_seed(lg.get("description", "")) for lg in
+                                                                   ds["meta"].get("logs", [])]) if s == a.val_seed]})
+        log("dataset %s: %d windows, %d labelled (%s); logs %s"
+            % (ds["name"], ds["label"].shape[0], len(sel),
+               " ".join("%s %d" % (nm, v) for nm, v in zip(CLASS_NAMES, cls[1:])), ", ".join(summary[-1]["logs"])))
+    sha = h.hexdigest()
+    Xq = np.concatenate(Xs)
+    Y = np.concatenate(Ys)
+    S = np.concatenate(Ss)
+    Pp = np.concatenate(Ps)
+    is_val = S == a.val_seed
+    tr_np, va_np = np.nonzero(~is_val)[0], np.nonzero(is_val)[0]
+    if len(tr_np) == 0 or len(va_np) == 0:
+        die("need labelled windows on both sides of the split (train %d, validation %d)" % (len(tr_np), len(va_np)))
+    cnt_tr, cnt_va = np.bincount(Y[tr_np], minlength=CLASSES), np.bincount(Y[va_np], minlength=CLASSES)
+    log("%d labelled windows: train %d (%s), validation (seed %d) %d (%s); training hash %s"
+        % (len(Y), len(tr_np), " ".join("%d" % v for v in cnt_tr), a.val_seed, len(va_np),
+           " ".join("%d" % v for v in cnt_va), sha))
+
+    # ---- the network ------------------------------------------------------------
+    X = torch.from_numpy(Xq.astype(np.float32) / 1024.0)
+    Yt = torch.from_numpy(Y)
+    tr, va = torch.from_numpy(tr_np), torch.from_numpy(va_np)
+    net = ConvNet(mask)
+    if a.w1_frac is not None or a.w2_frac is not None:
+        net.fracs = (a.w1_frac, a.w2_frac)
+        net.project()
+        log("scales fixed before training: w1_frac %d, w2_frac %d (w1 in [%.4f, %.4f], w2 in [%.4f, %.4f] throughout)"
+            % (a.w1_frac, a.w2_frac, -128 / 2.0 ** a.w1_frac, 127 / 2.0 ** a.w1_frac, -128 / 2.0 ** a.w2_frac,
+               127 / 2.0 ** a.w2_frac))
+    trainer = Trainer(net, X, Yt, tr, va, {"seed": a.seed, "batch": a.batch, "flip": not a.no_flip})
+    t0 = time.time()
+    log("stage 1 (float): %d epochs, AdamW lr %g cosine, wd %g, batch %d, %s"
+        % (a.epochs, a.lr, a.wd, a.batch, "left-right mirroring" if not a.no_flip else "no mirroring"))
+    float_val = trainer.run("float", a.epochs, a.lr, a.wd)
+    if net.fracs is None:
+        with torch.no_grad():
+            m1, m2 = float(net.w1().abs().max()), float((net.c2.weight * mask).abs().max())
+        net.fracs = (pick_frac(m1, 4, 15), pick_frac(m2, 0, 15))
+        log("scales from the stage-1 weights: max|w1| %.4f -> w1_frac %d, max|w2| %.4f -> w2_frac %d"
+            % (m1, net.fracs[0], m2, net.fracs[1]))
+        net.project()
+    q1, ref1 = export(net, tab)
+    ptq = compare(int_model(Xq[va_np], q1, tab), ref1, Xq[va_np], Y[va_np], net, tab)
+    log("post-training quantisation of the stage-1 network, validation: float vs k_convfeat_s16 integer model max "
+        "|error| %.5f, mean %.5f; 5-way decision changed on %.2f%%; float %s; fixed %s"
+        % (ptq["max"], ptq["mean"], 100 * ptq["changed"], fmt_scores(ptq["float"]), fmt_scores(ptq["fixed"])))
+    net.qat = True
+    log("stage 2 (quantisation-aware): %d epochs, lr %g cosine" % (a.qat_epochs, a.qat_lr))
+    qat_val = trainer.run("qat", a.qat_epochs, a.qat_lr, a.wd)
+    t_train = time.time() - t0
+    log("training: %.1f s; validation after stage 1 (float): %s; after stage 2 (fake-quantised): %s"
+        % (t_train, fmt_scores(float_val), fmt_scores(qat_val)))
+    q, ref = export(net, tab)
+    del X
+
+    # ---- features: integer model, C kernel, float model --------------------------
+    os.makedirs(a.work, exist_ok=True)
+    wbin = os.path.join(a.work, "conv_sup.bin")
+    with open(wbin, "wb") as f:
+        f.write(weights_bin(q))
+    exe = os.path.join(a.bin, "lrv-dataset")
+    if not os.access(exe, os.X_OK):
+        die("%s not found (build it first)" % exe)
+    t0 = time.time()
+    parts = []
+    for k, ds in enumerate(dsets):
+        fpath = os.path.join(a.work, ds["name"].replace("/", "_") + ".feat_conv.npy")
+        r = subprocess.run([exe, "--features-conv", wbin, os.path.join(ds["dir"], "yuv_q10.npy"), "-o", fpath],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        if r.returncode:
+            die("lrv-dataset --features-conv failed on %s: %s" % (ds["dir"], r.stderr.strip()))
+        f = np.load(fpath)
+        if f.shape != (ds["label"].shape[0], NF) or f.dtype != np.int16:
+            die("%s: unexpected feature array %s %s" % (fpath, f.dtype, f.shape))
+        parts.append(f[ds["label"] > 0])
+    F_c = np.concatenate(parts)
+    t_c = time.time() - t0
+    t0 = time.time()
+    F_i = int_model(Xq, q, tab)
+    t_i = time.time() - t0
+    ndiff = int((F_i != F_c).any(1).sum())
+    if ndiff:
+        die("the integer model and k_convfeat_s16 differ on %d of %d windows" % (ndiff, len(F_c)))
+    log("features: k_convfeat_s16 (lrv-dataset --features-conv) on every window in %.1f s; the integer model "
+        "equals it exactly on all %d labelled windows (%.1f s)" % (t_c, len(F_c), t_i))
+    lat = compare(F_c[va_np], ref, Xq[va_np], Y[va_np], net, tab)
+    deq = compare(F_c[va_np], dequantised(q), Xq[va_np], Y[va_np], net, tab)
+    fixed_val = lat["fixed"]
+    for what, c in (("the trained float weights", lat), ("the stored weights in float (int / 2^frac)", deq),
+                    ("post-training quantisation of the stage-1 network", ptq)):
+        log("validation, float model (%s) vs fixed point: max |error| %.6f, mean %.6f (of 1.0; %.1f and %.2f LSB); "
+            "5-way decision of the temporary output layer changed on %.3f%% (%d of %d windows); float %s; fixed %s"
+            % (what, c["max"], c["mean"], c["max"] * ONE, c["mean"] * ONE, 100 * c["changed"], c["nchanged"],
+               len(va_np), fmt_scores(c["float"]), fmt_scores(c["fixed"])))
+    log("%.1f%% of the validation features are saturated (+-1)" % (100 * lat["sat"]))
+    F_f_val, err = lat["Ff"], lat["err"]
+    with open(os.path.join(a.work, "conv_float.npz"), "wb") as f:
+        np.savez(f, **{"ref_" + k: v for k, v in ref.items()}, **{"q_" + k: np.asarray(v) for k, v in q.items()},
+                 **{"stage1_" + k: v for k, v in ref1.items()})
+
+    # ---- W0 -----------------------------------------------------------------------
+    Ftr = F_c[tr_np].astype(np.float64) / ONE
+    log("W0: %d training windows, %d epochs full-batch Adam lr %g, L2 %g (train_weights.train_w0)"
+        % (len(tr_np), a.w0_epochs, a.w0_lr, a.w0_l2))
+    t0 = time.time()
+    w, b = tw.train_w0(Ftr, Y[tr_np], Pp[tr_np], {"epochs": a.w0_epochs, "lr": a.w0_lr, "l2": a.w0_l2,
+                                                  "target": "hard", "balance": True})
+    t_w0 = time.time() - t0
+    lim = float(1 << 30)
+    w_q23 = np.clip(tw.round_away(w * 2.0 ** 23), -lim, lim).astype(np.int64)
+    b_q23 = np.clip(tw.round_away(b * 2.0 ** 23), -lim, lim).astype(np.int64)
+    nclamp = int((np.abs(w_q23) >= lim).sum() + (np.abs(b_q23) >= lim).sum())
+    Wq, bq = w_q23 / 2.0 ** 23, b_q23 / 2.0 ** 23
+    w0_tr = scores(np.argmax(Ftr @ Wq.T + bq, 1), Y[tr_np])
+    logits_val = F_c[va_np].astype(np.float64) / ONE @ Wq.T + bq
+    w0_va = scores(np.argmax(logits_val, 1), Y[va_np])
+    log("W0: %.1f s; |w| max %.3f, |b| max %.3f, %d clamped at +-128"
+        % (t_w0, np.abs(w).max(), np.abs(b).max(), nclamp))
+    log("W0 (stored weights, arg-max of the 5 regressions): train %s; validation %s" % (fmt_scores(w0_tr),
+                                                                                        fmt_scores(w0_va)))
+    for c in range(CLASSES):
+        log("  %-15s validation %5d windows  %.2f%% correct" % (CLASS_NAMES[c], cnt_va[c], 100 * w0_va["per"][c]))
+
+    # ---- golden vectors -------------------------------------------------------------
+    rng = np.random.default_rng(a.seed)
+    margin = 1e-3
+    gi = pick_golden(Y[va_np], logits_val, a.golden, margin, rng)
+    rows = va_np[gi]
+    bound = int(np.ceil(err.max() * 1024.0 + 1e-9))
+    golden = {"index": [where[r][1] for r in rows], "where": [summary[where[r][0]]["name"] for r in rows],
+              "label": [int(Y[r]) + 1 for r in rows], "windows": Xq[rows], "features": F_c[rows],
+              "ref_features": [[fmt_f(np.float32(v)) for v in row] for row in F_f_val[gi]],
+              "logits": logits_val[gi], "argmax": np.argmax(logits_val[gi], 1), "margin": margin,
+              "n_val": len(va_np), "max_err": float(err.max()), "mean_err": float(err.mean()), "bound": max(bound, 1)}
+    gerr = np.abs(F_c[rows].astype(np.float64) / ONE - F_f_val[gi]).max()
+    log("golden: %d validation windows (labels %s), their float-vs-fixed max error %.6f; bound %d/1024"
+        % (len(rows), golden["label"], gerr, golden["bound"]))
+
+    def pct(v):
+        return "%.1f%%" % (100 * v)
+
+    extra = ["split: validation = the logs of world seed %d (%s): %d labelled windows (%s); training: the other logs, "
+             "%d labelled windows (%s)" % (a.val_seed, ", ".join(sum((s["val_logs"] for s in summary), [])), len(va_np),
+                                           ", ".join("%s %d" % (CLASS_NAMES[c], cnt_va[c]) for c in range(CLASSES)),
+                                           len(tr_np),
+                                           ", ".join("%s %d" % (CLASS_NAMES[c], cnt_tr[c]) for c in range(CLASSES))),
+             "quantisation: w1_frac %d, w2_frac %d (%s; largest int8 taps |w1| %d, |w2| %d); biases "
+             "|b1| <= %d, |b2| <= %d LSB" % (q["w1_frac"], q["w2_frac"],
+                                            "fixed before training" if a.w1_frac is not None else
+                                            "from the stage-1 weights", int(np.abs(q["w1"]).max()),
+                                            int(np.abs(q["w2"]).max()), int(np.abs(q["b1"]).max()),
+                                            int(np.abs(q["b2"]).max())),
+             "validation, temporary 5-way layer: float model after stage 1 %s, %s class-balanced, %s binarised "
+             "(classes 3-5 vs 1-2); k_convfeat_s16 features %s, %s class-balanced, %s binarised"
+             % (pct(float_val["acc"]), pct(float_val["balanced"]), pct(float_val["lethal"]), pct(fixed_val["acc"]),
+                pct(fixed_val["balanced"]), pct(fixed_val["lethal"])),
+             "float model vs k_convfeat_s16 on the validation windows (max, mean |error| of 1.0; share of "
+             "5-way decisions changed): the trained float weights %.5f, %.5f, %.2f%%; the stored weights as reals "
+             "(int / 2^frac: the "
+             "kernel's own rounding only) %.6f, %.6f, %.2f%%; post-training quantisation of the stage-1 float network "
+             "(before stage 2) %.5f, %.5f, %.2f%%"
+             % (lat["max"], lat["mean"], 100 * lat["changed"], deq["max"], deq["mean"], 100 * deq["changed"],
+                ptq["max"], ptq["mean"], 100 * ptq["changed"]),
+             "W0 over k_convfeat_s16 features (stored weights, arg-max of the 5 regressions): train %s, %s "
+             "class-balanced, %s binarised; validation %s, %s class-balanced, %s binarised; validation per class: %s"
+             % (pct(w0_tr["acc"]), pct(w0_tr["balanced"]), pct(w0_tr["lethal"]), pct(w0_va["acc"]),
+                pct(w0_va["balanced"]), pct(w0_va["lethal"]),
+                ", ".join("%s %s" % (CLASS_NAMES[c], pct(w0_va["per"][c])) for c in range(CLASSES)))]
+    run = {"datasets": summary, "config": cfg, "sha256": sha, "extra": extra, "table": tab.tolist()}
+    files = outputs(q, ref, w_q23, b_q23, run, golden)
+    dest = {"weights": a.out, "tests": a.tests}
+    if a.check:
+        dest = {"weights": os.path.join(a.work, "check", "weights"), "tests": os.path.join(a.work, "check", "tests")}
+    written = []
+    for name, text in sorted(files.items()):
+        top, base = name.split("/")
+        path = os.path.join(dest[top], base)
+        write_file(path, text)
+        written.append(path)
+    log("wrote %s in %.1f s total" % (", ".join(written), time.time() - t_all))
+    if a.check:
+        diff = []
+        for name in sorted(files):
+            top, base = name.split("/")
+            try:
+                with open(os.path.join({"weights": a.out, "tests": a.tests}[top], base)) as f1:
+                    if f1.read() != files[name]:
+                        diff.append(name)
+            except OSError:
+                diff.append(name)
+        if diff:
+            log("check: %s differ from this data and configuration" % ", ".join(diff))
+            return 1
+        log("check: %s and %s are what this data and configuration give" % (a.out, a.tests))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
