@@ -268,10 +268,6 @@ $(OUT)/tests/test_host_%: $(OUT)/obj/tests/test_host_%.o $(call obj,$(TEST_SUPPO
 # Host programs link the C++ OpenCV shim, so they link with g++.
 HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(LIBS_HOST)
 
-# lrv-replay picks the conv weights up when they exist (__has_include): rebuild
-# it when they appear (its .d file cannot name a header that did not exist).
-$(OUT)/obj/platform/tools/lrv_replay_main.o: $(wildcard weights/conv_sup.h weights/w0_conv.h)
-
 $(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)

@@ -140,17 +140,21 @@ L += ["Error: binarised (footline, obstacle, super-obstacle = lethal) against th
       "horizontal range. Coverage: scored pixels / all ground-truth pixels; the 0-12 m band is mostly ground "
       "closer than the pyramid's nearest row (about 4 m), which no window reaches. Stereo labels: each labelled "
       "window's label over the central w/2 x h/2 tile of the rectangle the supervisor labelled, each pixel once; "
-      "'classifier there' is the classifier on exactly those pixels. Figures are error (pixels behind it).", "",
+      "'classifier there' is the classifier on exactly those pixels. Two references on the classifier's own "
+      "pixels: 'floor', every window painted with the ground-truth majority of its pixels (the least error any "
+      "one-class-per-window output has under this painting), and 'all trav.', every covered pixel called "
+      "traversable (the lethal share). Figures are error (pixels behind it).", "",
       "| run | frame-eyes (supervised) | GT pixels | error | coverage | " + " | ".join(bands) +
-      " | stereo labels | label coverage | classifier there | ms/frame |",
-      "|---|---|---:|---:|---:|" + "---:|" * len(bands) + "---:|---:|---:|---:|"]
+      " | stereo labels | label coverage | classifier there | floor | all trav. | ms/frame |",
+      "|---|---|---:|---:|---:|" + "---:|" * len(bands) + "---:|---:|---:|---:|---:|---:|"]
 for n in runs:
     j = ld(n)
     cells = [fig(j["error_by_band"][b], j["pixels_by_band"][b]) for b in bands]
     L.append(f"| {n} | {j['frames']} ({j['frames_supervised']}) | {j['gt_pixels']} | "
              f"{fig(j['error_overall'], j['pixels'])} | {pct(j['coverage'])} | " + " | ".join(cells) +
              f" | {fig(j['stereo_label_error'], j['stereo_label_pixels'])} | {pct(j['stereo_label_coverage'])} | "
-             f"{pct(j['classifier_error_on_label_pixels'])} | {j['ms_per_frame_median']:.1f} |")
+             f"{pct(j['classifier_error_on_label_pixels'])} | {pct(j['error_floor'])} | "
+             f"{pct(j['error_all_traversable'])} | {j['ms_per_frame_median']:.1f} |")
 L += ["", "Coverage by band (classifier / stereo labels) and ground-truth pixels per band:", "",
       "| run | " + " | ".join(bands) + " |", "|---|" + "---:|" * len(bands)]
 for n in runs:

@@ -14,8 +14,8 @@ void sl_cfg_default(sl_cfg_t *cfg)
     sup_cfg_default(&cfg->sup);
     pyr_cfg_default(&cfg->pyr);
     cfg->features = SL_FEATURES_CONV;
-    cfg->sgd.lr_q31 = INT32_C(1) << 25;       /* 2^-6, provisional */
-    cfg->sgd.decay_q31 = INT32_C(1) << 15;    /* 2^-16, provisional */
+    cfg->sgd.lr_q31 = INT32_C(1) << 27;       /* 2^-4 (tuned on training worlds, slowloop.h) */
+    cfg->sgd.decay_q31 = INT32_C(1) << 15;    /* 2^-16 */
     cfg->fixed_w0 = 0;
     cfg->ring_cap = SL_RING_CAP;
     cfg->expire_frames = SL_EXPIRE_FRAMES;

@@ -617,6 +617,8 @@ static void test_sl_golden(void **state)
     make_w0(1);
     sl_cfg_t cfg;
     cfg_for(&cfg, SL_FEATURES_CONV);
+    cfg.sgd.lr_q31 = INT32_C(1) << 25;    /* the hash was taken at 2^-6, 2^-16: pinned, not the default */
+    cfg.sgd.decay_q31 = INT32_C(1) << 15;
     init_with(&cfg);
     uint32_t h = 2166136261u;
     for (int f = 0; f < 3; f++) {

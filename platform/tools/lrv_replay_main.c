@@ -31,23 +31,15 @@
 #include "w0_rbf.h"
 
 /* The trained conv extractor and its W0 (weights/conv_sup.h, w0_conv.h,
- * made by scripts/train_conv.py): used when the tree has them. */
-#if defined(__has_include)
-#if __has_include("conv_sup.h") && __has_include("w0_conv.h")
+ * made by scripts/train_conv.py). */
 #include "conv_sup.h"
 #include "w0_conv.h"
-#define LRV_REPLAY_HAVE_CONV 1
-#endif
-#endif
-#ifndef LRV_REPLAY_HAVE_CONV
-#define LRV_REPLAY_HAVE_CONV 0
-#endif
 
 #define PROG "lrv-replay"
 #define W LRV_RP_W
 #define H LRV_RP_H
 #define CAP_H 22   /* caption line under the triptych */
-#define DEFAULT_FEATURES SL_FEATURES_RBF
+#define DEFAULT_FEATURES SL_FEATURES_CONV
 
 static const char *k_def_error =
     "binarised (footline, obstacle, super-obstacle = lethal; ground, super-ground = traversable) against the "
@@ -80,8 +72,8 @@ static void usage(FILE *f)
             "error by distance band (0-12, 12-30, 30-60, 60-100, 100+ m) beside the error of the\n"
             "stereo labels, and with several logs the adaptation at each change of log.\n"
             "\n"
-            "  --features F   rbf or conv (default %s; conv needs weights/conv_sup.h and\n"
-            "                 w0_conv.h, %s)\n"
+            "  --features F   conv (default: the supervised convnet of weights/conv_sup.c) or\n"
+            "                 rbf (100 k-means centres, weights/rbf_centres.c), each with its W0\n"
             "  --fixed-w0     keep the default weights W0: no online learning\n"
             "  --lr K         SGD learning rate 2^-K per sample (K 1..30; default the slow loop's)\n"
             "  --decay K      weight decay toward W0 2^-K per trained sample (K 1..30; default the\n"
@@ -111,9 +103,9 @@ static void usage(FILE *f)
             "  adaptation: pre-change level = median error of the last 5 evaluated frames before the\n"
             "    change, own level = median of the new log's last 5; frames until back = frames after\n"
             "    the change before the first one within 1.2x of the level (0: at once), 'never' when\n"
-            "    none is; 'sustained' = the first of 3 consecutive frames within.\n",
-            DEFAULT_FEATURES == SL_FEATURES_CONV ? "conv" : "rbf",
-            LRV_REPLAY_HAVE_CONV ? "which this build has" : "which this build does not have");
+            "    none is; 'sustained' = the first of 3 consecutive frames within.\n"
+            "  references: the painting's floor (each window its pixels' ground-truth majority) and\n"
+            "    the error of calling every covered pixel traversable, on the classifier's pixels.\n");
 }
 
 typedef struct {
@@ -181,11 +173,6 @@ static int parse_args(int argc, char **argv, opts_t *o)
         }
     }
     if (!o->n_logs) { fprintf(stderr, PROG ": no LOG given (see --help)\n"); return -1; }
-    if (o->features == SL_FEATURES_CONV && !LRV_REPLAY_HAVE_CONV) {
-        fprintf(stderr, PROG ": --features conv: no trained conv weights in this build (weights/conv_sup.h and "
-                        "weights/w0_conv.h are missing); use --features rbf\n");
-        return -1;
-    }
     return 0;
 }
 
@@ -555,10 +542,8 @@ int main(int argc, char **argv)
         cfg.rbf = &g_rbf;
         cfg.w0 = &lrv_w0_rbf;
     } else {
-#if LRV_REPLAY_HAVE_CONV
         cfg.conv = &lrv_conv_sup;
         cfg.w0 = &lrv_w0_conv;
-#endif
     }
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");
