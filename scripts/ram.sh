@@ -11,8 +11,8 @@ echo "# Static RAM of one eye's slow loop"
 echo
 echo "size(1) of platform/ram/lrv_ram_image.c (sl_init + sl_step on the conv extractor, linked"
 echo "against the flight library only) minus the same image without the slow loop.  The"
-echo "image's own 512x384 stereo pair (589,824 B of .bss) is subtracted: frames are the"
-echo "transport's.  .rodata (weights, tables) is flash on a flight target, listed apart."
+echo "image's own 512x384 stereo pair (g_pair, 1,179,648 B of .bss) is subtracted: frames are"
+echo "the transport's.  .rodata (weights, tables) is flash on a flight target, listed apart."
 echo
 echo "| target | .data | .bss | .data + .bss | .rodata |"
 echo "|---|---:|---:|---:|---:|"
@@ -25,7 +25,10 @@ for t in host aarch64 i686; do
   [[ $t == host ]] || sz=$t-linux-gnu-size
   sec() { "$sz" -A "$1" | awk -v s="$2" '$1 == s {print $2}'; }
   d=$(( $(sec "$img" .data) - $(sec "$base" .data) ))
-  b=$(( $(sec "$img" .bss) - $(sec "$base" .bss) - 589824 ))
+  nmt=nm
+  [[ $t == host ]] || nmt=$t-linux-gnu-nm
+  pair=$("$nmt" -S -t d "$img" | awk '$4 == "g_pair" {print $2 + 0}')
+  b=$(( $(sec "$img" .bss) - $(sec "$base" .bss) - ${pair:-0} ))
   r=$(( $(sec "$img" .rodata) - $(sec "$base" .rodata) ))
   awk -v t="$t" -v d="$d" -v b="$b" -v r="$r" \
     'BEGIN { printf "| %s | %d | %d | %d (%.2f MiB) | %d |\n", t, d, b, d + b, (d + b) / 1048576, r }'
