@@ -20,6 +20,7 @@ void sl_cfg_default(sl_cfg_t *cfg)
     cfg->ring_cap = SL_RING_CAP;
     cfg->expire_frames = SL_EXPIRE_FRAMES;
     cfg->plane_hold_frames = 10;
+    cfg->label_max_range_m = 15.0f;            /* slowloop.h */
     cfg->default_plane.n[2] = 1.0f;
     cfg->default_plane.d = 0.0f;
 }
@@ -37,6 +38,7 @@ const char *sl_cfg_check(const sl_cfg_t *cfg)
     if (cfg->ring_cap < 1 || cfg->ring_cap > SL_RING_CAP) return "ring_cap";
     if (cfg->expire_frames < 1 || cfg->expire_frames > SL_MAX_EXPIRE) return "expire_frames";
     if (cfg->plane_hold_frames < 0 || cfg->plane_hold_frames > 1000) return "plane_hold_frames";
+    if (!(cfg->label_max_range_m >= 0.0f && cfg->label_max_range_m <= 1000.0f)) return "label_max_range_m";
     for (int i = 0; i < 3; i++)
         if (!isfinite(cfg->default_plane.n[i])) return "default_plane";
     if (!isfinite(cfg->default_plane.d)) return "default_plane";
@@ -313,6 +315,12 @@ static lrv_status_t add_samples(sl_state_t *s, sl_out_t *out)
         if (cls < 1 || cls > SUP_CLASSES) continue;
         out->n_labelled++;
         if (win[i].flags & PYR_WIN_OFF_IMAGE) continue;
+        if (s->cfg.label_max_range_m > 0.0f) {
+            /* only windows whose centre ground point is within stereo's reliable range train */
+            if (win[i].flags & (PYR_WIN_CENTRE_NO_GROUND | PYR_WIN_CENTRE_FAR)) continue;
+            const float x = win[i].centre[0], y = win[i].centre[1];
+            if (!(x * x + y * y <= s->cfg.label_max_range_m * s->cfg.label_max_range_m)) continue;
+        }
         ring_push(s, cls, s->feat[i], &s->lab[i]);
         out->n_added[cls - 1]++;
     }

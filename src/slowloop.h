@@ -31,9 +31,11 @@
  *     window's image rectangle (rect, with w and h capped at
  *     K_GAUSS_MAX_TAPS around the same centre, the supervisor's limit).
  *     Windows flagged PYR_WIN_OFF_IMAGE never give samples (their pixels
- *     are mostly replicated border).  Every other window with a label
- *     (cls != SUP_NONE) enters the ring buffer of its class with its
- *     feature vector, label, p vector (Q15) and frame number.
+ *     are mostly replicated border), nor do windows whose centre ground
+ *     point is beyond cfg.label_max_range_m (15 m by default) or off the
+ *     plane.  Every other window with a label (cls != SUP_NONE) enters the
+ *     ring buffer of its class with its feature vector, label, p vector
+ *     (Q15) and frame number.  out->n_labelled counts every labelled window.
  *  6. Expiry and capacity: frames are numbered by sl_step calls that pass
  *     argument checks (0, 1, ...).  A sample added at frame f is live in
  *     frames f .. f + expire_frames - 1 and is removed at the start of frame
@@ -126,6 +128,8 @@ typedef struct {
     int ring_cap;                    /* 1..SL_RING_CAP (default 1000) */
     int expire_frames;               /* 1..SL_MAX_EXPIRE (default 20) */
     int plane_hold_frames;           /* 0..1000: frames a supervised plane 0 is reused (default 10) */
+    float label_max_range_m;         /* > 0: only windows whose centre ground point is within this
+                                        horizontal range give samples; 0 none (0..1000; default 15) */
     k_plane_t default_plane;         /* when no supervised plane is held (default z = 0) */
 } sl_cfg_t;
 
@@ -137,7 +141,10 @@ typedef struct {
  * 17.7%, scrub 38.8%, park 9.3%, against 40.6, 24.9, 17.7, 39.9, 9.8%);
  * 2^-8, 2^-10 and decays 2^-12, 2^-20 were worse; 2^-3 was within a point
  * (forest 37.6, hills 24.9, meadow 17.6; scrub, park not run) and 2^-4 was
- * kept as the smaller step;
+ * kept as the smaller step; label_max_range_m 15 m (sup's max_range_m:
+ * beyond it a window's label rests on the few stereo points it has left),
+ * chosen the same way: summed error over the five logs 111.5 points at
+ * 15 m, 117.2 at 9 or 12 m (row 0 only), 123.0 at 25 m, 130.1 with no limit;
  * ring_cap 1000, expire 20, hold 10, default plane n = (0, 0, 1), d = 0;
  * weight pointers NULL and sup.cam zeroed: the caller fills them in. */
 void sl_cfg_default(sl_cfg_t *cfg);

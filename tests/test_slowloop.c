@@ -275,13 +275,20 @@ static void test_sl_samples_enter_buffers(void **state)
         assert_int_equal(n_out, row->n_windows);
         assert_memory_equal(feat, g_s.feat[row->first_window], (size_t)n_out * 100 * sizeof(int16_t));
     }
-    int seen[6] = { 0 }, labelled = 0, lethal = 0;
+    int seen[6] = { 0 }, labelled = 0, lethal = 0, beyond = 0;
+    assert_true(cfg.label_max_range_m == 15.0f);
     for (int i = 0; i < n_tab; i++) {
         const int c = lab[i].cls;
         assert_int_equal(g_out.pts[i].label, c);
         if (c == SUP_NONE) continue;
         labelled++;
         if (win[i].flags & PYR_WIN_OFF_IMAGE) continue;
+        /* windows whose centre ground point is beyond 15 m (or off the plane) give no sample */
+        const float x = win[i].centre[0], y = win[i].centre[1];
+        if ((win[i].flags & (PYR_WIN_CENTRE_NO_GROUND | PYR_WIN_CENTRE_FAR)) || !(x * x + y * y <= 225.0f)) {
+            beyond++;
+            continue;
+        }
         lethal += sup_class_lethal(c) == 1;
         const sl_sample_t *sm = sl_ring_sample(&g_s, c, seen[c]++);
         assert_non_null(sm);
@@ -301,8 +308,9 @@ static void test_sl_samples_enter_buffers(void **state)
         assert_null(sl_ring_sample(&g_s, c, seen[c]));
         total += seen[c];
     }
-    print_message("box frame 0: %d windows, %d labelled, samples sg %d g %d f %d o %d so %d (%d lethal)\n", n_tab,
-                  labelled, seen[1], seen[2], seen[3], seen[4], seen[5], lethal);
+    print_message("box frame 0: %d windows, %d labelled (%d beyond 15 m), samples sg %d g %d f %d o %d so %d "
+                  "(%d lethal)\n", n_tab, labelled, beyond, seen[1], seen[2], seen[3], seen[4], seen[5], lethal);
+    assert_true(beyond > 0);
     assert_true(seen[1] + seen[2] >= 10);
     assert_true(lethal >= 2);
     assert_int_equal(g_out.conf_samples, total);
@@ -412,6 +420,7 @@ static void test_sl_learns(void **state)
     uint16_t conf0 = 0;
     cfg.sgd.lr_q31 = INT32_C(1) << 27;    /* 2^-4: the random features spread only ~0.1 */
     cfg.sgd.decay_q31 = INT32_C(1) << 15; /* 2^-16 */
+    cfg.label_max_range_m = 0.0f;         /* every labelled window, so the super-obstacle buffer fills */
     init_with(&cfg);
     for (int f = 0; f < NF; f++) {
         assert_int_equal(step(g_l, g_r), LRV_OK);
@@ -619,6 +628,7 @@ static void test_sl_golden(void **state)
     cfg_for(&cfg, SL_FEATURES_CONV);
     cfg.sgd.lr_q31 = INT32_C(1) << 25;    /* the hash was taken at 2^-6, 2^-16: pinned, not the default */
     cfg.sgd.decay_q31 = INT32_C(1) << 15;
+    cfg.label_max_range_m = 0.0f;
     init_with(&cfg);
     uint32_t h = 2166136261u;
     for (int f = 0; f < 3; f++) {

@@ -37,6 +37,7 @@ static lrv_status_t init_eye(lrv_rp_run_t *r, int eye, const sup_cam_t *cam)
     cfg.w0 = r->cfg.w0;
     if (r->cfg.lr_q31 > 0) cfg.sgd.lr_q31 = r->cfg.lr_q31;
     if (r->cfg.decay_q31 > 0) cfg.sgd.decay_q31 = r->cfg.decay_q31;
+    if (r->cfg.label_max_m > 0.0f) cfg.label_max_range_m = r->cfg.label_max_m;
     const char *bad = sl_cfg_check(&cfg);
     if (!bad) bad = sup_cfg_check(&cfg.sup);
     if (!bad) bad = pyr_cfg_check(&cfg.pyr);

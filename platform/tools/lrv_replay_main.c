@@ -78,6 +78,8 @@ static void usage(FILE *f)
             "  --lr K         SGD learning rate 2^-K per sample (K 1..30; default the slow loop's)\n"
             "  --decay K      weight decay toward W0 2^-K per trained sample (K 1..30; default the\n"
             "                 slow loop's)\n"
+            "  --label-max M  only windows whose centre ground point is within M metres train\n"
+            "                 (default the slow loop's)\n"
             "  --eye E        left, right or both (default both)\n"
             "  --frames N     at most N frames per eye of each log (default: all)\n"
             "  --png DIR      per frame DIR/<eye>-<frame>.png (several logs: DIR/<log#>-<eye>-<frame>.png):\n"
@@ -114,6 +116,7 @@ typedef struct {
     const char *png, *json;
     int features, fixed_w0, eye_mask, max_frames, quiet, png_every;
     int lr_log2, decay_log2;          /* 0: default */
+    int label_max_m;                  /* 0: default */
 } opts_t;
 
 static int parse_args(int argc, char **argv, opts_t *o)
@@ -131,7 +134,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
         else if (!strcmp(a, "--png") || !strcmp(a, "--json") || !strcmp(a, "--eye") || !strcmp(a, "--frames") ||
                  !strcmp(a, "--features") || !strcmp(a, "--png-every") || !strcmp(a, "--lr") ||
-                 !strcmp(a, "--decay")) {
+                 !strcmp(a, "--decay") || !strcmp(a, "--label-max")) {
             if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
             i++;
             if (!strcmp(a, "--png")) o->png = v;
@@ -160,6 +163,10 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 if (!strcmp(a, "--frames")) o->max_frames = (int)n;
                 else if (!strcmp(a, "--lr")) o->lr_log2 = (int)n;
                 else if (!strcmp(a, "--decay")) o->decay_log2 = (int)n;
+                else if (!strcmp(a, "--label-max")) {
+                    if (n > 1000) { fprintf(stderr, PROG ": --label-max takes metres, 1..1000, not '%s'\n", v); return -1; }
+                    o->label_max_m = (int)n;
+                }
                 else o->png_every = (int)n;
             }
         } else if (a[0] == '-' && a[1]) {
@@ -534,6 +541,7 @@ int main(int argc, char **argv)
     cfg.max_frames = o.max_frames;
     if (o.lr_log2) cfg.lr_q31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
     if (o.decay_log2) cfg.decay_q31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
+    cfg.label_max_m = (float)o.label_max_m;
     if (o.features == SL_FEATURES_RBF) {
         if (k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf) != LRV_OK) {
             fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
