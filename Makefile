@@ -268,6 +268,9 @@ $(OUT)/tests/test_host_%: $(OUT)/obj/tests/test_host_%.o $(call obj,$(TEST_SUPPO
 # Host programs link the C++ OpenCV shim, so they link with g++.
 HOST_LINK = $(CXX) $(LDFLAGS) $^ -o $@ $(LIBS_PLAT) $(LIBS_HOST)
 
+# The timing fixture uses the trained conv weights when the tree has them (__has_include).
+$(OUT)/obj/platform/timing/lrv_timing_convweights.o: $(wildcard weights/conv_sup.h weights/w0_conv.h)
+
 $(BIN)/lrv-log: $(OUT)/obj/platform/log/lrv_log_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)

@@ -1,6 +1,10 @@
 /* k_convfeat_s16.c - convolutional feature extractor over a pyramid row;
- * see k_convfeat_s16.h for the network, formats and rounding. */
+ * see k_convfeat_s16.h for the network, formats and rounding.  The
+ * argument checks, the portable C path and the run-time choice of a SIMD
+ * path (k_convfeat_s16_{sse2,avx2,neon}.c, k_convfeat_s16_paths.h), and the
+ * float twin. */
 #include "k_convfeat_s16.h"
+#include "k_convfeat_s16_paths.h"
 
 #include "lrv_fixed.h"
 
@@ -220,13 +224,111 @@ static int bias_ok(int32_t b)
     return b >= -K_CONVFEAT_BIAS_MAX && b <= K_CONVFEAT_BIAS_MAX;
 }
 
-lrv_status_t k_convfeat_s16(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv,
-                            void *scratch, size_t scratch_bytes, int16_t *features, int *n_out)
+void k_convfeat_out_runs(int first[K_CONVFEAT_FEATURES + 1])
+{
+    int o, t = 0;
+    for (o = 0; o < K_CONVFEAT_FEATURES; o++) {
+        first[o] = t;
+        while (t < K_CONVFEAT_KERNELS2 && k_convfeat_table[t][1] == o)
+            t++;
+    }
+    first[K_CONVFEAT_FEATURES] = t;
+}
+
+void k_convfeat_layer1_portable(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv, int16_t *pooled)
+{
+    const int pw = K_CONVFEAT_POOLED_W(row_w);
+    const int nl1 = K_CONVFEAT_POOL * pw;       /* layer-1 columns that reach a pool */
+    const int nblk1 = nl1 - nl1 % BLK;
+    int m, r, x;
+    /* pooled[m][r][p] */
+    for (m = 0; m < K_CONVFEAT_MAPS1; m++) {
+        const int16_t *plane = yuv + (size_t)K_CONVFEAT_MAP_CHANNEL(m) * K_CONVFEAT_IN_H * (size_t)row_w;
+        for (r = 0; r < K_CONVFEAT_L1_H; r++) {
+            const int16_t *src = plane + (size_t)r * (size_t)row_w;
+            int16_t *dst = pooled + ((size_t)m * K_CONVFEAT_L1_H + (size_t)r) * (size_t)pw;
+            for (x = 0; x < nblk1; x += BLK)
+                l1_block(w->w1[m], w->b1[m], w->w1_frac - 4, src + x, row_w, dst + x / K_CONVFEAT_POOL);
+            if (nblk1 < nl1)
+                l1_tail(w->w1[m], w->b1[m], w->w1_frac - 4, src + nblk1, row_w, nl1 - nblk1,
+                        dst + nblk1 / K_CONVFEAT_POOL);
+        }
+    }
+}
+
+void k_convfeat_layer2_portable(const k_convfeat_weights_t *w, int pw, int n, const int16_t *pooled,
+                                int16_t *features)
+{
+    int o, t0;
+    /* The table is sorted by output, so each output's kernels are the run
+     * t0 .. t1 - 1. */
+    for (o = 0, t0 = 0; o < K_CONVFEAT_FEATURES; o++) {
+        int t1 = t0, c;
+        while (t1 < K_CONVFEAT_KERNELS2 && k_convfeat_table[t1][1] == o)
+            t1++;
+        for (c = 0; c + BLK <= n; c += BLK)
+            l2_block(w, o, t0, t1, pooled, pw, c, features);
+        if (c < n)
+            l2_tail(w, o, t0, t1, pooled, pw, c, n - c, features);
+        t0 = t1;
+    }
+}
+
+/* ---- paths ------------------------------------------------------------------ */
+
+#if defined(__x86_64__) || defined(__i386__)
+#define HAVE_X86 1
+#else
+#define HAVE_X86 0
+#endif
+
+int k_convfeat_path_available(k_convfeat_path_t path)
+{
+    switch (path) {
+    case K_CONVFEAT_PATH_AUTO:
+    case K_CONVFEAT_PATH_PORTABLE:
+        return 1;
+    case K_CONVFEAT_PATH_SSE2:
+#if defined(__SSE2__)
+        return 1;
+#else
+        return 0;
+#endif
+    case K_CONVFEAT_PATH_AVX2:
+#if HAVE_X86 && defined(__SSE2__)
+        return __builtin_cpu_supports("avx2") ? 1 : 0;
+#else
+        return 0;
+#endif
+    case K_CONVFEAT_PATH_NEON:
+#if defined(__aarch64__)
+        return 1;
+#else
+        return 0;
+#endif
+    default:
+        return 0;
+    }
+}
+
+k_convfeat_path_t k_convfeat_path_auto(void)
+{
+    if (k_convfeat_path_available(K_CONVFEAT_PATH_AVX2)) return K_CONVFEAT_PATH_AVX2;
+    if (k_convfeat_path_available(K_CONVFEAT_PATH_SSE2)) return K_CONVFEAT_PATH_SSE2;
+    if (k_convfeat_path_available(K_CONVFEAT_PATH_NEON)) return K_CONVFEAT_PATH_NEON;
+    return K_CONVFEAT_PATH_PORTABLE;
+}
+
+lrv_status_t k_convfeat_s16_path(k_convfeat_path_t path, const k_convfeat_weights_t *w, int row_w,
+                                 const int16_t *yuv, void *scratch, size_t scratch_bytes, int16_t *features,
+                                 int *n_out)
 {
     int16_t *pooled = scratch;
-    int pw, nl1, nblk1, n, m, r, o, t0, x;
+    int pw, n, m, o;
     if (n_out)
         *n_out = 0;
+    if (path < K_CONVFEAT_PATH_AUTO || path >= K_CONVFEAT_PATH_COUNT || !k_convfeat_path_available(path))
+        return LRV_ERR_STATE;
     if (!w || !yuv || !scratch || !features || !n_out || ((uintptr_t)scratch & 1u))
         return LRV_ERR_ARG;
     if (row_w < K_CONVFEAT_WIN_W || row_w > K_CONVFEAT_MAX_W
@@ -240,40 +342,37 @@ lrv_status_t k_convfeat_s16(const k_convfeat_weights_t *w, int row_w, const int1
     for (o = 0; o < K_CONVFEAT_FEATURES; o++)
         if (!bias_ok(w->b2[o]))
             return LRV_ERR_RANGE;
+    if (path == K_CONVFEAT_PATH_AUTO)
+        path = k_convfeat_path_auto();
 
     pw = K_CONVFEAT_POOLED_W(row_w);
-    nl1 = K_CONVFEAT_POOL * pw;                 /* layer-1 columns that reach a pool */
-    nblk1 = nl1 - nl1 % BLK;
     n = K_CONVFEAT_N_OUT(row_w);
-
-    /* Layer 1 + pooling: pooled[m][r][p]. */
-    for (m = 0; m < K_CONVFEAT_MAPS1; m++) {
-        const int16_t *plane = yuv + (size_t)K_CONVFEAT_MAP_CHANNEL(m) * K_CONVFEAT_IN_H * (size_t)row_w;
-        for (r = 0; r < K_CONVFEAT_L1_H; r++) {
-            const int16_t *src = plane + (size_t)r * (size_t)row_w;
-            int16_t *dst = pooled + ((size_t)m * K_CONVFEAT_L1_H + (size_t)r) * (size_t)pw;
-            for (x = 0; x < nblk1; x += BLK)
-                l1_block(w->w1[m], w->b1[m], w->w1_frac - 4, src + x, row_w, dst + x / K_CONVFEAT_POOL);
-            if (nblk1 < nl1)
-                l1_tail(w->w1[m], w->b1[m], w->w1_frac - 4, src + nblk1, row_w, nl1 - nblk1,
-                        dst + nblk1 / K_CONVFEAT_POOL);
-        }
-    }
-
-    /* Layer 2: the table is sorted by output, so each output's kernels are
-     * the run t0 .. t1 - 1. */
-    for (o = 0, t0 = 0; o < K_CONVFEAT_FEATURES; o++) {
-        int t1 = t0, c;
-        while (t1 < K_CONVFEAT_KERNELS2 && k_convfeat_table[t1][1] == o)
-            t1++;
-        for (c = 0; c + BLK <= n; c += BLK)
-            l2_block(w, o, t0, t1, pooled, pw, c, features);
-        if (c < n)
-            l2_tail(w, o, t0, t1, pooled, pw, c, n - c, features);
-        t0 = t1;
+    switch (path) {
+    case K_CONVFEAT_PATH_SSE2:
+        k_convfeat_layer1_sse2(w, row_w, yuv, pooled);
+        k_convfeat_layer2_sse2(w, pw, n, pooled, features);
+        break;
+    case K_CONVFEAT_PATH_AVX2:
+        k_convfeat_layer1_avx2(w, row_w, yuv, pooled);
+        k_convfeat_layer2_avx2(w, pw, n, pooled, features);
+        break;
+    case K_CONVFEAT_PATH_NEON:
+        k_convfeat_layer1_neon(w, row_w, yuv, pooled);
+        k_convfeat_layer2_neon(w, pw, n, pooled, features);
+        break;
+    default:
+        k_convfeat_layer1_portable(w, row_w, yuv, pooled);
+        k_convfeat_layer2_portable(w, pw, n, pooled, features);
+        break;
     }
     *n_out = n;
     return LRV_OK;
+}
+
+lrv_status_t k_convfeat_s16(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv,
+                            void *scratch, size_t scratch_bytes, int16_t *features, int *n_out)
+{
+    return k_convfeat_s16_path(K_CONVFEAT_PATH_AUTO, w, row_w, yuv, scratch, scratch_bytes, features, n_out);
 }
 
 static double hardtanh(double a)

@@ -1,6 +1,10 @@
 /* k_logreg_s16.c - five logistic regressions, forward and one SGD step with
- * decay toward W0; see k_logreg_s16.h for formats, rounding and bounds. */
+ * decay toward W0; see k_logreg_s16.h for formats, rounding and bounds.
+ * The portable C path, the run-time choice of a SIMD path and the shared
+ * sigmoid; the AVX2 and NEON sums and updates are k_logreg_s16_{avx2,neon}.c
+ * (k_logreg_s16_paths.h says why they are bit-identical). */
 #include "k_logreg_s16.h"
+#include "k_logreg_s16_paths.h"
 
 #include "k_gauss_q15.h"
 #include "lrv_fixed.h"
@@ -375,16 +379,79 @@ static uint16_t sigmoid_q16(int64_t acc)
     return (uint16_t)(65536u - q);
 }
 
-static void forward(const k_logreg_weights_t *w, const int16_t *x, uint16_t p[K_LOGREG_CLASSES])
+/* ---- paths ------------------------------------------------------------------ */
+
+#if defined(__x86_64__) || defined(__i386__)
+#define HAVE_X86 1
+#else
+#define HAVE_X86 0
+#endif
+
+int k_logreg_path_available(k_logreg_path_t path)
+{
+    switch (path) {
+    case K_LOGREG_PATH_AUTO:
+    case K_LOGREG_PATH_PORTABLE:
+        return 1;
+    case K_LOGREG_PATH_AVX2:
+#if HAVE_X86 && defined(__SSE2__)
+        return __builtin_cpu_supports("avx2") ? 1 : 0;
+#else
+        return 0;
+#endif
+    case K_LOGREG_PATH_NEON:
+#if defined(__aarch64__)
+        return 1;
+#else
+        return 0;
+#endif
+    default:
+        return 0;
+    }
+}
+
+k_logreg_path_t k_logreg_path_auto(void)
+{
+    if (k_logreg_path_available(K_LOGREG_PATH_AVX2)) return K_LOGREG_PATH_AVX2;
+    if (k_logreg_path_available(K_LOGREG_PATH_NEON)) return K_LOGREG_PATH_NEON;
+    return K_LOGREG_PATH_PORTABLE;
+}
+
+/* AUTO resolved; any other path as it is (checked by the caller). */
+static k_logreg_path_t resolve(k_logreg_path_t path)
+{
+    return path == K_LOGREG_PATH_AUTO ? k_logreg_path_auto() : path;
+}
+
+static int path_ok(k_logreg_path_t path)
+{
+    return path >= K_LOGREG_PATH_AUTO && path < K_LOGREG_PATH_COUNT && k_logreg_path_available(path);
+}
+
+void k_logreg_acc_portable(const k_logreg_weights_t *w, const int16_t *x, int64_t acc[K_LOGREG_CLASSES])
 {
     int c, j;
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
         const int32_t *wc = w->w[c];
-        int64_t acc = (int64_t)w->b[c] * K_LOGREG_ONE_Q14;
+        int64_t a = (int64_t)w->b[c] * K_LOGREG_ONE_Q14;
         for (j = 0; j < K_LOGREG_FEATURES; j++)
-            acc += (int64_t)wc[j] * (int64_t)x[j];
-        p[c] = sigmoid_q16(acc);
+            a += (int64_t)wc[j] * (int64_t)x[j];
+        acc[c] = a;
     }
+}
+
+static void forward_path(k_logreg_path_t path, const k_logreg_weights_t *w, const int16_t *x,
+                         uint16_t p[K_LOGREG_CLASSES])
+{
+    int64_t acc[K_LOGREG_CLASSES];
+    int c;
+    switch (path) {
+    case K_LOGREG_PATH_AVX2: k_logreg_acc_avx2(w, x, acc); break;
+    case K_LOGREG_PATH_NEON: k_logreg_acc_neon(w, x, acc); break;
+    default:                 k_logreg_acc_portable(w, x, acc); break;
+    }
+    for (c = 0; c < K_LOGREG_CLASSES; c++)
+        p[c] = sigmoid_q16(acc[c]);
 }
 
 lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q14,
@@ -392,21 +459,30 @@ lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_
 {
     if (!w || !x_q14 || !p_q16)
         return LRV_ERR_ARG;
-    forward(w, x_q14, p_q16);
+    forward_path(k_logreg_path_auto(), w, x_q14, p_q16);
+    return LRV_OK;
+}
+
+lrv_status_t k_logreg_forward_batch_s16_path(k_logreg_path_t path, const k_logreg_weights_t *w, int n,
+                                             const int16_t *x_q14, uint16_t *p_q16)
+{
+    int k;
+    if (!path_ok(path))
+        return LRV_ERR_STATE;
+    if (!w || !x_q14 || !p_q16)
+        return LRV_ERR_ARG;
+    if (n < 0 || n > K_LOGREG_MAX_BATCH)
+        return LRV_ERR_SIZE;
+    path = resolve(path);
+    for (k = 0; k < n; k++)
+        forward_path(path, w, x_q14 + (size_t)k * K_LOGREG_FEATURES, p_q16 + (size_t)k * K_LOGREG_CLASSES);
     return LRV_OK;
 }
 
 lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q14,
                                         uint16_t *p_q16)
 {
-    int k;
-    if (!w || !x_q14 || !p_q16)
-        return LRV_ERR_ARG;
-    if (n < 0 || n > K_LOGREG_MAX_BATCH)
-        return LRV_ERR_SIZE;
-    for (k = 0; k < n; k++)
-        forward(w, x_q14 + (size_t)k * K_LOGREG_FEATURES, p_q16 + (size_t)k * K_LOGREG_CLASSES);
-    return LRV_OK;
+    return k_logreg_forward_batch_s16_path(K_LOGREG_PATH_AUTO, w, n, x_q14, p_q16);
 }
 
 static int32_t clamp_w(int64_t v)
@@ -439,13 +515,24 @@ static inline int32_t step_one(int32_t w, int32_t w0, int64_t g, int32_t x, int3
     return clamp_w((int64_t)w + dg - dd);
 }
 
-lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_t *w0,
-                              const int16_t *x_q14, const uint32_t t_q16[K_LOGREG_CLASSES],
-                              uint8_t active_mask, k_logreg_weights_t *w,
-                              uint16_t p_q16_out[K_LOGREG_CLASSES])
+void k_logreg_update_portable(int32_t *w, const int32_t *w0, const int16_t *x, int32_t e, int32_t lr,
+                              int32_t decay)
+{
+    const int64_t g = (int64_t)lr * (int64_t)e;
+    int j;
+    for (j = 0; j < K_LOGREG_FEATURES; j++)
+        w[j] = step_one(w[j], w0[j], g, x[j], decay);
+}
+
+lrv_status_t k_logreg_sgd_s16_path(k_logreg_path_t path, const k_logreg_sgd_t *cfg,
+                                   const k_logreg_weights_t *w0, const int16_t *x_q14,
+                                   const uint32_t t_q16[K_LOGREG_CLASSES], uint8_t active_mask,
+                                   k_logreg_weights_t *w, uint16_t p_q16_out[K_LOGREG_CLASSES])
 {
     uint16_t p[K_LOGREG_CLASSES];
-    int c, j;
+    int c;
+    if (!path_ok(path))
+        return LRV_ERR_STATE;
     if (!cfg || !w0 || !x_q14 || !t_q16 || !w)
         return LRV_ERR_ARG;
     if (active_mask & ~K_LOGREG_ALL_MASK)
@@ -455,20 +542,35 @@ lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_
     for (c = 0; c < K_LOGREG_CLASSES; c++)
         if (t_q16[c] > K_LOGREG_ONE_Q16)
             return LRV_ERR_RANGE;
-    forward(w, x_q14, p);
+    path = resolve(path);
+    forward_path(path, w, x_q14, p);
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
-        int64_t g;
+        int32_t e;
+        int done = 0;
         if (!((active_mask >> c) & 1u))
             continue;
-        g = (int64_t)cfg->lr_q31 * ((int64_t)t_q16[c] - (int64_t)p[c]);
-        for (j = 0; j < K_LOGREG_FEATURES; j++)
-            w->w[c][j] = step_one(w->w[c][j], w0->w[c][j], g, x_q14[j], cfg->decay_q31);
-        w->b[c] = step_one(w->b[c], w0->b[c], g, K_LOGREG_ONE_Q14, cfg->decay_q31);
+        e = (int32_t)t_q16[c] - (int32_t)p[c];   /* -65535 .. 65536 */
+        if (path == K_LOGREG_PATH_AVX2)
+            done = k_logreg_update_avx2(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
+        else if (path == K_LOGREG_PATH_NEON)
+            done = k_logreg_update_neon(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
+        if (!done)
+            k_logreg_update_portable(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
+        w->b[c] = step_one(w->b[c], w0->b[c], (int64_t)cfg->lr_q31 * (int64_t)e, K_LOGREG_ONE_Q14,
+                           cfg->decay_q31);
     }
     if (p_q16_out)
         for (c = 0; c < K_LOGREG_CLASSES; c++)
             p_q16_out[c] = p[c];
     return LRV_OK;
+}
+
+lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_t *w0,
+                              const int16_t *x_q14, const uint32_t t_q16[K_LOGREG_CLASSES],
+                              uint8_t active_mask, k_logreg_weights_t *w,
+                              uint16_t p_q16_out[K_LOGREG_CLASSES])
+{
+    return k_logreg_sgd_s16_path(K_LOGREG_PATH_AUTO, cfg, w0, x_q14, t_q16, active_mask, w, p_q16_out);
 }
 
 lrv_status_t k_logreg_target(int label, uint32_t p_q16, uint32_t t_q16[K_LOGREG_CLASSES],

@@ -1,5 +1,9 @@
-/* k_rbf_u8.c - RBF features of 10x10 YUV windows; see k_rbf_u8.h. */
+/* k_rbf_u8.c - RBF features of 10x10 YUV windows; see k_rbf_u8.h.  The
+ * portable C path, the run-time choice of a SIMD path for the distances
+ * (k_rbf_u8_{avx2,neon}.c, k_rbf_u8_paths.h), the exp table step they
+ * share, and the float twin. */
 #include "k_rbf_u8.h"
+#include "k_rbf_u8_paths.h"
 
 #include <string.h>
 
@@ -85,39 +89,107 @@ static void dist4(const uint8_t *win, const uint8_t (*k)[K_RBF_DIM_PAD], uint32_
     d2[0] = s0; d2[1] = s1; d2[2] = s2; d2[3] = s3;
 }
 
-static void features(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], int16_t *feat)
+void k_rbf_dist_portable(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], uint32_t d2[K_RBF_CENTRES])
 {
-    uint32_t d2[4];
-    int j, q;
-    for (j = 0; j < K_RBF_CENTRES; j += 4) {
-        dist4(win, (const uint8_t (*)[K_RBF_DIM_PAD])m->centre[j], d2);
-        for (q = 0; q < 4; q++)
-            feat[j + q] = exp_q14(m->exp_q30, (uint64_t)m->beta_q32[j + q] * (uint64_t)d2[q]);
+    int j;
+    for (j = 0; j < K_RBF_CENTRES; j += 4)
+        dist4(win, (const uint8_t (*)[K_RBF_DIM_PAD])m->centre[j], d2 + j);
+}
+
+/* ---- paths ------------------------------------------------------------------ */
+
+#if defined(__x86_64__) || defined(__i386__)
+#define HAVE_X86 1
+#else
+#define HAVE_X86 0
+#endif
+
+int k_rbf_path_available(k_rbf_path_t path)
+{
+    switch (path) {
+    case K_RBF_PATH_AUTO:
+    case K_RBF_PATH_PORTABLE:
+        return 1;
+    case K_RBF_PATH_AVX2:
+#if HAVE_X86 && defined(__SSE2__)
+        return __builtin_cpu_supports("avx2") ? 1 : 0;
+#else
+        return 0;
+#endif
+    case K_RBF_PATH_NEON:
+#if defined(__aarch64__)
+        return 1;
+#else
+        return 0;
+#endif
+    default:
+        return 0;
     }
+}
+
+k_rbf_path_t k_rbf_path_auto(void)
+{
+    if (k_rbf_path_available(K_RBF_PATH_AVX2)) return K_RBF_PATH_AVX2;
+    if (k_rbf_path_available(K_RBF_PATH_NEON)) return K_RBF_PATH_NEON;
+    return K_RBF_PATH_PORTABLE;
+}
+
+static int path_ok(k_rbf_path_t path)
+{
+    return path >= K_RBF_PATH_AUTO && path < K_RBF_PATH_COUNT && k_rbf_path_available(path);
+}
+
+/* path resolved (not AUTO) */
+static void features(k_rbf_path_t path, const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], int16_t *feat)
+{
+    uint32_t d2[K_RBF_CENTRES];
+    int j;
+    switch (path) {
+    case K_RBF_PATH_AVX2: k_rbf_dist_avx2(m, win, d2); break;
+    case K_RBF_PATH_NEON: k_rbf_dist_neon(m, win, d2); break;
+    default:              k_rbf_dist_portable(m, win, d2); break;
+    }
+    for (j = 0; j < K_RBF_CENTRES; j++)
+        feat[j] = exp_q14(m->exp_q30, (uint64_t)m->beta_q32[j] * (uint64_t)d2[j]);
+}
+
+lrv_status_t k_rbf_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height, int stride,
+                           const uint8_t *y, const uint8_t *u, const uint8_t *v, int x0, int y0,
+                           int16_t feat_q14[K_RBF_CENTRES])
+{
+    uint8_t win[K_RBF_DIM_PAD];
+    lrv_status_t st;
+    if (!path_ok(path))
+        return LRV_ERR_STATE;
+    st = check_image(model, width, height, stride, y, u, v, feat_q14);
+    if (st != LRV_OK)
+        return st;
+    if (x0 < 0 || y0 < 0 || x0 > width - K_RBF_WIN || y0 > height - K_RBF_WIN)
+        return LRV_ERR_RANGE;
+    if (path == K_RBF_PATH_AUTO)
+        path = k_rbf_path_auto();
+    gather(stride, y, u, v, x0, y0, win);
+    features(path, model, win, feat_q14);
+    return LRV_OK;
 }
 
 lrv_status_t k_rbf_u8(const k_rbf_model_t *model, int width, int height, int stride,
                       const uint8_t *y, const uint8_t *u, const uint8_t *v, int x0, int y0,
                       int16_t feat_q14[K_RBF_CENTRES])
 {
-    uint8_t win[K_RBF_DIM_PAD];
-    lrv_status_t st = check_image(model, width, height, stride, y, u, v, feat_q14);
-    if (st != LRV_OK)
-        return st;
-    if (x0 < 0 || y0 < 0 || x0 > width - K_RBF_WIN || y0 > height - K_RBF_WIN)
-        return LRV_ERR_RANGE;
-    gather(stride, y, u, v, x0, y0, win);
-    features(model, win, feat_q14);
-    return LRV_OK;
+    return k_rbf_u8_path(K_RBF_PATH_AUTO, model, width, height, stride, y, u, v, x0, y0, feat_q14);
 }
 
-lrv_status_t k_rbf_row_u8(const k_rbf_model_t *model, int width, int height, int stride,
-                          const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0, int x_step,
-                          int max_windows, int16_t *feat_q14, int *n_windows)
+lrv_status_t k_rbf_row_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height,
+                               int stride, const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0,
+                               int x_step, int max_windows, int16_t *feat_q14, int *n_windows)
 {
     uint8_t win[K_RBF_DIM_PAD];
     int n, k;
-    lrv_status_t st = check_image(model, width, height, stride, y, u, v, feat_q14);
+    lrv_status_t st;
+    if (!path_ok(path))
+        return LRV_ERR_STATE;
+    st = check_image(model, width, height, stride, y, u, v, feat_q14);
     if (st != LRV_OK)
         return st;
     if (!n_windows || x_step < 1)
@@ -128,11 +200,21 @@ lrv_status_t k_rbf_row_u8(const k_rbf_model_t *model, int width, int height, int
     *n_windows = n;
     if (max_windows < n)
         return LRV_ERR_SIZE;
+    if (path == K_RBF_PATH_AUTO)
+        path = k_rbf_path_auto();
     for (k = 0; k < n; k++) {
         gather(stride, y, u, v, k * x_step, y0, win);
-        features(model, win, feat_q14 + (size_t)k * K_RBF_CENTRES);
+        features(path, model, win, feat_q14 + (size_t)k * K_RBF_CENTRES);
     }
     return LRV_OK;
+}
+
+lrv_status_t k_rbf_row_u8(const k_rbf_model_t *model, int width, int height, int stride,
+                          const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0, int x_step,
+                          int max_windows, int16_t *feat_q14, int *n_windows)
+{
+    return k_rbf_row_u8_path(K_RBF_PATH_AUTO, model, width, height, stride, y, u, v, y0, x_step, max_windows,
+                             feat_q14, n_windows);
 }
 
 lrv_status_t k_rbf_ref(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM], const double beta[K_RBF_CENTRES],

@@ -92,7 +92,12 @@ static int bench_row(const lrv_bench_entry_t *e, uint32_t runs)
         printf("%s | %.3f | ", e->ref.label, rs.median_ms);
         if (e->bytes_per_run) printf("%.1f | ", mb_per_s(e->bytes_per_run, rs.median_ms));
         else printf("- | ");
-        printf("%.2f | ", rs.median_ms > 0.0 ? ls.median_ms / rs.median_ms : 0.0);
+        {
+            /* two decimals; two significant digits below 0.1 (a fixed-point
+             * kernel against a float twin is far below 1) */
+            const double ratio = rs.median_ms > 0.0 ? ls.median_ms / rs.median_ms : 0.0;
+            printf(ratio >= 0.1 || ratio == 0.0 ? "%.2f | " : "%.2g | ", ratio);
+        }
     } else {
         printf("- | - | - | - | ");
     }

@@ -3,6 +3,7 @@
  * check.  Later rows (stereo vs cv::StereoBM, blur vs cv::GaussianBlur, ...)
  * add a line here and their functions to lrv_bench.h. */
 #include "bench/lrv_bench.h"
+#include "bench/lrv_bench_convfeat.h"
 #include "bench/lrv_bench_gauss.h"
 #include "bench/lrv_bench_stereo.h"
 #include "log/lrv_log.h"
@@ -42,6 +43,14 @@ const lrv_bench_entry_t lrv_bench_table[] = {
       lrv_bench_gauss25_setup, lrv_bench_gauss_teardown,
       { "k_gauss_sep_u8", lrv_bench_gauss_lrv }, { "cv::GaussianBlur", lrv_bench_gauss_cv },
       lrv_bench_gauss_check },
+    { "conv features pyramid row", "features of every window of one pyramid row", 0,
+      lrv_bench_convfeat_setup, lrv_bench_convfeat_teardown,
+      { "k_convfeat_s16", lrv_bench_convfeat_lrv }, { "k_convfeat_ref (float)", lrv_bench_convfeat_ref },
+      lrv_bench_convfeat_check },
+    { "rbf features pyramid row", "features of every window of one pyramid row", 0,
+      lrv_bench_convfeat_setup, lrv_bench_convfeat_teardown,
+      { "k_rbf_u8", lrv_bench_rbf_lrv }, { "k_rbf_ref (float exp)", lrv_bench_rbf_ref },
+      lrv_bench_rbf_check },
 };
 
 const size_t lrv_bench_table_count = sizeof lrv_bench_table / sizeof lrv_bench_table[0];

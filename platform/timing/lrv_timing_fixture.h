@@ -12,6 +12,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "k_convfeat_s16.h"
+#include "k_logreg_s16.h"
 #include "log/lrv_log.h"
 #include "lrv_status.h"
 
@@ -50,5 +52,18 @@ lrv_status_t lrv_fixture_log_tmp(FILE **out, const uint8_t *left, const uint8_t 
  * realistic frame of the supervisor and slow-loop entries.  left and right
  * hold 512*384*3 bytes each. */
 lrv_status_t lrv_fixture_sim_frame(uint8_t *left, uint8_t *right, lrv_cam_calib_t *calib);
+
+/* The conv extractor's weights and their W0 for the slow-loop entries and
+ * benchmarks: the trained weights/conv_sup.h (lrv_conv_sup) and
+ * weights/w0_conv.h (lrv_w0_conv) when the build has them (returns 1),
+ * else fixed hashed weights (w1 in +-63, w2 in +-32, both fractions 7, b1
+ * 0, b2 within +-2^19; |features| spread well inside +-1) and W0 = 0
+ * (returns 0).  lrv_timing_convweights.c. */
+int lrv_fixture_conv_weights(k_convfeat_weights_t *w, k_logreg_weights_t *w0);
+
+/* The float twin of quantised conv weights: every tap and bias divided by
+ * its power of two (exact for taps, and for biases of at most 24
+ * significant bits; float rounding beyond). */
+void lrv_fixture_conv_weights_ref(const k_convfeat_weights_t *q, k_convfeat_weights_ref_t *f);
 
 #endif

@@ -1,50 +1,67 @@
-/* lrv_timing_slowloop.c - the slow loop on one simulated frame; see
- * lrv_timing_slowloop.h. */
+/* lrv_timing_slowloop.c - the slow loop at full ring buffers on one
+ * simulated frame, whole and stage by stage; see lrv_timing_slowloop.h. */
 #include "timing/lrv_timing_slowloop.h"
 #include "timing/lrv_timing_fixture.h"
 
 #include <stdlib.h>
 #include <string.h>
 
+#include "k_gray_u8.h"
+#include "k_sad_stereo_u8.h"
 #include "slowloop.h"
 #include "eval/lrv_rig.h"
+#include "rbf_centres.h"
+#include "w0_rbf.h"
 
-#define SL_TM_WARMUP 20
+#define SL_TM_W 512
+#define SL_TM_H 384
+#define SL_TM_WARMUP 1                /* frames before the buffers are topped up */
 
 typedef struct {
-    uint8_t left[512 * 384 * 3], right[512 * 384 * 3];
+    uint8_t left[SL_TM_W * SL_TM_H * 3], right[SL_TM_W * SL_TM_H * 3];
+    uint8_t gray_l[SL_TM_W * SL_TM_H], gray_r[SL_TM_W * SL_TM_H];
+    int16_t disp[SL_TM_W * SL_TM_H];
     k_convfeat_weights_t conv;
     k_logreg_weights_t w0;
+    k_rbf_model_t rbf;
     sl_state_t s;
     sl_out_t out;
     pyr_out_t pyr_out;
     k_plane_t plane;
 } sl_tm_ctx_t;
 
-/* Hashed value in [-a, a]. */
-static int32_t hsym(uint32_t i, int32_t a)
+/* Tops every ring up to cfg.ring_cap live samples: copies of the ring's own
+ * samples, oldest first, or for an empty ring the frame's window features
+ * with that label (a hard target).  Stamped with the last frame, so the
+ * ring stays in frame order. */
+static lrv_status_t fill_rings(sl_state_t *s)
 {
-    return (int32_t)(lrv_fixture_hash32(i) % (uint32_t)(2 * a + 1)) - a;
-}
-
-static void make_conv(k_convfeat_weights_t *w)
-{
-    uint32_t k = 0x51000u;
-    int m, i, j, t;
-    w->w1_frac = 7;
-    w->w2_frac = 7;
-    for (m = 0; m < K_CONVFEAT_MAPS1; m++) {
-        for (i = 0; i < K_CONVFEAT_K1_H; i++)
-            for (j = 0; j < K_CONVFEAT_K1_W; j++) w->w1[m][i][j] = (int8_t)hsym(k++, 63);
-        w->b1[m] = 0;
+    const int cap = s->cfg.ring_cap;
+    const int32_t stamp = s->frame - 1;
+    if (s->n_win < 1) return LRV_ERR_STATE;
+    for (int c = 0; c < SUP_CLASSES; c++) {
+        sl_ring_t *r = &s->ring[c];
+        const int32_t have = r->count;
+        for (int32_t i = 0; r->count < cap && i < SL_RING_CAP; i++) {
+            sl_sample_t *d = &r->s[(r->head + r->count) % cap];
+            if (have > 0) {
+                *d = r->s[(r->head + i % have) % cap];
+            } else {
+                memset(d, 0, sizeof *d);
+                memcpy(d->x, s->feat[i % s->n_win], sizeof d->x);
+                d->p_q15[c] = 32768;
+                d->t_q16 = K_LOGREG_ONE_Q16;
+                d->label = (uint8_t)(c + 1);
+            }
+            d->frame = stamp;
+            r->count++;
+        }
+        if (r->count != cap) return LRV_ERR_STATE;
     }
-    for (t = 0; t < K_CONVFEAT_KERNELS2; t++)
-        for (i = 0; i < K_CONVFEAT_K2_H; i++)
-            for (j = 0; j < K_CONVFEAT_K2_W; j++) w->w2[t][i][j] = (int8_t)hsym(k++, 32);
-    for (m = 0; m < K_CONVFEAT_FEATURES; m++) w->b2[m] = hsym(k++, 1 << 19);
+    return LRV_OK;
 }
 
-lrv_status_t lrv_tm_slowloop_setup(void **ctx)
+static lrv_status_t setup(void **ctx, int features)
 {
     if (!ctx) return LRV_ERR_ARG;
     sl_tm_ctx_t *c = calloc(1, sizeof *c);
@@ -54,13 +71,27 @@ lrv_status_t lrv_tm_slowloop_setup(void **ctx)
     sl_cfg_t cfg;
     sl_cfg_default(&cfg);
     lrv_rig_cam(&calib, &cfg.sup.cam);
-    make_conv(&c->conv);
-    cfg.conv = &c->conv;
-    cfg.w0 = &c->w0;
+    cfg.features = features;
+    cfg.expire_frames = SL_MAX_EXPIRE;
+    cfg.ring_cap = SL_RING_CAP;
+    if (features == SL_FEATURES_RBF) {
+        if (st == LRV_OK) st = k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
+        cfg.rbf = &c->rbf;
+        cfg.w0 = &lrv_w0_rbf;
+    } else {
+        (void)lrv_fixture_conv_weights(&c->conv, &c->w0);   /* trained or hashed: see the header */
+        cfg.conv = &c->conv;
+        cfg.w0 = &c->w0;
+    }
     if (st == LRV_OK) st = sl_init(&c->s, &cfg);
-    for (int i = 0; st == LRV_OK && i < SL_TM_WARMUP; i++) st = lrv_tm_slowloop_step(c);
+    for (int i = 0; st == LRV_OK && i < SL_TM_WARMUP; i++) {
+        const sl_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
+        st = sl_step(&c->s, &in, &c->out);
+    }
     if (st == LRV_OK && (!c->out.supervised || !c->out.trained || c->out.n_points == 0))
         st = LRV_ERR_STATE;   /* the frame must be supervised and train */
+    if (st == LRV_OK) st = fill_rings(&c->s);
+    if (st == LRV_OK) st = lrv_tm_slowloop_step(c);   /* full buffers from here on */
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -70,17 +101,43 @@ lrv_status_t lrv_tm_slowloop_setup(void **ctx)
     return LRV_OK;
 }
 
+lrv_status_t lrv_tm_slowloop_setup(void **ctx)
+{
+    return setup(ctx, SL_FEATURES_CONV);
+}
+
+lrv_status_t lrv_tm_slowloop_rbf_setup(void **ctx)
+{
+    return setup(ctx, SL_FEATURES_RBF);
+}
+
 lrv_status_t lrv_tm_slowloop_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
-    const sl_in_t in = { c->left, c->right, 512, 384 };
-    return sl_step(&c->s, &in, &c->out);
+    const sl_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
+    const lrv_status_t st = sl_step(&c->s, &in, &c->out);
+    if (st != LRV_OK) return st;
+    /* a full frame: supervised, trained over every buffer full */
+    return c->out.supervised && c->out.trained && c->out.conf_samples == LRV_TM_SL_SAMPLES
+           ? LRV_OK : LRV_ERR_STATE;
+}
+
+lrv_status_t lrv_tm_slowloop_stereo_step(void *ctx)
+{
+    sl_tm_ctx_t *c = ctx;
+    sup_state_t *sup = &c->s.sup;
+    lrv_status_t st = k_gray_u8(SL_TM_W, SL_TM_H, c->left, c->gray_l);
+    if (st == LRV_OK) st = k_gray_u8(SL_TM_W, SL_TM_H, c->right, c->gray_r);
+    if (st == LRV_OK)
+        st = k_sad_stereo_u8(&sup->cfg.stereo, SL_TM_W, SL_TM_H, c->gray_l, c->gray_r, sup->stereo_scratch,
+                             sizeof sup->stereo_scratch, c->disp);
+    return st;
 }
 
 lrv_status_t lrv_tm_slowloop_sup_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
-    const sup_in_t in = { c->left, c->right, 512, 384 };
+    const sup_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
     return sup_step(&c->s.sup, &in, &c->s.sup_out);
 }
 
@@ -96,12 +153,18 @@ lrv_status_t lrv_tm_slowloop_features_step(void *ctx)
     return sl_features(&c->s);
 }
 
+lrv_status_t lrv_tm_slowloop_labels_step(void *ctx)
+{
+    sl_tm_ctx_t *c = ctx;
+    return sup_label_windows(&c->s.sup, c->s.rect, c->s.n_win, c->s.lab);
+}
+
 lrv_status_t lrv_tm_slowloop_train_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
     int32_t n = 0;
     const lrv_status_t st = sl_train(&c->s, &n);
-    return st == LRV_OK && n == 0 ? LRV_ERR_STATE : st;
+    return st == LRV_OK && n != LRV_TM_SL_SAMPLES ? LRV_ERR_STATE : st;
 }
 
 lrv_status_t lrv_tm_slowloop_classify_step(void *ctx)

@@ -1,0 +1,63 @@
+/* k_convfeat_s16_avx2.c - the AVX2 path of k_convfeat_s16 (see
+ * k_convfeat_s16_paths.h): 16 columns per 256-bit register, pairs of taps
+ * by vpmaddwd; the body is k_convfeat_s16_x86.h.  Compiled for x86 only,
+ * with target("avx2"); chosen at run time by __builtin_cpu_supports("avx2").
+ * Elsewhere the entry points fall back to the portable C (never called:
+ * the path is reported unavailable). */
+#include "k_convfeat_s16_paths.h"
+
+#include <string.h>
+
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#include <immintrin.h>
+
+/* The 4 pooled values of a block of 16 columns: int16 lanes 0, 1 (pools 0
+ * and 1) and 8, 9 (pools 2 and 3). */
+static inline __attribute__((always_inline, target("avx2"))) void cf_avx2_store_pool(int16_t *dst, __m256i v)
+{
+    const int32_t a = _mm256_extract_epi32(v, 0), b = _mm256_extract_epi32(v, 4);
+    memcpy(dst, &a, sizeof a);
+    memcpy(dst + 2, &b, sizeof b);
+}
+
+#define CF_V              __m256i
+#define CF_N              16
+#define CF_TGT            __attribute__((target("avx2")))
+#define CF_SUFFIX(name)   name##_avx2
+#define CF_LOADU(p)       _mm256_loadu_si256((const __m256i *)(const void *)(p))
+#define CF_STOREU(p, v)   _mm256_storeu_si256((__m256i *)(void *)(p), (v))
+#define CF_ADD32          _mm256_add_epi32
+#define CF_SUB32          _mm256_sub_epi32
+#define CF_XOR            _mm256_xor_si256
+#define CF_SRAI32         _mm256_srai_epi32
+#define CF_SRL32          _mm256_srl_epi32
+#define CF_MADD           _mm256_madd_epi16
+#define CF_UNPACKLO16     _mm256_unpacklo_epi16
+#define CF_UNPACKHI16     _mm256_unpackhi_epi16
+#define CF_UNPACKLO32     _mm256_unpacklo_epi32
+#define CF_SHUF32         _mm256_shuffle_epi32
+#define CF_MAX32          _mm256_max_epi32
+#define CF_PACKS32        _mm256_packs_epi32
+#define CF_MIN16          _mm256_min_epi16
+#define CF_MAX16          _mm256_max_epi16
+#define CF_SET1_32        _mm256_set1_epi32
+#define CF_SET1_16(v)     _mm256_set1_epi16((short)(v))
+#define CF_STORE_POOL     cf_avx2_store_pool
+#define CF_NARROW_LAYER2  k_convfeat_layer2_sse2   /* SSE2 is part of AVX2 */
+
+#include "k_convfeat_s16_x86.h"
+
+#else
+
+void k_convfeat_layer1_avx2(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv, int16_t *pooled)
+{
+    k_convfeat_layer1_portable(w, row_w, yuv, pooled);
+}
+
+void k_convfeat_layer2_avx2(const k_convfeat_weights_t *w, int pw, int n, const int16_t *pooled,
+                            int16_t *features)
+{
+    k_convfeat_layer2_portable(w, pw, n, pooled, features);
+}
+
+#endif

@@ -1,0 +1,169 @@
+/* test_rbf_paths.c - every SIMD path of k_rbf_u8 (k_rbf_u8_paths.h) gives
+ * exactly the portable C's features and distances: random planes and
+ * centres over the whole byte range, the largest distances (0 against 255
+ * in all 300 bytes), equal windows and centres (distance 0, feature 1.0),
+ * widths in beta, single windows and rows at several steps.  A hand case
+ * pins the distances themselves (so the comparison cannot pass with every
+ * path equally wrong); the portable path is checked against an integer
+ * model, the float twin and a golden hash in test_rbf.c. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "k_rbf_u8.h"
+#include "k_rbf_u8_paths.h"
+
+#define W 300
+#define H 16
+
+static k_rbf_model_t model;
+static uint8_t centres[K_RBF_CENTRES][K_RBF_DIM];
+static uint32_t betas[K_RBF_CENTRES];
+static uint8_t py[H * W], pu[H * W], pv[H * W];
+static int16_t f0[W * K_RBF_CENTRES], f1[W * K_RBF_CENTRES];
+
+static uint32_t rng;
+static uint32_t rnd32(void)
+{
+    uint32_t x = rng;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return rng = x;
+}
+
+/* Window (x0, y0) of the planes in centre order, as k_rbf_u8.h defines it. */
+static void window_vec(int x0, int y0, uint8_t out[K_RBF_DIM])
+{
+    const uint8_t *pl[3] = { py, pu, pv };
+    for (int c = 0; c < 3; c++)
+        for (int r = 0; r < K_RBF_WIN; r++)
+            for (int k = 0; k < K_RBF_WIN; k++) out[c * 100 + r * 10 + k] = pl[c][(y0 + r) * W + x0 + k];
+}
+
+/* Distances by hand: centre j = 255 - window in j bytes (all 255 apart, the
+ * rest equal), d2 = 65025 j; portable and every path. */
+static void test_rbf_paths_hand_distances(void **state)
+{
+    uint8_t win[K_RBF_DIM_PAD];
+    (void)state;
+    rng = 0x77u;
+    for (int i = 0; i < H * W; i++) {
+        py[i] = (uint8_t)(rnd32() % 2u ? 255 : 0);
+        pu[i] = (uint8_t)(rnd32() % 2u ? 255 : 0);
+        pv[i] = (uint8_t)(rnd32() % 2u ? 255 : 0);
+    }
+    window_vec(3, 2, centres[0]);
+    for (int j = 0; j < K_RBF_CENTRES; j++) {
+        memcpy(centres[j], centres[0], K_RBF_DIM);
+        for (int i = 0; i < 3 * j && i < K_RBF_DIM; i++) centres[j][i] = (uint8_t)(255 - centres[j][i]);
+        betas[j] = 0;
+    }
+    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    memset(win, 0, sizeof win);
+    memcpy(win, centres[0], K_RBF_DIM);
+    for (int pa = K_RBF_PATH_PORTABLE; pa < K_RBF_PATH_COUNT; pa++) {
+        uint32_t d2[K_RBF_CENTRES];
+        if (!k_rbf_path_available((k_rbf_path_t)pa)) continue;
+        memset(d2, 0xff, sizeof d2);
+        switch (pa) {
+        case K_RBF_PATH_AVX2: k_rbf_dist_avx2(&model, win, d2); break;
+        case K_RBF_PATH_NEON: k_rbf_dist_neon(&model, win, d2); break;
+        default: k_rbf_dist_portable(&model, win, d2); break;
+        }
+        for (int j = 0; j < K_RBF_CENTRES; j++) {
+            const int n = 3 * j < K_RBF_DIM ? 3 * j : K_RBF_DIM;
+            assert_int_equal(d2[j], 65025u * (uint32_t)n);
+        }
+    }
+}
+
+static void random_model(int mode)
+{
+    for (int j = 0; j < K_RBF_CENTRES; j++) {
+        if (mode == 1 && j % 3 == 0) {             /* copies of windows: distance 0 there */
+            window_vec((int)(rnd32() % (W - 9u)), (int)(rnd32() % (H - 9u)), centres[j]);
+        } else {
+            for (int i = 0; i < K_RBF_DIM; i++)
+                centres[j][i] = (uint8_t)(mode == 2 ? (rnd32() % 2u ? 255 : 0) : rnd32());
+        }
+        switch (rnd32() % 4u) {
+        case 0: betas[j] = 0; break;
+        case 1: betas[j] = UINT32_MAX; break;
+        default: betas[j] = rnd32() % 200000u; break;
+        }
+    }
+    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+}
+
+static void test_rbf_paths_random(void **state)
+{
+    (void)state;
+    rng = 0x31415u;
+    for (int it = 0; it < 30; it++) {
+        for (int i = 0; i < H * W; i++) {
+            const uint32_t r = rnd32();
+            py[i] = (uint8_t)(it % 3 == 2 ? (r & 1u ? 255 : 0) : r);
+            pu[i] = (uint8_t)(r >> 8);
+            pv[i] = (uint8_t)(it % 3 == 1 ? 128 + (int)((r >> 16) % 9u) - 4 : (int)(r >> 16));
+        }
+        random_model(it % 3);
+        for (int pa = K_RBF_PATH_AUTO; pa < K_RBF_PATH_COUNT; pa++) {
+            if (!k_rbf_path_available((k_rbf_path_t)pa)) continue;
+            /* single windows at every corner and scattered */
+            for (int k = 0; k < 40; k++) {
+                const int x0 = k == 0 ? 0 : k == 1 ? W - 10 : (int)(rnd32() % (W - 9u));
+                const int y0 = k == 0 ? 0 : k == 1 ? H - 10 : (int)(rnd32() % (H - 9u));
+                assert_int_equal(k_rbf_u8_path(K_RBF_PATH_PORTABLE, &model, W, H, W, py, pu, pv, x0, y0, f0),
+                                 LRV_OK);
+                memset(f1, 0x5a, K_RBF_CENTRES * sizeof f1[0]);
+                assert_int_equal(k_rbf_u8_path((k_rbf_path_t)pa, &model, W, H, W, py, pu, pv, x0, y0, f1), LRV_OK);
+                if (memcmp(f0, f1, K_RBF_CENTRES * sizeof f0[0]) != 0)
+                    fail_msg("path %d, case %d, window (%d, %d) differs", pa, it, x0, y0);
+            }
+            /* a row */
+            {
+                const int step = 1 + it % 5, y0 = it % (H - 9);
+                int n0 = 0, n1 = 0;
+                assert_int_equal(k_rbf_row_u8_path(K_RBF_PATH_PORTABLE, &model, W, H, W, py, pu, pv, y0, step, W,
+                                                   f0, &n0), LRV_OK);
+                assert_int_equal(k_rbf_row_u8_path((k_rbf_path_t)pa, &model, W, H, W, py, pu, pv, y0, step, W,
+                                                   f1, &n1), LRV_OK);
+                assert_int_equal(n0, n1);
+                if (memcmp(f0, f1, (size_t)n0 * K_RBF_CENTRES * sizeof f0[0]) != 0)
+                    fail_msg("path %d, case %d: row at step %d differs", pa, it, step);
+            }
+        }
+    }
+}
+
+static void test_rbf_paths_bad_path(void **state)
+{
+    int n = 0;
+    (void)state;
+    assert_int_equal(k_rbf_path_available(K_RBF_PATH_PORTABLE), 1);
+    assert_int_equal(k_rbf_path_available(K_RBF_PATH_COUNT), 0);
+#if defined(__aarch64__)
+    assert_int_equal(k_rbf_path_available(K_RBF_PATH_NEON), 1);
+#else
+    assert_int_equal(k_rbf_path_available(K_RBF_PATH_NEON), 0);
+#endif
+    assert_int_equal(k_rbf_u8_path(K_RBF_PATH_COUNT, &model, W, H, W, py, pu, pv, 0, 0, f1), LRV_ERR_STATE);
+    assert_int_equal(k_rbf_row_u8_path(K_RBF_PATH_COUNT, &model, W, H, W, py, pu, pv, 0, 1, W, f1, &n),
+                     LRV_ERR_STATE);
+    print_message("# auto path: %d\n", (int)k_rbf_path_auto());
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rbf_paths_hand_distances),
+        cmocka_unit_test(test_rbf_paths_random),
+        cmocka_unit_test(test_rbf_paths_bad_path),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
