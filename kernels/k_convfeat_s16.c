@@ -7,6 +7,7 @@
 #include "k_convfeat_s16_paths.h"
 
 #include "lrv_fixed.h"
+#include "lrv_simd.h"
 
 /* Built by a deterministic search: per group (Y maps 0-7 / 50 outputs of 4;
  * U maps 8-13 / 16 of 3 then 9 of 4; V maps 14-19 / 15 of 3 then 10 of 4)
@@ -276,11 +277,6 @@ void k_convfeat_layer2_portable(const k_convfeat_weights_t *w, int pw, int n, co
 
 /* ---- paths ------------------------------------------------------------------ */
 
-#if defined(__x86_64__) || defined(__i386__)
-#define HAVE_X86 1
-#else
-#define HAVE_X86 0
-#endif
 
 int k_convfeat_path_available(k_convfeat_path_t path)
 {
@@ -289,23 +285,11 @@ int k_convfeat_path_available(k_convfeat_path_t path)
     case K_CONVFEAT_PATH_PORTABLE:
         return 1;
     case K_CONVFEAT_PATH_SSE2:
-#if defined(__SSE2__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_SSE2);
     case K_CONVFEAT_PATH_AVX2:
-#if HAVE_X86 && defined(__SSE2__)
-        return __builtin_cpu_supports("avx2") ? 1 : 0;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_AVX2);
     case K_CONVFEAT_PATH_NEON:
-#if defined(__aarch64__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_NEON);
     default:
         return 0;
     }

@@ -69,11 +69,11 @@
  * q(max(a_i)) exactly, with a quarter of the requantisations.
  *
  * Cost per feature vector (window step 4): layer 1 4 columns x 20 maps x 6
- * rows x 42 taps = 20160 MACs, layer 2 369 x 30 = 11070 MACs.  Loops run
- * over 16 output columns at a time with int16 x int16 -> int32 products that
- * gcc -O2 vectorises (SSE2, NEON); columns past the last multiple of 16 use
- * the same arithmetic in scalar form.  Bit-identical on every target: integer
- * arithmetic only, no shift of a negative value.
+ * rows x 42 taps = 20160 MACs, layer 2 369 x 30 = 11070 MACs.  Paths
+ * (k_convfeat_s16_paths.h, chosen at run time by lrv_simd.h): portable C,
+ * SSE2 and AVX2 (adjacent taps multiplied in pairs with pmaddwd) and NEON,
+ * all bit-identical (tests/test_convfeat_paths.c): integer arithmetic only,
+ * no shift of a negative value.
  *
  * Pure; no allocation, no globals but the const table; loops bounded by
  * row_w <= K_CONVFEAT_MAX_W.

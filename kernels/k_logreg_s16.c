@@ -8,6 +8,7 @@
 
 #include "k_gauss_q15.h"
 #include "lrv_fixed.h"
+#include "lrv_simd.h"
 
 /* sig_q30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
  * k_gauss_exp_det in double, rounded half up (all values positive).
@@ -381,11 +382,6 @@ static uint16_t sigmoid_q16(int64_t acc)
 
 /* ---- paths ------------------------------------------------------------------ */
 
-#if defined(__x86_64__) || defined(__i386__)
-#define HAVE_X86 1
-#else
-#define HAVE_X86 0
-#endif
 
 int k_logreg_path_available(k_logreg_path_t path)
 {
@@ -394,17 +390,9 @@ int k_logreg_path_available(k_logreg_path_t path)
     case K_LOGREG_PATH_PORTABLE:
         return 1;
     case K_LOGREG_PATH_AVX2:
-#if HAVE_X86 && defined(__SSE2__)
-        return __builtin_cpu_supports("avx2") ? 1 : 0;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_AVX2);
     case K_LOGREG_PATH_NEON:
-#if defined(__aarch64__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_NEON);
     default:
         return 0;
     }

@@ -84,6 +84,8 @@
  *
  * Cost per call: forward 500 int64 multiply-adds; SGD step 500 more and up
  * to 1000 rounded shifts (platform/timing/lrv_timing_learn.c times both).
+ * Paths (k_logreg_s16_paths.h, chosen at run time by lrv_simd.h): portable
+ * C, AVX2 and NEON, bit-identical (tests/test_logreg_paths.c).
  * All functions are pure: no state, no allocation, loops bounded by the
  * compile-time sizes (and n for the batch forward).
  */

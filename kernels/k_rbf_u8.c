@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "k_gauss_q15.h"
+#include "lrv_simd.h"
 
 lrv_status_t k_rbf_u8_init(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM],
                            const uint32_t beta_q32[K_RBF_CENTRES], k_rbf_model_t *model)
@@ -98,11 +99,6 @@ void k_rbf_dist_portable(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD
 
 /* ---- paths ------------------------------------------------------------------ */
 
-#if defined(__x86_64__) || defined(__i386__)
-#define HAVE_X86 1
-#else
-#define HAVE_X86 0
-#endif
 
 int k_rbf_path_available(k_rbf_path_t path)
 {
@@ -111,17 +107,9 @@ int k_rbf_path_available(k_rbf_path_t path)
     case K_RBF_PATH_PORTABLE:
         return 1;
     case K_RBF_PATH_AVX2:
-#if HAVE_X86 && defined(__SSE2__)
-        return __builtin_cpu_supports("avx2") ? 1 : 0;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_AVX2);
     case K_RBF_PATH_NEON:
-#if defined(__aarch64__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_NEON);
     default:
         return 0;
     }

@@ -40,7 +40,9 @@
  * Cost: 100 x 320 subtract-square-adds per window (four centres per pass
  * share the window's loads), 100 table lookups; see
  * platform/timing/lrv_timing_learn.c for the measured time per window and
- * per 512-wide strip.
+ * per 512-wide strip.  Paths (k_rbf_u8_paths.h, chosen at run time by
+ * lrv_simd.h): portable C, AVX2 and NEON for the distances, bit-identical
+ * (tests/test_rbf_paths.c).
  *
  * All functions are pure apart from writing their outputs; no allocation;
  * loops bounded by the compile-time sizes and the image width.

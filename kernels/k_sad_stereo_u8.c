@@ -3,6 +3,7 @@
  * two inner loops (cost sweep, choice) are in k_sad_stereo_u8_{sse2,avx2,
  * neon}.c. */
 #include "k_sad_stereo_u8.h"
+#include "lrv_simd.h"
 
 #include <string.h>
 
@@ -188,11 +189,6 @@ typedef struct {
     void (*prefilter)(const k_sad_stereo_prefilter_t *);
 } path_fns_t;
 
-#if defined(__x86_64__) || defined(__i386__)
-#define HAVE_X86 1
-#else
-#define HAVE_X86 0
-#endif
 
 int k_sad_stereo_path_available(k_sad_stereo_path_t path)
 {
@@ -201,23 +197,11 @@ int k_sad_stereo_path_available(k_sad_stereo_path_t path)
     case K_SAD_STEREO_PATH_PORTABLE:
         return 1;
     case K_SAD_STEREO_PATH_SSE2:
-#if defined(__SSE2__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_SSE2);
     case K_SAD_STEREO_PATH_AVX2:
-#if HAVE_X86 && defined(__SSE2__)
-        return __builtin_cpu_supports("avx2") ? 1 : 0;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_AVX2);
     case K_SAD_STEREO_PATH_NEON:
-#if defined(__aarch64__)
-        return 1;
-#else
-        return 0;
-#endif
+        return lrv_simd_available(LRV_SIMD_NEON);
     default:
         return 0;
     }
