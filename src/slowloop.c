@@ -288,7 +288,7 @@ lrv_status_t sl_classify(sl_state_t *s, sl_out_t *out)
 
 /* ---- the frame ---------------------------------------------------------- */
 
-static sup_rect_t cap_rect(sup_rect_t r)
+sup_rect_t sl_label_rect(sup_rect_t r)
 {
     if (r.w > K_GAUSS_MAX_TAPS) {
         r.x = (int16_t)(r.x + (r.w - K_GAUSS_MAX_TAPS) / 2);
@@ -307,7 +307,7 @@ static lrv_status_t add_samples(sl_state_t *s, sl_out_t *out)
 {
     const pyr_window_t *win = pyr_windows(&s->pyr, &(int){ 0 });
     if (!win) return LRV_ERR_STATE;
-    for (int i = 0; i < s->n_win; i++) s->rect[i] = cap_rect(win[i].rect);
+    for (int i = 0; i < s->n_win; i++) s->rect[i] = sl_label_rect(win[i].rect);
     const lrv_status_t st = sup_label_windows(&s->sup, s->rect, s->n_win, s->lab);
     if (st != LRV_OK) return st;
     for (int i = 0; i < s->n_win; i++) {

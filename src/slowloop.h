@@ -253,6 +253,10 @@ lrv_status_t sl_features(sl_state_t *s);
 lrv_status_t sl_train(sl_state_t *s, int32_t *n_samples);
 lrv_status_t sl_classify(sl_state_t *s, sl_out_t *out);
 
+/* The rectangle step 5 labels for a window's image rectangle r: w and h
+ * capped at K_GAUSS_MAX_TAPS around the same centre, and at least 1. */
+sup_rect_t sl_label_rect(sup_rect_t r);
+
 /* Live samples of class cls (1..5), -1 for a bad argument; sample i
  * (0 = oldest) of that buffer, NULL out of range. */
 int sl_ring_count(const sl_state_t *s, int cls);

@@ -56,4 +56,74 @@ static inline double lrv_test_vnoise(double a, double b, double sa, double sb, u
     return (v00 * (1 - ta) + v10 * ta) * (1 - tb) + (v01 * (1 - ta) + v11 * ta) * tb;
 }
 
+/* The box scene of the slow-loop suites: a box face x = 7 m, |y| <= 1 m,
+ * 0 <= z <= 1.5 m on flat ground z = 0, both value-noise textured. */
+#define LRV_TEST_BOX_X  7.0
+#define LRV_TEST_BOX_HW 1.0
+#define LRV_TEST_BOX_H  1.5
+
+/* Body-frame ray of pixel (u, v) of cam (not normalised: camera z = 1). */
+static inline void lrv_test_ray(const sup_cam_t *cam, double u, double v, double d[3])
+{
+    const double dc[3] = { (u - cam->cx) / cam->fx, (v - cam->cy) / cam->fy, 1.0 };
+    for (int k = 0; k < 3; k++)
+        d[k] = cam->R_body_cam[k * 3] * dc[0] + cam->R_body_cam[k * 3 + 1] * dc[1] + cam->R_body_cam[k * 3 + 2] * dc[2];
+}
+
+/* Ray from c along d: 0 sky, 1 ground, 2 box; *s_out the ray parameter. */
+static inline int lrv_test_box_hit(const double c[3], const double d[3], double *s_out)
+{
+    double best = 1e30;
+    int what = 0;
+    if (d[2] < -1e-9) {
+        best = -c[2] / d[2];
+        what = 1;
+    }
+    if (d[0] > 1e-9) {
+        const double s = (LRV_TEST_BOX_X - c[0]) / d[0];
+        const double y = c[1] + s * d[1], z = c[2] + s * d[2];
+        if (s > 0 && s < best && fabs(y) <= LRV_TEST_BOX_HW && z >= 0 && z <= LRV_TEST_BOX_H) {
+            best = s;
+            what = 2;
+        }
+    }
+    *s_out = best;
+    return what;
+}
+
+/* Grey level the box scene shows along the ray (sky 200). */
+static inline uint8_t lrv_test_box_grey(const double c[3], const double d[3])
+{
+    double s;
+    const int what = lrv_test_box_hit(c, d, &s);
+    const double x = c[0] + s * d[0], y = c[1] + s * d[1], z = c[2] + s * d[2];
+    double v;
+    switch (what) {
+    case 1: v = 0.7 * lrv_test_vnoise(y, x, 0.04, 0.40, 1) + 0.3 * lrv_test_vnoise(y, x, 0.16, 1.6, 2); break;
+    case 2: v = 0.7 * lrv_test_vnoise(y, z, 0.04, 0.10, 3) + 0.3 * lrv_test_vnoise(y, z, 0.16, 0.4, 4); break;
+    default: return 200;
+    }
+    return (uint8_t)lround(30.0 + 190.0 * v);
+}
+
+/* Pixel (u, v) of one eye (right: baseline along the camera x axis), 3x3
+ * supersampled, RGB grey into o[0..2]; c is that eye's centre. */
+static inline void lrv_test_box_pixel(const sup_cam_t *cam, const double c[3], int u, int v, uint8_t o[3])
+{
+    int acc = 0;
+    for (int sy = 0; sy < 3; sy++)
+        for (int sx = 0; sx < 3; sx++) {
+            double d[3];
+            lrv_test_ray(cam, u + (sx - 1) / 3.0, v + (sy - 1) / 3.0, d);
+            acc += lrv_test_box_grey(c, d);
+        }
+    o[0] = o[1] = o[2] = (uint8_t)((acc + 4) / 9);
+}
+
+/* The centre of eye 0 (left) or 1 (right) of cam. */
+static inline void lrv_test_eye_centre(const sup_cam_t *cam, int eye, double c[3])
+{
+    for (int k = 0; k < 3; k++) c[k] = cam->t_body_cam[k] + (eye ? cam->baseline_m * cam->R_body_cam[k * 3] : 0.0);
+}
+
 #endif

@@ -523,59 +523,11 @@ static void test_adapt_known(void **state)
 
 #define LW 512
 #define LH 384
-/* the slow loop suite's scene: a box face x = 7 m, |y| <= 1 m, 0 <= z <= 1.5 m
- * on flat ground z = 0, value-noise textured */
-#define BOX_X 7.0
-#define BOX_HW 1.0
-#define BOX_H 1.5
-
 static uint8_t g_l[LW * LH * 3], g_r[LW * LH * 3];
 static float g_depth[LW * LH];
 static uint16_t g_obj[LW * LH];
 static uint8_t g_mat[LW * LH], g_gcls[LW * LH];
 static int g_rendered;
-
-/* Ray from c along d: 0 sky, 1 ground, 2 box; *s the ray parameter. */
-static int cast_hit(const double c[3], const double d[3], double *s_out)
-{
-    double best = 1e30;
-    int what = 0;
-    if (d[2] < -1e-9) {
-        best = -c[2] / d[2];
-        what = 1;
-    }
-    if (d[0] > 1e-9) {
-        const double s = (BOX_X - c[0]) / d[0];
-        const double y = c[1] + s * d[1], z = c[2] + s * d[2];
-        if (s > 0 && s < best && fabs(y) <= BOX_HW && z >= 0 && z <= BOX_H) {
-            best = s;
-            what = 2;
-        }
-    }
-    *s_out = best;
-    return what;
-}
-
-static uint8_t cast_grey(const double c[3], const double d[3])
-{
-    double s;
-    const int what = cast_hit(c, d, &s);
-    const double x = c[0] + s * d[0], y = c[1] + s * d[1], z = c[2] + s * d[2];
-    double v;
-    switch (what) {
-    case 1: v = 0.7 * lrv_test_vnoise(y, x, 0.04, 0.40, 1) + 0.3 * lrv_test_vnoise(y, x, 0.16, 1.6, 2); break;
-    case 2: v = 0.7 * lrv_test_vnoise(y, z, 0.04, 0.10, 3) + 0.3 * lrv_test_vnoise(y, z, 0.16, 0.4, 4); break;
-    default: return 200;
-    }
-    return (uint8_t)lround(30.0 + 190.0 * v);
-}
-
-static void ray(const sup_cam_t *cam, double u, double v, double d[3])
-{
-    const double dc[3] = { (u - cam->cx) / cam->fx, (v - cam->cy) / cam->fy, 1.0 };
-    for (int k = 0; k < 3; k++)
-        d[k] = cam->R_body_cam[k * 3] * dc[0] + cam->R_body_cam[k * 3 + 1] * dc[1] + cam->R_body_cam[k * 3 + 2] * dc[2];
-}
 
 /* Both views (3x3 supersampled) and the left view's ground truth: depth
  * along the optical axis = the ray parameter (the camera ray has z = 1). */
@@ -587,22 +539,14 @@ static void render_scene(void)
     for (int eye = 0; eye < 2; eye++) {
         uint8_t *im = eye ? g_r : g_l;
         double c[3];
-        for (int k = 0; k < 3; k++) c[k] = cam.t_body_cam[k] + (eye ? cam.baseline_m * cam.R_body_cam[k * 3] : 0.0);
+        lrv_test_eye_centre(&cam, eye, c);
         for (int v = 0; v < LH; v++)
             for (int u = 0; u < LW; u++) {
-                int acc = 0;
-                for (int sy = 0; sy < 3; sy++)
-                    for (int sx = 0; sx < 3; sx++) {
-                        double d[3];
-                        ray(&cam, u + (sx - 1) / 3.0, v + (sy - 1) / 3.0, d);
-                        acc += cast_grey(c, d);
-                    }
-                uint8_t *o = &im[3 * (v * LW + u)];
-                o[0] = o[1] = o[2] = (uint8_t)((acc + 4) / 9);
+                lrv_test_box_pixel(&cam, c, u, v, &im[3 * (v * LW + u)]);
                 if (eye) continue;
                 double d[3], s;
-                ray(&cam, u, v, d);
-                const int what = cast_hit(c, d, &s);
+                lrv_test_ray(&cam, u, v, d);
+                const int what = lrv_test_box_hit(c, d, &s);
                 const int i = v * LW + u;
                 g_depth[i] = what && s < 1000.0 ? (float)s : 0.0f;
                 g_obj[i] = what == 2;

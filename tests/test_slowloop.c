@@ -1,6 +1,6 @@
 /* test_slowloop.c - the long-range slow loop (src/slowloop.h) end to end on
  * ray-cast synthetic stereo (flat textured ground with a box obstacle, the
- * small ray caster of tests/test_sup.c copied here), on frames the
+ * box scene of tests/lrv_test_scene.h), on frames the
  * supervisor cannot label, and on adversarial images. */
 #include <math.h>
 #include <setjmp.h>
@@ -40,43 +40,13 @@ static uint32_t rnd(void)
 }
 static int rnd_range(int lo, int hi) { return lo + (int)(rnd() % (uint32_t)(hi - lo + 1)); }
 
-/* ---- the rig and the ray caster of test_sup.c --------------------------- */
+/* ---- the rig and the box scene (lrv_test_scene.h) ----------------------- */
 
 static void test_cam(sup_cam_t *c) { lrv_test_rig_cam(c); }
 
 
 
-/* A box face x = 7 m, |y| <= 1 m, 0 <= z <= 1.5 m on flat ground z = 0. */
-#define BOX_X 7.0
-#define BOX_HW 1.0
-#define BOX_H 1.5
-
-static uint8_t cast(const double c[3], const double d[3])
-{
-    double best = 1e30;
-    int what = 0;
-    if (d[2] < -1e-9) {
-        best = -c[2] / d[2];
-        what = 1;
-    }
-    if (d[0] > 1e-9) {
-        const double s = (BOX_X - c[0]) / d[0];
-        const double y = c[1] + s * d[1], z = c[2] + s * d[2];
-        if (s > 0 && s < best && fabs(y) <= BOX_HW && z >= 0 && z <= BOX_H) {
-            best = s;
-            what = 2;
-        }
-    }
-    const double x = c[0] + best * d[0], y = c[1] + best * d[1], z = c[2] + best * d[2];
-    double v;
-    switch (what) {
-    case 1: v = 0.7 * lrv_test_vnoise(y, x, 0.04, 0.40, 1) + 0.3 * lrv_test_vnoise(y, x, 0.16, 1.6, 2); break;
-    case 2: v = 0.7 * lrv_test_vnoise(y, z, 0.04, 0.10, 3) + 0.3 * lrv_test_vnoise(y, z, 0.16, 0.4, 4); break;
-    default: return 200;
-    }
-    return (uint8_t)lround(30.0 + 190.0 * v);
-}
-
+/* The box scene of lrv_test_scene.h, both eyes. */
 static void render_box(void)
 {
     if (g_rendered) return;
@@ -85,24 +55,9 @@ static void render_box(void)
     for (int eye = 0; eye < 2; eye++) {
         uint8_t *img = eye ? g_r : g_l;
         double c[3];
-        for (int k = 0; k < 3; k++)
-            c[k] = cam.t_body_cam[k] + (eye ? cam.baseline_m * cam.R_body_cam[k * 3] : 0.0);
+        lrv_test_eye_centre(&cam, eye, c);
         for (int v = 0; v < H; v++)
-            for (int u = 0; u < W; u++) {
-                int acc = 0;
-                for (int sy = 0; sy < 3; sy++)
-                    for (int sx = 0; sx < 3; sx++) {
-                        const double dc[3] = { (u + (sx - 1) / 3.0 - cam.cx) / cam.fx,
-                                               (v + (sy - 1) / 3.0 - cam.cy) / cam.fy, 1.0 };
-                        double d[3];
-                        for (int k = 0; k < 3; k++)
-                            d[k] = cam.R_body_cam[k * 3] * dc[0] + cam.R_body_cam[k * 3 + 1] * dc[1] +
-                                   cam.R_body_cam[k * 3 + 2] * dc[2];
-                        acc += cast(c, d);
-                    }
-                uint8_t *o = &img[3 * (v * W + u)];
-                o[0] = o[1] = o[2] = (uint8_t)((acc + 4) / 9);
-            }
+            for (int u = 0; u < W; u++) lrv_test_box_pixel(&cam, c, u, v, &img[3 * (v * W + u)]);
     }
     g_rendered = 1;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "k_gauss_q15.h"
+#include "slowloop.h"
 
 static const double k_band_lo[LRV_RP_BANDS] = { 0.0, 12.0, 30.0, 60.0, 100.0 };
 
@@ -162,17 +163,7 @@ void lrv_rp_eval_floor(const uint8_t *gt_cls, const float *range_m, const int16_
 
 sup_rect_t lrv_rp_label_rect(sup_rect_t r)
 {
-    if (r.w > K_GAUSS_MAX_TAPS) {
-        r.x = (int16_t)(r.x + (r.w - K_GAUSS_MAX_TAPS) / 2);
-        r.w = K_GAUSS_MAX_TAPS;
-    }
-    if (r.h > K_GAUSS_MAX_TAPS) {
-        r.y = (int16_t)(r.y + (r.h - K_GAUSS_MAX_TAPS) / 2);
-        r.h = K_GAUSS_MAX_TAPS;
-    }
-    if (r.w < 1) r.w = 1;
-    if (r.h < 1) r.h = 1;
-    return r;
+    return sl_label_rect(r);
 }
 
 void lrv_rp_paint_tiles(const pyr_window_t *win, const uint8_t *cls, int n, int width, int height, uint8_t *lab_img,
