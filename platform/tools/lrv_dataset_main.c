@@ -36,6 +36,7 @@
 #include "log/lrv_log.h"
 #include "pyramid.h"
 #include "sup.h"
+#include "eval/lrv_quadtree.h"
 #include "eval/lrv_rig.h"
 #include "timing/lrv_timing.h"
 
@@ -48,6 +49,23 @@
 #define RBF_COL0 7          /* columns 7..16 (window-relative) */
 #define DEFAULT_UNLABELLED_EVERY 8
 #define DEFAULT_MAX_WINDOWS 1000000L
+#define DEFAULT_PAIR_RADIUS_M 0.5
+#define DEFAULT_PAIR_FAR_M 5.0
+#define DEFAULT_PAIR_MIN_DT_S 1.0
+#define QT_DEPTH 24            /* quad-tree depth limit and leaf size for --pairs */
+#define QT_LEAF 16
+#define PAIR_RULE \
+    "world point of a window = measured pose (LRV_REC_POSE .measured, the pose of its frame) applied to " \
+    "centre_m: w = pos + Rz(yaw) Ry(pitch) Rx(roll) c, x east, y north; ground truth never read. Windows " \
+    "of frames without a pose take no part. All windows enter a quad-tree over world (x, y). Co-located " \
+    "(similar 1): world points at most pair_radius_m apart (2-D), the same log (each log is its own " \
+    "world), different frame-eyes whose stereo times are at least pair_min_dt_s apart (so the left and " \
+    "right views of one instant never pair); of all such i < j, the pairs (option) with the smallest " \
+    "splitmix64(min(key) << 32 | max(key)), key = FNV-1a of log name, frame, eye, row, col, so the choice " \
+    "does not depend on the order or set of the logs. Non-co-located (similar 0): as many, drawn by " \
+    "splitmix64 of the draw number (first window uniform over all rows, second uniform over its log's " \
+    "rows), same log and frame rules, world points more than pair_far_m apart, repeats dropped, at most " \
+    "200 draws per pair wanted."
 #define CONV_MAGIC "LRVCONV1"
 #define CONV_BIN_BYTES (8 + 4 + 4 + K_CONVFEAT_MAPS1 * K_CONVFEAT_K1_H * K_CONVFEAT_K1_W + 4 * K_CONVFEAT_MAPS1 \
                         + K_CONVFEAT_KERNELS2 * K_CONVFEAT_K2_H * K_CONVFEAT_K2_W + 4 * K_CONVFEAT_FEATURES)
@@ -73,6 +91,12 @@ static void usage(FILE *f)
             "  --max-windows N        stop after writing N windows in all (default %ld)\n"
             "  --unlabelled-every N   keep 1 in N unlabelled windows, by hash (default %d;\n"
             "                         0 keeps none)\n"
+            "  --pairs N              also write co-located pairs: at most N pairs of windows\n"
+            "                         showing the same world spot and as many that do not\n"
+            "                         (pairs.npy, pairs_similar.npy; default 0: off)\n"
+            "  --pair-radius M        co-located: world points at most M m apart (default %g)\n"
+            "  --pair-far M           non-co-located: more than M m apart (default %g)\n"
+            "  --pair-min-dt S        both kinds: frames at least S s apart (default %g)\n"
             "  --quiet                no per-log progress lines\n"
             "  -h, --help             this text\n"
             "\n"
@@ -91,16 +115,34 @@ static void usage(FILE *f)
             "  win_flags.npy    uint8 (N,)         PYR_WIN_* flags\n"
             "  ground_m.npy     float32 (N,3)      footline ground point, body frame, m\n"
             "  centre_m.npy     float32 (N,3)      window-centre ground point, body frame, m\n"
+            "  quad_px.npy      float32 (N,4,2)    the window's image quadrilateral in its eye's\n"
+            "                   left image: TL, TR, BR, BL corners (x, y), pixel-edge coordinates\n"
             "  frame_index.npy  int32 (N,)         the window's frame-eye (row of the frame_*)\n"
             "  frame_id.npy     int32 (F,5)        log index (meta.json \"logs\"), frame, eye,\n"
             "                   supervised, windows written\n"
             "  frame_t_ns.npy   int64 (F,2)        stereo record time, time of the pose used\n"
             "                   (-1: no pose yet)\n"
-            "  frame_pose.npy   float64 (F,12)     measured pose at or before the frame: world\n"
+            "  frame_pose.npy   float64 (F,12)     measured pose nearest the frame: world\n"
             "                   pos (m), att roll/pitch/yaw (rad), vel (m/s), body rates (rad/s);\n"
             "                   NaN when the log had no pose yet\n"
             "  frame_plane.npy  float32 (F,4)      fitted plane 0 (body frame n, d); 0 if none\n"
-            "  meta.json        logs, options, counts, the same descriptions\n"
+            "  pairs.npy        int32 (M,2)        with --pairs: two rows i < j of the window arrays;\n"
+            "                   the co-located pairs first, then the others, each by (i, j)\n"
+            "  pairs_similar.npy uint8 (M,)        1 co-located, 0 not\n"
+            "  meta.json        logs, options, counts, the same descriptions (and pair_rule)\n"
+            "\n"
+            "Pairs (--pairs): a window's world point is its centre_m (body frame) under its\n"
+            "frame's measured pose, w = pos + Rz(yaw) Ry(pitch) Rx(roll) c (world x east, y\n"
+            "north; never ground truth).  Every posed window enters a quad-tree over world\n"
+            "(x, y); each one's radius query finds its co-located candidates: 2-D distance\n"
+            "<= --pair-radius, the same log (a log is one world: two logs' coordinates are\n"
+            "unrelated), a different frame-eye, stereo times >= --pair-min-dt apart (the\n"
+            "two eyes of one instant never pair).  Of all candidates the N with the smallest\n"
+            "hash of the two windows' names (log, frame, eye, row, col) are kept.  Then as\n"
+            "many non-co-located pairs, drawn by a hash of the draw number: the same log and\n"
+            "frame rules, world points more than --pair-far apart, repeats dropped (at most 200\n"
+            "draws per pair).  Pairs use only the windows written, so --unlabelled-every 1\n"
+            "gives denser pairs.\n"
             "\n"
             "--features-rbf: CENTRES.npy uint8 (100,300) or (100,3,10,10), BETA.npy uint32\n"
             "(100,) Q0.32, PATCHES.npy uint8 (N,3,10,10) or (N,300) -> FEAT.npy int16 (N,100)\n"
@@ -117,7 +159,8 @@ static void usage(FILE *f)
             "  int32     b1[20]            real * 2^(10 + w1_frac)\n"
             "  int8      w2[369][6][5]     layer-2 kernels in k_convfeat_table order, real * 2^w2_frac\n"
             "  int32     b2[100]           real * 2^(14 + w2_frac)\n",
-            DEFAULT_MAX_WINDOWS, DEFAULT_UNLABELLED_EVERY, CONV_BIN_BYTES);
+            DEFAULT_MAX_WINDOWS, DEFAULT_UNLABELLED_EVERY, DEFAULT_PAIR_RADIUS_M, DEFAULT_PAIR_FAR_M,
+            DEFAULT_PAIR_MIN_DT_S, CONV_BIN_BYTES);
 }
 
 /* ---- .npy writer ---------------------------------------------------------- */
@@ -472,6 +515,8 @@ typedef struct {
     const char *out;
     int eye_mask, every, unl_every, quiet;
     long max_windows;
+    long pairs;                 /* --pairs N: at most N co-located and N non-co-located pairs; 0 off */
+    double pair_r, pair_far, pair_dt;
     const char *feat_rbf[3];    /* --features-rbf C B P */
     const char *feat_conv[2];   /* --features-conv W X */
 } opts_t;
@@ -486,6 +531,16 @@ static int parse_long(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
+static int parse_double(const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || *end || end == s || !(v >= lo && v <= hi)) return -1;
+    *out = v;
+    return 0;
+}
+
 static int parse_args(int argc, char **argv, opts_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -493,6 +548,9 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->every = 1;
     o->unl_every = DEFAULT_UNLABELLED_EVERY;
     o->max_windows = DEFAULT_MAX_WINDOWS;
+    o->pair_r = DEFAULT_PAIR_RADIUS_M;
+    o->pair_far = DEFAULT_PAIR_FAR_M;
+    o->pair_dt = DEFAULT_PAIR_MIN_DT_S;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -511,6 +569,24 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 return -1;
             }
             for (int k = 0; k < 2; k++) o->feat_conv[k] = argv[++i];
+        } else if (!strcmp(a, "--pairs") || !strcmp(a, "--pair-radius") || !strcmp(a, "--pair-far") ||
+                   !strcmp(a, "--pair-min-dt")) {
+            if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
+            i++;
+            double d;
+            if (!strcmp(a, "--pairs")) {
+                if (parse_long(v, 0, 100000000, &n)) {
+                    fprintf(stderr, PROG ": --pairs needs an integer in 0..100000000, not '%s'\n", v);
+                    return -1;
+                }
+                o->pairs = n;
+            } else if (parse_double(v, 0.0, 1e6, &d) || (strcmp(a, "--pair-min-dt") && !(d > 0.0))) {
+                fprintf(stderr, PROG ": %s needs a %s number, not '%s'\n", a,
+                        strcmp(a, "--pair-min-dt") ? "positive" : "non-negative", v);
+                return -1;
+            } else if (!strcmp(a, "--pair-radius")) o->pair_r = d;
+            else if (!strcmp(a, "--pair-far")) o->pair_far = d;
+            else o->pair_dt = d;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--eye") || !strcmp(a, "--every") || !strcmp(a, "--max-windows") ||
                    !strcmp(a, "--unlabelled-every")) {
             if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
@@ -559,12 +635,16 @@ static int parse_args(int argc, char **argv, opts_t *o)
         return 0;
     }
     if (!o->n_logs) { fprintf(stderr, PROG ": no LOG given (see --help)\n"); return -1; }
+    if (o->pairs && !(o->pair_far > o->pair_r)) {
+        fprintf(stderr, PROG ": --pair-far (%g m) must exceed --pair-radius (%g m)\n", o->pair_far, o->pair_r);
+        return -1;
+    }
     return 0;
 }
 
 /* ---- extraction ----------------------------------------------------------- */
 
-enum { F_YUV, F_RBF, F_LABEL, F_P, F_GFOC, F_ROWCOL, F_FLAGS, F_GROUND, F_CENTRE, F_FINDEX,
+enum { F_YUV, F_RBF, F_LABEL, F_P, F_GFOC, F_ROWCOL, F_FLAGS, F_GROUND, F_CENTRE, F_QUAD, F_FINDEX,
        F_FID, F_FT, F_FPOSE, F_FPLANE, F_COUNT };
 
 typedef struct {
@@ -583,6 +663,7 @@ static const file_spec_t g_spec[F_COUNT] = {
     { "win_flags.npy", "|u1", "PYR_WIN_* flags", 1, 0, 0, 0, 0 },
     { "ground_m.npy", "<f4", "footline ground point, body frame, m", 4, 1, 3, 0, 0 },
     { "centre_m.npy", "<f4", "window-centre ground point, body frame, m", 4, 1, 3, 0, 0 },
+    { "quad_px.npy", "<f4", "image quadrilateral TL, TR, BR, BL (x, y; pixel-edge) in its eye's left image", 4, 2, 4, 2, 0 },
     { "frame_index.npy", "<i4", "row of the frame_* arrays", 4, 0, 0, 0, 0 },
     { "frame_id.npy", "<i4", "log index, frame, eye (0 left 1 right), supervised, windows written", 4, 1, 5, 0, 0 },
     { "frame_t_ns.npy", "<i8", "stereo record t_ns, t_ns of the measured pose used (-1 none)", 8, 1, 2, 0, 0 },
@@ -687,6 +768,8 @@ static int write_window(const pyr_window_t *w, const int16_t *row_yuv, int row_w
     if (npy_row(&g_out[F_GROUND], b)) return -1;
     for (int k = 0; k < 3; k++) put_f32(b + 4 * k, w->centre[k]);
     if (npy_row(&g_out[F_CENTRE], b)) return -1;
+    for (int k = 0; k < 8; k++) put_f32(b + 4 * k, w->quad[k / 2][k % 2]);
+    if (npy_row(&g_out[F_QUAD], b)) return -1;
     put_u32(b, (uint32_t)frame_index);
     return npy_row(&g_out[F_FINDEX], b);
 }
@@ -707,6 +790,254 @@ static int write_frame(int log_index, uint32_t frame, int eye, int supervised, i
     for (int k = 0; k < 3; k++) put_f32(b + 4 * k, pl ? pl->n[k] : 0.0f);
     put_f32(b + 12, pl ? pl->d : 0.0f);
     return npy_row(&g_out[F_FPLANE], b);
+}
+
+/* ---- co-located pairs (--pairs) ------------------------------------------ */
+
+/* One written window, for pairing: row i of the window arrays is g_pw[i]. */
+typedef struct {
+    double x, y;                /* world x east, y north (m) of centre_m under the measured pose */
+    int64_t t_ns;               /* the frame's stereo record time */
+    int32_t fidx;               /* frame-eye row */
+    int32_t log;                /* log index: a log is one world, whose frame is its own */
+    uint32_t key;               /* hash of log name, frame, eye, row, col: names the window */
+    int valid;                  /* the frame had a measured pose */
+} pair_win_t;
+
+static pair_win_t *g_pw;
+static size_t g_n_pw, g_cap_pw;
+
+typedef struct {
+    long valid, candidates, similar, dissimilar, dissimilar_tries;
+} pair_counts_t;
+
+static pair_counts_t g_pairct;
+static long g_log_lo[MAX_LOGS], g_log_hi[MAX_LOGS];   /* log li's windows are rows [lo, hi) */
+
+/* Body point b (x forward, y left, z up) to world (x east, y north) under
+ * pose pos, att = roll, pitch, yaw (Z-Y-X, yaw counter-clockwise from east):
+ * w = pos + Rz(yaw) Ry(pitch) Rx(roll) b. */
+static void body_to_world(const lrv_pose_state_t *m, const float b[3], double *wx, double *wy)
+{
+    const double cr = cos(m->att[0]), sr = sin(m->att[0]), cp = cos(m->att[1]), sp = sin(m->att[1]);
+    const double cy = cos(m->att[2]), sy = sin(m->att[2]);
+    const double bx = b[0], by = b[1], bz = b[2];
+    *wx = m->pos[0] + cy * cp * bx + (cy * sp * sr - sy * cr) * by + (cy * sp * cr + sy * sr) * bz;
+    *wy = m->pos[1] + sy * cp * bx + (sy * sp * sr + cy * cr) * by + (sy * sp * cr - cy * sr) * bz;
+}
+
+static uint32_t window_key(uint32_t name_hash, uint32_t frame, int eye, int row, int col)
+{
+    uint8_t k[9];
+    put_u32(k, frame);
+    k[4] = (uint8_t)eye;
+    k[5] = (uint8_t)row;
+    put_u16(k + 6, (uint16_t)col);
+    k[8] = 0xc3;
+    return fnv1a(name_hash, k, sizeof k);
+}
+
+static int pair_add_window(const pyr_window_t *w, const pose_cache_t *pc, uint64_t t_ns, int32_t fidx, int li,
+                           uint32_t name_hash, uint32_t frame, int eye)
+{
+    if (g_n_pw == g_cap_pw) {
+        const size_t c = g_cap_pw ? 2 * g_cap_pw : 65536;
+        pair_win_t *q = realloc(g_pw, c * sizeof *q);
+        if (!q) { fprintf(stderr, PROG ": out of memory (--pairs)\n"); return -1; }
+        g_pw = q;
+        g_cap_pw = c;
+    }
+    pair_win_t *p = &g_pw[g_n_pw++];
+    memset(p, 0, sizeof *p);
+    p->t_ns = (int64_t)t_ns;
+    p->fidx = fidx;
+    p->log = li;
+    p->key = window_key(name_hash, frame, eye, w->row, w->col);
+    p->valid = pc->have && isfinite(w->centre[0]) && isfinite(w->centre[1]) && isfinite(w->centre[2]);
+    if (p->valid) {
+        body_to_world(&pc->m, w->centre, &p->x, &p->y);
+        p->valid = isfinite(p->x) && isfinite(p->y);
+    }
+    return 0;
+}
+
+/* splitmix64 finaliser */
+static uint64_t mix64(uint64_t z)
+{
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+typedef struct {
+    uint64_t score;
+    int32_t i, j;
+} pair_t;
+
+static int pair_less(const pair_t *a, const pair_t *b)
+{
+    if (a->score != b->score) return a->score < b->score;
+    if (a->i != b->i) return a->i < b->i;
+    return a->j < b->j;
+}
+
+static int cmp_pair_ij(const void *pa, const void *pb)
+{
+    const pair_t *a = pa, *b = pb;
+    if (a->i != b->i) return a->i < b->i ? -1 : 1;
+    return (a->j > b->j) - (a->j < b->j);
+}
+
+/* Max-heap of the n smallest pairs seen (by pair_less). */
+static void heap_offer(pair_t *h, long *n, long cap, const pair_t *c)
+{
+    long k;
+    if (*n < cap) {
+        k = (*n)++;
+        while (k > 0 && pair_less(&h[(k - 1) / 2], c)) { h[k] = h[(k - 1) / 2]; k = (k - 1) / 2; }
+        h[k] = *c;
+        return;
+    }
+    if (!pair_less(c, &h[0])) return;
+    k = 0;
+    for (;;) {
+        long m = 2 * k + 1;
+        if (m >= *n) break;
+        if (m + 1 < *n && pair_less(&h[m], &h[m + 1])) m++;
+        if (!pair_less(c, &h[m])) break;
+        h[k] = h[m];
+        k = m;
+    }
+    h[k] = *c;
+}
+
+/* Windows a, b may pair: both posed, the same log (world coordinates of two
+ * logs are of two worlds), different frame-eyes, >= min_dt apart. */
+static int pair_ok(const opts_t *o, const pair_win_t *a, const pair_win_t *b)
+{
+    if (!a->valid || !b->valid || a->log != b->log || a->fidx == b->fidx) return 0;
+    const int64_t dt = a->t_ns > b->t_ns ? a->t_ns - b->t_ns : b->t_ns - a->t_ns;
+    return (double)dt >= o->pair_dt * 1e9;
+}
+
+/* Finds the pairs (rule in usage()) and writes DIR/pairs.npy and
+ * DIR/pairs_similar.npy; 0 on success. */
+static int write_pairs(const opts_t *o, npy_t *fp, npy_t *fs)
+{
+    const long n = (long)g_n_pw;
+    long cap_sim = o->pairs < 65536 ? o->pairs : 65536;   /* grows up to o->pairs */
+    pair_t *sim = malloc((size_t)cap_sim * sizeof *sim);
+    pair_t *dis = NULL;
+    size_t cap_ids = 4096;
+    int32_t *ids = malloc(cap_ids * sizeof *ids);
+    lrv_qt_t *qt = NULL;
+    int rc = -1;
+    long n_sim = 0, n_dis = 0;
+    if (!sim || !ids) { fprintf(stderr, PROG ": out of memory (--pairs)\n"); goto out; }
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    long nv = 0;
+    for (long i = 0; i < n; i++) {
+        const pair_win_t *p = &g_pw[i];
+        if (!p->valid) continue;
+        if (!nv || p->x < x0) x0 = p->x;
+        if (!nv || p->x > x1) x1 = p->x;
+        if (!nv || p->y < y0) y0 = p->y;
+        if (!nv || p->y > y1) y1 = p->y;
+        nv++;
+    }
+    g_pairct.valid = nv;
+    for (long i = n - 1; i >= 0; i--) g_log_lo[g_pw[i].log] = i;   /* logs are written one after another */
+    for (long i = 0; i < n; i++) g_log_hi[g_pw[i].log] = i + 1;
+    if (nv) {
+        lrv_status_t st = lrv_qt_create(x0, y0, x1, y1, QT_DEPTH, QT_LEAF, &qt);
+        for (long i = 0; i < n && st == LRV_OK; i++)
+            if (g_pw[i].valid) st = lrv_qt_insert(qt, g_pw[i].x, g_pw[i].y, (int32_t)i);
+        if (st != LRV_OK) {
+            fprintf(stderr, PROG ": quad-tree: %s\n", lrv_status_str(st));
+            goto out;
+        }
+    }
+    /* co-located: every i < j within the radius, the pairs_similar rule; keep
+     * the o->pairs smallest by a hash of the two windows' keys */
+    for (long i = 0; i < n && qt; i++) {
+        const pair_win_t *a = &g_pw[i];
+        if (!a->valid) continue;
+        size_t nf = 0;
+        lrv_status_t st = lrv_qt_query(qt, a->x, a->y, o->pair_r, ids, cap_ids, &nf);
+        if (st == LRV_ERR_SIZE) {
+            int32_t *q = realloc(ids, nf * sizeof *ids);
+            if (!q) { fprintf(stderr, PROG ": out of memory (--pairs)\n"); goto out; }
+            ids = q;
+            cap_ids = nf;
+            st = lrv_qt_query(qt, a->x, a->y, o->pair_r, ids, cap_ids, &nf);
+        }
+        if (st != LRV_OK) { fprintf(stderr, PROG ": quad-tree query: %s\n", lrv_status_str(st)); goto out; }
+        for (size_t k = 0; k < nf; k++) {
+            const long j = ids[k];
+            if (j <= i || !pair_ok(o, a, &g_pw[j])) continue;
+            const uint32_t ka = a->key < g_pw[j].key ? a->key : g_pw[j].key;
+            const uint32_t kb = a->key < g_pw[j].key ? g_pw[j].key : a->key;
+            const pair_t c = { mix64((uint64_t)ka << 32 | kb), (int32_t)i, (int32_t)j };
+            g_pairct.candidates++;
+            if (n_sim == cap_sim && cap_sim < o->pairs) {
+                const long c2 = 2 * cap_sim < o->pairs ? 2 * cap_sim : o->pairs;
+                pair_t *q = realloc(sim, (size_t)c2 * sizeof *q);
+                if (!q) { fprintf(stderr, PROG ": out of memory (--pairs)\n"); goto out; }
+                sim = q;
+                cap_sim = c2;
+            }
+            heap_offer(sim, &n_sim, o->pairs, &c);
+        }
+    }
+    /* non-co-located: as many, drawn by a hash of the attempt number, world
+     * points more than pair_far apart, same frame rule; at most 200 tries per
+     * pair wanted (dense-tree logs may give fewer) */
+    const long want = n_sim, tries = 200 * want + 1000;
+    long t = 0;
+    dis = malloc((size_t)(want + 1) * sizeof *dis);
+    if (!dis) { fprintf(stderr, PROG ": out of memory (--pairs)\n"); goto out; }
+    while (n_dis < want && t < tries && n > 1) {
+        while (n_dis < want && t < tries) {
+            const uint64_t h = mix64(0x6c72765061697273ull ^ (uint64_t)t++);
+            long i = (long)((h >> 32) % (uint64_t)n);
+            const long lo = g_log_lo[g_pw[i].log], span = g_log_hi[g_pw[i].log] - lo;
+            long j = lo + (long)((h & 0xffffffffu) % (uint64_t)span);
+            if (i == j || !pair_ok(o, &g_pw[i], &g_pw[j])) continue;
+            const double dx = g_pw[i].x - g_pw[j].x, dy = g_pw[i].y - g_pw[j].y;
+            if (!(dx * dx + dy * dy > o->pair_far * o->pair_far)) continue;
+            if (i > j) { long s = i; i = j; j = s; }
+            dis[n_dis++] = (pair_t){ 0, (int32_t)i, (int32_t)j };
+        }
+        qsort(dis, (size_t)n_dis, sizeof *dis, cmp_pair_ij);   /* drop repeats, then draw more */
+        long u = 0;
+        for (long k = 0; k < n_dis; k++)
+            if (!u || cmp_pair_ij(&dis[u - 1], &dis[k])) dis[u++] = dis[k];
+        n_dis = u;
+    }
+    g_pairct.dissimilar_tries = t;
+    qsort(sim, (size_t)n_sim, sizeof *sim, cmp_pair_ij);
+    g_pairct.similar = n_sim;
+    g_pairct.dissimilar = n_dis;
+    for (int pass = 0; pass < 2; pass++) {
+        const pair_t *v = pass ? dis : sim;
+        const long m = pass ? n_dis : n_sim;
+        for (long k = 0; k < m; k++) {
+            uint8_t b[8];
+            put_u32(b, (uint32_t)v[k].i);
+            put_u32(b + 4, (uint32_t)v[k].j);
+            if (npy_row(fp, b)) goto out;
+            b[0] = pass ? 0 : 1;
+            if (npy_row(fs, b)) goto out;
+        }
+    }
+    rc = 0;
+out:
+    lrv_qt_destroy(qt);
+    free(sim);
+    free(dis);
+    free(ids);
+    return rc;
 }
 
 /* CLOCK_MONOTONIC, s */
@@ -774,6 +1105,7 @@ static int process_frame(const opts_t *o, counts_t *ct, int li, uint32_t name_ha
         const int16_t *yuv = pyr_row_yuv(&g_pyr, w->row, &rw);
         if (!yuv) { fprintf(stderr, PROG ": internal: no row %d\n", w->row); return -1; }
         if (write_window(w, yuv, rw, lb, fidx)) return -1;
+        if (o->pairs && pair_add_window(w, pc, t_ns, fidx, li, name_hash, sf->frame, eye)) return -1;
         ct->cls[lb->cls]++;
         ct->band_cls[w->row][lb->cls]++;
         ct->windows++;
@@ -854,10 +1186,21 @@ static int write_meta(const opts_t *o, const counts_t *ct)
     }
     fprintf(f, "{\n  \"generator\": \"lrv-dataset (platform/tools/lrv_dataset_main.c)\",\n");
     fprintf(f, "  \"labels_from\": \"stereo supervisor (sup_label_windows); ground truth never read\",\n");
-    fprintf(f, "  \"pose_from\": \"LRV_REC_POSE measured (never truth): the last pose at or before the frame\",\n");
+    fprintf(f, "  \"pose_from\": \"LRV_REC_POSE measured (never truth): the pose nearest the frame in time (ties to the earlier)\",\n");
     fprintf(f, "  \"options\": {\"eye\": \"%s\", \"every\": %d, \"max_windows\": %ld, \"unlabelled_every\": %d, "
-               "\"skip_off_image\": true},\n",
-            o->eye_mask == 1 ? "left" : o->eye_mask == 2 ? "right" : "both", o->every, o->max_windows, o->unl_every);
+               "\"skip_off_image\": true, \"pairs\": %ld, \"pair_radius_m\": %g, \"pair_far_m\": %g, "
+               "\"pair_min_dt_s\": %g},\n",
+            o->eye_mask == 1 ? "left" : o->eye_mask == 2 ? "right" : "both", o->every, o->max_windows, o->unl_every,
+            o->pairs, o->pair_r, o->pair_far, o->pair_dt);
+    if (o->pairs) {
+        fprintf(f, "  \"pair_rule\": ");
+        json_str(f, PAIR_RULE);
+        fprintf(f, ",\n  \"pair_counts\": {\"windows\": %ld, \"posed\": %ld, \"co_located_candidates\": %ld, "
+                   "\"co_located\": %ld, \"non_co_located\": %ld, \"non_co_located_draws\": %ld, "
+                   "\"quadtree\": {\"max_depth\": %d, \"leaf\": %d}},\n",
+                (long)g_n_pw, g_pairct.valid, g_pairct.candidates, g_pairct.similar, g_pairct.dissimilar,
+                g_pairct.dissimilar_tries, QT_DEPTH, QT_LEAF);
+    }
     fprintf(f, "  \"rbf_patch\": {\"rows\": [%d, %d], \"cols\": [%d, %d], \"y_u8\": \"clamp(round(q/8), 0, 255), "
                "ties away from zero (round(Y'*128))\", \"uv_u8\": \"clamp(q/4 + 128, 0, 255)\"},\n",
             RBF_ROW0, RBF_ROW0 + K_RBF_WIN - 1, RBF_COL0, RBF_COL0 + K_RBF_WIN - 1);
@@ -890,7 +1233,15 @@ static int write_meta(const opts_t *o, const counts_t *ct)
         for (int i = 0; i < g_spec[k].nt; i++) fprintf(f, ", %d", (&g_spec[k].t0)[i]);
         fprintf(f, "], \"what\": ");
         json_str(f, g_spec[k].what);
-        fprintf(f, "}%s\n", k + 1 < F_COUNT ? "," : "");
+        fprintf(f, "}%s\n", k + 1 < F_COUNT || o->pairs ? "," : "");
+    }
+    if (o->pairs) {
+        const long m = g_pairct.similar + g_pairct.dissimilar;
+        fprintf(f, "    \"pairs.npy\": {\"dtype\": \"<i4\", \"shape\": [%ld, 2], \"what\": \"two row indices "
+                   "into the window arrays, i < j; the co-located pairs first, then the non-co-located, each sorted "
+                   "by (i, j); see pair_rule\"},\n", m);
+        fprintf(f, "    \"pairs_similar.npy\": {\"dtype\": \"|u1\", \"shape\": [%ld], \"what\": \"1 co-located "
+                   "(the same world spot), 0 not\"}\n", m);
     }
     fprintf(f, "  }\n}\n");
     if (fclose(f)) {
@@ -922,6 +1273,18 @@ int main(int argc, char **argv)
         if (npy_open(&g_out[k], o.out, g_spec[k].name, g_spec[k].descr, g_spec[k].elem, g_spec[k].nt, g_spec[k].t0,
                      g_spec[k].t1, g_spec[k].t2))
             return 1;
+    static npy_t pair_out[2];
+    if (o.pairs) {
+        if (npy_open(&pair_out[0], o.out, "pairs.npy", "<i4", 4, 1, 2, 0, 0) ||
+            npy_open(&pair_out[1], o.out, "pairs_similar.npy", "|u1", 1, 0, 0, 0, 0))
+            return 1;
+    } else {   /* no stale pairs from an earlier run in DIR */
+        char path[4096];
+        snprintf(path, sizeof path, "%s/pairs.npy", o.out);
+        remove(path);
+        snprintf(path, sizeof path, "%s/pairs_similar.npy", o.out);
+        remove(path);
+    }
     static counts_t ct;
     static lrv_log_reader_t r;
     int rc = 0, full = 0;
@@ -1020,6 +1383,20 @@ int main(int argc, char **argv)
     }
     for (int k = 0; k < F_COUNT; k++)
         if (npy_close(&g_out[k])) rc = 1;
+    if (o.pairs) {
+        const double tp = now_s();
+        if (!rc && write_pairs(&o, &pair_out[0], &pair_out[1])) rc = 1;
+        for (int k = 0; k < 2; k++)
+            if (npy_close(&pair_out[k])) rc = 1;
+        if (!rc)
+            fprintf(stderr,
+                    PROG ": pairs: %ld of %ld windows posed; %ld co-located candidates (<= %g m, frames >= %g s "
+                    "apart), %ld kept; %ld non-co-located (> %g m) from %ld draws; %.1f s\n",
+                    g_pairct.valid, (long)g_n_pw, g_pairct.candidates, o.pair_r, o.pair_dt, g_pairct.similar,
+                    g_pairct.dissimilar, o.pair_far, g_pairct.dissimilar_tries, now_s() - tp);
+        free(g_pw);
+        g_pw = NULL;
+    }
     if (!rc && write_meta(&o, &ct)) rc = 1;
     if (full) fprintf(stderr, PROG ": stopped at --max-windows %ld\n", o.max_windows);
     if (rc) {
