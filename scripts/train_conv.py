@@ -3,9 +3,44 @@
 supervised training run) and the default regression weights W0 over its
 features, from datasets written by lrv-dataset, as weights/*.c|h.
 
-usage: scripts/train_conv.py DATASET_DIR... [--out weights] [--tests tests]
+usage: scripts/train_conv.py DATASET_DIR... [--method sup|ae|ae-ft]
+                             [--out weights] [--tests tests]
                              [--bin build/bin] [--work build/train_work/conv]
                              [--check] [options]
+
+--method (issue 6: one architecture, several ways to learn it):
+  sup    (default) supervised, as described below; writes conv_sup.c|h
+         (lrv_conv_sup), w0_conv.c|h (lrv_w0_conv), golden_conv_sup.h.
+  ae     a layer-wise convolutional auto-encoder, no labels in the
+         extractor: layer 1 (the three per-channel Conv2d(1, n, (7, 6)) +
+         hardtanh) with a decoder of three ConvTranspose2d(n, 1, (7, 6))
+         back to the 3x12x25 window, mean squared error against the window
+         standardised per channel (mean and rms of 8192 training windows, so
+         U and V weigh like Y), --ae-epochs1 passes; then layer 2 (the masked
+         369-kernel Conv2d(20, 100, (6, 5)) + hardtanh) on the pooled
+         layer-1 maps of the frozen layer 1, decoder ConvTranspose2d(100, 20,
+         (6, 5)), mean squared error against those maps, --ae-epochs2
+         passes.  Data: every window (labelled or not) of the training logs;
+         the validation logs' windows give the reported reconstruction
+         errors.  AdamW (--ae-lr, --ae-wd), lr cosine per layer, mirroring
+         as below, weights kept in the int8 box of the fixed scales after
+         every step; exported by rounding (no quantisation-aware stage, which
+         would need labels) at the finest scales that hold the trained
+         weights (never coarser than --w1-frac, --w2-frac: layer 2's weights
+         come out small).  The temporary 5-way layer (for the progress
+         lines and the decision-change figures only) is trained alone on the
+         frozen features for --probe-epochs.  Writes conv_ae.c|h (lrv_conv_ae),
+         w0_conv_ae.c|h (lrv_w0_conv_ae), golden_conv_ae.h.
+  ae-ft  the ae pre-training (same options, same result), then stages 1
+         and 2 exactly as sup from those weights (a fresh temporary 5-way
+         layer; --epochs defaults to 8 here).  Writes conv_ae_ft.c|h
+         (lrv_conv_ae_ft), w0_conv_ae_ft.c|h, golden_conv_ae_ft.h.
+The golden headers of every method use the same identifiers (GOLDEN_CONV_N,
+golden_conv_windows, ...; only the include guard differs), so one test source
+can be built against any of them.  --work defaults to build/train_work/conv
+(sup) and build/train_work/conv_<ae|ae_ft>.  The configuration hashed for
+sup is unchanged (no "method" key), so sup's outputs are those of the
+script before --method existed.
 
 Runs with Debian's /usr/bin/python3, numpy and python3-torch (CPU).
 Deterministic: the same datasets and options give byte-identical files on
@@ -252,6 +287,12 @@ class ConvNet(torch.nn.Module):
         return (ste(w1c, round_away_t(w1c * s1) / s1), ste(b1, round_away_t(b1 * 2.0 ** (10 + f1)) / 2.0 ** (10 + f1)),
                 ste(w2c, round_away_t(w2c * s2) / s2), ste(b2, round_away_t(b2 * 2.0 ** (14 + f2)) / 2.0 ** (14 + f2)))
 
+    def features1(self, x):
+        """Layer 1 before its hardtanh, float weights (the auto-encoder's encoder)."""
+        w1, b1 = self.w1(), self.b1()
+        return torch.cat([Fn.conv2d(x[:, c:c + 1], w1[o:o + n], b1[o:o + n])
+                          for c, (o, n) in enumerate(zip((0, 8, 14), GROUPS))], 1)
+
     def features(self, x):
         w1, b1, w2, b2 = self.qparams()
         a = torch.cat([Fn.conv2d(x[:, c:c + 1], w1[o:o + n], b1[o:o + n])
@@ -312,9 +353,9 @@ class Trainer:
         self.cw = (len(tr) / (CLASSES * torch.clamp(counts, min=1))).float()
         self.sub = tr[::max(1, len(tr) // 8192)]      # a fixed share of the training windows, for the progress lines
 
-    def run(self, stage, epochs, lr, wd):
+    def run(self, stage, epochs, lr, wd, params=None):
         net, X, Y, tr, cfg = self.net, self.X, self.Y, self.tr, self.cfg
-        opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=wd)
+        opt = torch.optim.AdamW(net.parameters() if params is None else params, lr=lr, weight_decay=wd)
         for ep in range(epochs):
             t0 = time.time()
             for pg in opt.param_groups:
@@ -340,6 +381,105 @@ class Trainer:
                 % (stage, ep + 1, epochs, tot / len(tr), len(self.sub), fmt_scores(st), fmt_scores(sv),
                    time.time() - t0))
         return scores(predict(net, X, self.va), Y[self.va].numpy())
+
+
+# ---- the convolutional auto-encoder (--method ae, ae-ft) -------------------------
+
+class AE1(torch.nn.Module):
+    """Layer-1 decoder: per channel, ConvTranspose2d(n, 1, (7, 6)) from that
+    channel's maps of hardtanh(layer 1) back to the 12x25 window, whose
+    target is the channel standardised over the training windows."""
+    def __init__(self):
+        super().__init__()
+        self.d = torch.nn.ModuleList([torch.nn.ConvTranspose2d(n, 1, K1) for n in GROUPS])
+
+    def forward(self, a):
+        return torch.cat([d(a[:, o:o + n]) for d, (o, n) in zip(self.d, zip((0, 8, 14), GROUPS))], 1)
+
+
+def ae_pretrain(net, Xa, tr, va, mask, cfg):
+    """Layer-wise auto-encoder: layer 1 (encoder net.c1 + hardtanh, decoder
+    AE1) on the standardised window, then layer 2 (encoder net.c2 masked +
+    hardtanh, decoder ConvTranspose2d(100, 20, (6, 5))) on the pooled
+    layer-1 maps of the frozen layer 1.  Xa: (N, 3, 12, 25) int16 tensor of
+    every window (labelled or not); tr, va: index tensors.  Returns the
+    reconstruction figures."""
+    g = torch.Generator()
+    g.manual_seed(cfg["seed"] + 1000)
+    sub = tr[torch.randperm(len(tr), generator=g)[:8192]]
+    x0 = Xa[sub].double() / 1024.0
+    mu = x0.mean((0, 2, 3))
+    sd = x0.std((0, 2, 3))
+    mu32, sd32 = mu.float()[None, :, None, None], sd.float()[None, :, None, None]
+    log("auto-encoder: %d training windows (labelled and unlabelled), %d validation; channel mean %s, rms %s"
+        % (len(tr), len(va), " ".join("%.4f" % v for v in mu), " ".join("%.4f" % v for v in sd)))
+    vsub = va[::max(1, len(va) // 8192)]
+    dec1 = AE1()
+    dec2 = torch.nn.ConvTranspose2d(NF, MAPS1, K2)
+    res = {}
+
+    def batches(ep):
+        perm = tr[torch.randperm(len(tr), generator=g)]
+        flip = torch.rand(len(perm), generator=g) < 0.5
+        for i in range(0, len(perm), cfg["batch"]):
+            x = Xa[perm[i:i + cfg["batch"]]].float() / 1024.0
+            if cfg["flip"]:
+                x = torch.where(flip[i:i + cfg["batch"], None, None, None], x.flip(3), x)
+            yield x
+
+    def l1_loss(x):
+        return Fn.mse_loss(dec1(Fn.hardtanh(net.features1(x))), (x - mu32) / sd32)
+
+    def pooled(x):
+        with torch.no_grad():
+            return Fn.max_pool2d(Fn.hardtanh(net.features1(x)), (1, 4))
+
+    def l2_loss(p):
+        return Fn.mse_loss(dec2(Fn.hardtanh(Fn.conv2d(p, net.c2.weight * mask, net.c2.bias))), p)
+
+    @torch.no_grad()
+    def evaluate(fn, idx, prep=None):
+        tot = 0.0
+        for i in range(0, len(idx), 4096):
+            x = Xa[idx[i:i + 4096]].float() / 1024.0
+            tot += float(fn(prep(x) if prep else x)) * len(x)
+        return tot / len(idx)
+
+    for layer, epochs, lr in ((1, cfg["ae_epochs1"], cfg["ae_lr"]), (2, cfg["ae_epochs2"], cfg["ae_lr"])):
+        if layer == 1:
+            params = [p for c in net.c1 for p in c.parameters()] + list(dec1.parameters())
+            loss_fn, prep = l1_loss, None
+        else:
+            params = list(net.c2.parameters()) + list(dec2.parameters())
+            loss_fn, prep = l2_loss, pooled
+            with torch.no_grad():
+                p0 = torch.cat([pooled(Xa[vsub[i:i + 4096]].float() / 1024.0) for i in range(0, len(vsub), 4096)])
+            res["var2"] = float(((p0 - p0.mean(0)) ** 2).mean())
+        opt = torch.optim.AdamW(params, lr=lr, weight_decay=cfg["ae_wd"])
+        for ep in range(epochs):
+            t0 = time.time()
+            for pg in opt.param_groups:
+                pg["lr"] = lr * 0.5 * (1.0 + np.cos(np.pi * ep / epochs))
+            tot, n = 0.0, 0
+            for x in batches(ep):
+                loss = loss_fn(prep(x) if prep else x)
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+                if net.fracs is not None:
+                    net.project()
+                tot += float(loss) * len(x)
+                n += len(x)
+            vl = evaluate(loss_fn, vsub, prep)
+            log("  ae layer %d epoch %2d/%d: reconstruction MSE train %.5f, validation %.5f%s; %.1f s"
+                % (layer, ep + 1, epochs, tot / n, vl,
+                   "" if layer == 1 else " (%.3f of the target variance %.5f)" % (vl / res["var2"], res["var2"]),
+                   time.time() - t0))
+            res["train%d" % layer], res["val%d" % layer] = tot / n, vl
+        if epochs == 0:
+            res["train%d" % layer] = res["val%d" % layer] = evaluate(loss_fn, vsub, prep)
+    res["rel2"] = res["val2"] / res["var2"]
+    return res
 
 
 # ---- export and the three feature computations ---------------------------------
@@ -436,26 +576,51 @@ def write_file(path, text):
         f.write(text)
 
 
-def outputs(q, ref, w_q23, b_q23, run, golden):
+def method_names(method):
+    """File and symbol names of a method's outputs (sup keeps the first run's)."""
+    m = method.replace("-", "_")
+    conv = "conv_" + m
+    w0 = "w0_conv" if method == "sup" else "w0_conv_" + m
+    return {"conv": conv, "w0": w0, "golden": "golden_" + conv, "m": m}
+
+
+TRAINED_AS = {
+    "sup": ["Trained supervised (a",
+            "temporary 5-way output layer, not stored), quantisation-aware at the",
+            "scales below; network, data split and rules: the docstring of"],
+    "ae": ["Trained without labels",
+           "as a layer-wise convolutional auto-encoder (reconstruction criterion;",
+           "decoders not stored), inside the int8 range of the scales below and",
+           "rounded to them after training; network, data split and rules: the",
+           "docstring of"],
+    "ae-ft": ["Pre-trained as a",
+              "layer-wise convolutional auto-encoder (reconstruction criterion),",
+              "then fine-tuned supervised (a temporary 5-way output layer, not",
+              "stored), quantisation-aware at the scales below; network, data split",
+              "and rules: the docstring of"],
+}
+
+
+def outputs(q, ref, w_q23, b_q23, run, golden, method="sup"):
     files = {}
     sha = run["sha256"]
+    nm = method_names(method)
+    cv, w0n, gn = nm["conv"], nm["w0"], nm["golden"]
+    sym, w0sym = "lrv_" + cv, "lrv_" + w0n
     ban = lambda fn, what: tw.banner(fn, what, run, GENERATOR)   # noqa: E731
     what = ["Convolutional feature extractor weights (kernels/k_convfeat_s16.h): the",
-            "params of k_convfeat_s16(&lrv_conv_sup, ...).  Trained supervised (a",
-            "temporary 5-way output layer, not stored), quantisation-aware at the",
-            "scales below; network, data split and rules: the docstring of",
+            "params of k_convfeat_s16(&%s, ...).  %s" % (sym, TRAINED_AS[method][0])] + TRAINED_AS[method][1:] + [
             "%s." % GENERATOR]
-    files["weights/conv_sup.h"] = (
-        ban("conv_sup.h", what)
-        + "#ifndef LRV_WEIGHTS_CONV_SUP_H\n#define LRV_WEIGHTS_CONV_SUP_H\n\n"
+    files["weights/%s.h" % cv] = (
+        ban("%s.h" % cv, what)
+        + "#ifndef LRV_WEIGHTS_%s_H\n#define LRV_WEIGHTS_%s_H\n\n" % (cv.upper(), cv.upper())
         + "#include <stddef.h>\n\n#include \"k_convfeat_s16.h\"\n\n"
-        + "#define LRV_CONV_SUP_SHA256 \"%s\"\n\n" % sha
-        + "extern const k_convfeat_weights_t lrv_conv_sup;   /* w1_frac %d, w2_frac %d */\n"
-        % (q["w1_frac"], q["w2_frac"])
-        + "extern const size_t lrv_conv_sup_size;            /* bytes of lrv_conv_sup */\n\n"
+        + "#define LRV_%s_SHA256 \"%s\"\n\n" % (cv.upper(), sha)
+        + "extern const k_convfeat_weights_t %s;   /* w1_frac %d, w2_frac %d */\n" % (sym, q["w1_frac"], q["w2_frac"])
+        + "extern const size_t %s_size;            /* bytes of %s */\n\n" % (sym, sym)
         + "#endif\n")
-    body = [ban("conv_sup.c", what), "#include \"conv_sup.h\"\n\n#include <stdalign.h>\n\n",
-            "alignas(16) const k_convfeat_weights_t lrv_conv_sup = {\n    .w1 = {\n"]
+    body = [ban("%s.c" % cv, what), "#include \"%s.h\"\n\n#include <stdalign.h>\n\n" % cv,
+            "alignas(16) const k_convfeat_weights_t %s = {\n    .w1 = {\n" % sym]
     for m in range(MAPS1):
         body.append("        { /* map %d (%s) */\n" % (m, "YUV"[0 if m < 8 else 1 if m < 14 else 2]))
         for i in range(K1[0]):
@@ -469,50 +634,51 @@ def outputs(q, ref, w_q23, b_q23, run, golden):
                     + " },\n")
     body.append("    },\n    .b2 = {\n" + tw.c_array(q["b2"], 10, "        ") + "\n    },\n")
     body.append("    .w2_frac = %d,\n};\n\n" % q["w2_frac"])
-    body.append("const size_t lrv_conv_sup_size = sizeof lrv_conv_sup;\n")
-    files["weights/conv_sup.c"] = "".join(body)
+    body.append("const size_t %s_size = sizeof %s;\n" % (sym, sym))
+    files["weights/%s.c" % cv] = "".join(body)
 
     what = ["Default regression weights W0 (Q8.23) of the five logistic regressions",
             "(kernels/k_logreg_s16.h, classes super-ground, ground, footline, obstacle,",
-            "super-obstacle) over the conv features of conv_sup.c (same training run,",
+            "super-obstacle) over the conv features of %s.c (same training run," % cv,
             "features by k_convfeat_s16 itself).  Rule: the docstring of %s." % GENERATOR]
-    files["weights/w0_conv.h"] = (
-        ban("w0_conv.h", what)
-        + "#ifndef LRV_WEIGHTS_W0_CONV_H\n#define LRV_WEIGHTS_W0_CONV_H\n\n"
+    files["weights/%s.h" % w0n] = (
+        ban("%s.h" % w0n, what)
+        + "#ifndef LRV_WEIGHTS_%s_H\n#define LRV_WEIGHTS_%s_H\n\n" % (w0n.upper(), w0n.upper())
         + "#include <stddef.h>\n\n#include \"k_logreg_s16.h\"\n\n"
-        + "#define LRV_W0_CONV_SHA256 \"%s\"   /* equals LRV_CONV_SUP_SHA256 of its extractor */\n\n" % sha
-        + "extern const k_logreg_weights_t lrv_w0_conv;   /* Q8.23 */\n"
-        + "extern const size_t lrv_w0_conv_size;          /* bytes of lrv_w0_conv */\n\n"
+        + "#define LRV_%s_SHA256 \"%s\"   /* equals LRV_%s_SHA256 of its extractor */\n\n"
+        % (w0n.upper(), sha, cv.upper())
+        + "extern const k_logreg_weights_t %s;   /* Q8.23 */\n" % w0sym
+        + "extern const size_t %s_size;          /* bytes of %s */\n\n" % (w0sym, w0sym)
         + "#endif\n")
-    body = [ban("w0_conv.c", what), "#include \"w0_conv.h\"\n\n#include <stdalign.h>\n\n",
-            "alignas(16) const k_logreg_weights_t lrv_w0_conv = {\n    .w = {\n"]
+    body = [ban("%s.c" % w0n, what), "#include \"%s.h\"\n\n#include <stdalign.h>\n\n" % w0n,
+            "alignas(16) const k_logreg_weights_t %s = {\n    .w = {\n" % w0sym]
     for c in range(CLASSES):
         body.append("        { /* %s */\n" % CLASS_NAMES[c] + tw.c_array(w_q23[c], 8, "            ")
                     + "\n        },\n")
     body.append("    },\n    .b = { " + ", ".join("%d" % v for v in b_q23) + " },\n};\n\n")
-    body.append("const size_t lrv_w0_conv_size = sizeof lrv_w0_conv;\n")
-    files["weights/w0_conv.c"] = "".join(body)
+    body.append("const size_t %s_size = sizeof %s;\n" % (w0sym, w0sym))
+    files["weights/%s.c" % w0n] = "".join(body)
 
     g = golden
     n = len(g["index"])
-    L = ["/* golden_conv_sup.h - GENERATED by %s; do not edit (regenerate it)." % GENERATOR,
+    L = ["/* %s.h - GENERATED by %s; do not edit (regenerate it)." % (gn, GENERATOR),
          " *",
          " * Golden vectors for tests/test_conv_weights.c, from the training run of",
-         " * weights/conv_sup.c and weights/w0_conv.c (GOLDEN_CONV_SHA256): %d validation" % n,
+         " * weights/%s.c and weights/%s.c (GOLDEN_CONV_SHA256): %d validation" % (cv, w0n, n),
          " * windows (one per class, then random ones, chosen by the seed; a window whose",
          " * two best W0 logits are within %g is passed over), as int16 Q5.10" % g["margin"],
-         " * [3][12][25]; their features by k_convfeat_s16 with lrv_conv_sup (this",
+         " * [3][12][25]; their features by k_convfeat_s16 with %s (this" % sym,
          " * script's integer model, equal to lrv-dataset --features-conv), Q1.14; their",
          " * features by the float model (k_convfeat_ref with golden_conv_ref_weights, in",
          " * float64, rounded to float); the float weights themselves; the W0 logits",
-         " * (sum w x + b with lrv_w0_conv's Q8.23 values, float64) and their arg-max.",
+         " * (sum w x + b with %s's Q8.23 values, float64) and their arg-max." % w0sym,
          " *",
          " * GOLDEN_CONV_REF_MAX_ERR bounds |fixed / 16384 - float| per feature: the",
          " * largest error over all %d validation windows was %.6f (mean %.6f),"
          % (g["n_val"], g["max_err"], g["mean_err"]),
          " * rounded up to the next 1/1024.",
          " */",
-         "#ifndef LRV_TESTS_GOLDEN_CONV_SUP_H\n#define LRV_TESTS_GOLDEN_CONV_SUP_H\n",
+         "#ifndef LRV_TESTS_%s_H\n#define LRV_TESTS_%s_H\n" % (gn.upper(), gn.upper()),
          "#include <stdint.h>\n\n#include \"k_convfeat_s16.h\"\n#include \"k_logreg_s16.h\"\n",
          "#define GOLDEN_CONV_SHA256 \"%s\"" % sha,
          "#define GOLDEN_CONV_N %d" % n,
@@ -542,7 +708,7 @@ def outputs(q, ref, w_q23, b_q23, run, golden):
         L.append("    { " + ", ".join("%.17g" % v for v in g["logits"][k]) + " },")
     L.append("};\n")
     L.append("static const int golden_w0_argmax[GOLDEN_CONV_N] = { %s };\n" % ", ".join("%d" % v for v in g["argmax"]))
-    L.append("/* The float weights of the training run (latent values of lrv_conv_sup). */")
+    L.append("/* The float weights of the training run (latent values of %s). */" % sym)
     L.append("static const k_convfeat_weights_ref_t golden_conv_ref_weights = {\n    .w1 = {")
     for m in range(MAPS1):
         L.append("        {")
@@ -558,7 +724,7 @@ def outputs(q, ref, w_q23, b_q23, run, golden):
     L.append("    },\n    .b2 = {\n" + tw.c_array([fmt_f(v) for v in ref["b2"]], 5, "        ", "%s")
              + "\n    },\n};\n")
     L.append("#endif")
-    files["tests/golden_conv_sup.h"] = "\n".join(L) + "\n"
+    files["tests/%s.h" % gn] = "\n".join(L) + "\n"
     return files
 
 
@@ -609,14 +775,20 @@ def main():
                     "from lrv-dataset directories, as weights/*.c|h (see the module docstring for every rule).")
     ap.add_argument("datasets", nargs="+", metavar="DATASET_DIR")
     ap.add_argument("--out", default="weights", help="weights directory (default weights)")
-    ap.add_argument("--tests", default="tests", help="where golden_conv_sup.h goes (default tests)")
+    ap.add_argument("--method", default="sup", choices=("sup", "ae", "ae-ft"),
+                    help="sup: supervised (default); ae: layer-wise convolutional auto-encoder; ae-ft: ae, then "
+                         "fine-tuned with labels like sup")
+    ap.add_argument("--tests", default="tests", help="where golden_conv_<method>.h goes (default tests)")
     ap.add_argument("--bin", default="build/bin", help="where lrv-dataset is (default build/bin)")
-    ap.add_argument("--work", default="build/train_work/conv", help="scratch directory (default build/train_work/conv)")
+    ap.add_argument("--work", default=None,
+                    help="scratch directory (default build/train_work/conv, build/train_work/conv_<method> for ae, "
+                         "ae-ft)")
     ap.add_argument("--check", action="store_true",
                     help="write into WORK/check and compare with --out and --tests: exit 1 if they differ")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--val-seed", type=int, default=3, help="world seed of the validation split (default 3)")
-    ap.add_argument("--epochs", type=int, default=16)
+    ap.add_argument("--epochs", type=int, default=None,
+                    help="supervised epochs of stage 1 (default 16; ae-ft, which fine-tunes: 8)")
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--wd", type=float, default=1e-4)
     ap.add_argument("--batch", type=int, default=128)
@@ -631,7 +803,17 @@ def main():
     ap.add_argument("--w0-lr", type=float, default=0.05)
     ap.add_argument("--w0-l2", type=float, default=1e-4)
     ap.add_argument("--golden", type=int, default=8, help="validation windows in the test header (default 8)")
+    ap.add_argument("--ae-epochs1", type=int, default=2, help="auto-encoder epochs of layer 1 (default 2)")
+    ap.add_argument("--ae-epochs2", type=int, default=2, help="auto-encoder epochs of layer 2 (default 2)")
+    ap.add_argument("--ae-lr", type=float, default=2e-3, help="auto-encoder AdamW lr, cosine (default 2e-3)")
+    ap.add_argument("--ae-wd", type=float, default=1e-4, help="auto-encoder AdamW weight decay (default 1e-4)")
+    ap.add_argument("--probe-epochs", type=int, default=3,
+                    help="ae: epochs of the temporary 5-way layer alone over the frozen features (default 3)")
     a = ap.parse_args()
+    if a.epochs is None:
+        a.epochs = 8 if a.method == "ae-ft" else 16
+    if a.work is None:
+        a.work = "build/train_work/conv" if a.method == "sup" else "build/train_work/conv_" + method_names(a.method)["m"]
     for k, lo in (("w1_frac", 4), ("w2_frac", 0)):
         v = getattr(a, k)
         if v == "auto":
@@ -662,14 +844,28 @@ def main():
            "w0": {"epochs": a.w0_epochs, "lr": a.w0_lr, "l2": a.w0_l2, "target": "hard", "balance": True,
                   "optimizer": "full-batch adam(0.9,0.999,1e-8)"},
            "torch": torch.__version__, "threads": 1, "datasets": names}
+    if a.method != "sup":
+        cfg["method"] = a.method
+        cfg["ae"] = {"epochs1": a.ae_epochs1, "epochs2": a.ae_epochs2, "lr": a.ae_lr, "wd": a.ae_wd,
+                     "data": "every window (labelled or not) of the training logs",
+                     "loss": "layer-wise MSE: layer 1 -> per-channel standardised window, layer 2 -> pooled "
+                             "layer-1 maps; decoders ConvTranspose2d"}
+        if a.method == "ae":
+            cfg["loss"] = "none for the extractor; temporary Linear(100, 5) alone (class-balanced cross-entropy)"
+            cfg["probe_epochs"] = a.probe_epochs
+            for k in ("epochs", "qat_epochs", "qat_lr"):
+                del cfg[k]
     h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
     h.update(tab.astype("<i4").tobytes())
-    summary, Xs, Ys, Ss, Ps, where = [], [], [], [], [], []
+    summary, Xs, Ys, Ss, Ps, where, XAs, SAs = [], [], [], [], [], [], [], []
     for ds in dsets:
         for k in ("yuv_q10", "label", "p_q15", "frame_index", "frame_id"):
             h.update(ds["name"].encode() + b"\0" + k.encode() + b"\0")
             h.update(np.ascontiguousarray(ds[k]).tobytes())
         sel = np.nonzero(ds["label"] > 0)[0]
+        if a.method != "sup":
+            XAs.append(ds["yuv_q10"])
+            SAs.append(ds["seed"])
         Xs.append(ds["yuv_q10"][sel])
         Ys.append(ds["label"][sel].astype(np.int64) - 1)
         Ss.append(ds["seed"][sel])
@@ -711,9 +907,44 @@ def main():
                127 / 2.0 ** a.w2_frac))
     trainer = Trainer(net, X, Yt, tr, va, {"seed": a.seed, "batch": a.batch, "flip": not a.no_flip})
     t0 = time.time()
-    log("stage 1 (float): %d epochs, AdamW lr %g cosine, wd %g, batch %d, %s"
-        % (a.epochs, a.lr, a.wd, a.batch, "left-right mirroring" if not a.no_flip else "no mirroring"))
-    float_val = trainer.run("float", a.epochs, a.lr, a.wd)
+    aer = None
+    if a.method != "sup":
+        Xa_np = np.concatenate(XAs)
+        Sa = np.concatenate(SAs)
+        del XAs
+        log("auto-encoder pre-training (%s): layer 1 %d epochs, layer 2 %d epochs, AdamW lr %g cosine, wd %g, batch %d"
+            % (a.method, a.ae_epochs1, a.ae_epochs2, a.ae_lr, a.ae_wd, a.batch))
+        aer = ae_pretrain(net, torch.from_numpy(Xa_np), torch.from_numpy(np.nonzero(Sa != a.val_seed)[0]),
+                          torch.from_numpy(np.nonzero(Sa == a.val_seed)[0]), mask,
+                          {"seed": a.seed, "batch": a.batch, "flip": not a.no_flip, "ae_epochs1": a.ae_epochs1,
+                           "ae_epochs2": a.ae_epochs2, "ae_lr": a.ae_lr, "ae_wd": a.ae_wd})
+        del Xa_np
+        aer["time"] = time.time() - t0
+        log("auto-encoder: %.1f s; validation reconstruction MSE layer 1 %.5f (standardised window), layer 2 %.5f "
+            "(%.3f of its target's variance)" % (aer["time"], aer["val1"], aer["val2"], aer["rel2"]))
+    if a.method == "ae" and net.fracs is not None:
+        # No quantisation-aware stage follows: store the weights at the finest scales that hold them (never
+        # coarser than the given ones), so the int8 range is used (tests/test_conv_weights.c asks for it).
+        with torch.no_grad():
+            m1, m2 = float(net.w1().abs().max()), float((net.c2.weight * mask).abs().max())
+        f1, f2 = max(net.fracs[0], pick_frac(m1, 4, 15)), max(net.fracs[1], pick_frac(m2, 0, 15))
+        log("ae: max|w1| %.4f, max|w2| %.4f: stored at w1_frac %d, w2_frac %d (given %d, %d)"
+            % (m1, m2, f1, f2, net.fracs[0], net.fracs[1]))
+        net.fracs = (f1, f2)
+    if a.method == "ae":
+        log("temporary 5-way layer alone over the frozen auto-encoder features: %d epochs, AdamW lr %g cosine"
+            % (a.probe_epochs, a.lr))
+        enc = [p for p in net.parameters() if not any(p is h for h in net.head.parameters())]
+        for p in enc:
+            p.requires_grad_(False)      # frozen: no labels reach the extractor
+        float_val = trainer.run("probe", a.probe_epochs, a.lr, a.wd, params=list(net.head.parameters()))
+        for p in enc:
+            p.requires_grad_(True)
+    else:
+        log("stage 1 (float%s): %d epochs, AdamW lr %g cosine, wd %g, batch %d, %s"
+            % ("" if a.method == "sup" else ", fine-tuning the auto-encoder", a.epochs, a.lr, a.wd, a.batch,
+               "left-right mirroring" if not a.no_flip else "no mirroring"))
+        float_val = trainer.run("float", a.epochs, a.lr, a.wd)
     if net.fracs is None:
         with torch.no_grad():
             m1, m2 = float(net.w1().abs().max()), float((net.c2.weight * mask).abs().max())
@@ -726,9 +957,13 @@ def main():
     log("post-training quantisation of the stage-1 network, validation: float vs k_convfeat_s16 integer model max "
         "|error| %.5f, mean %.5f; 5-way decision changed on %.2f%%; float %s; fixed %s"
         % (ptq["max"], ptq["mean"], 100 * ptq["changed"], fmt_scores(ptq["float"]), fmt_scores(ptq["fixed"])))
-    net.qat = True
-    log("stage 2 (quantisation-aware): %d epochs, lr %g cosine" % (a.qat_epochs, a.qat_lr))
-    qat_val = trainer.run("qat", a.qat_epochs, a.qat_lr, a.wd)
+    if a.method == "ae":
+        qat_val = float_val
+        log("no quantisation-aware stage (the auto-encoder is not trained with labels): post-training quantisation")
+    else:
+        net.qat = True
+        log("stage 2 (quantisation-aware): %d epochs, lr %g cosine" % (a.qat_epochs, a.qat_lr))
+        qat_val = trainer.run("qat", a.qat_epochs, a.qat_lr, a.wd)
     t_train = time.time() - t0
     log("training: %.1f s; validation after stage 1 (float): %s; after stage 2 (fake-quantised): %s"
         % (t_train, fmt_scores(float_val), fmt_scores(qat_val)))
@@ -737,7 +972,7 @@ def main():
 
     # ---- features: integer model, C kernel, float model --------------------------
     os.makedirs(a.work, exist_ok=True)
-    wbin = os.path.join(a.work, "conv_sup.bin")
+    wbin = os.path.join(a.work, method_names(a.method)["conv"] + ".bin")
     with open(wbin, "wb") as f:
         f.write(weights_bin(q))
     exe = os.path.join(a.bin, "lrv-dataset")
@@ -828,13 +1063,16 @@ def main():
                                            ", ".join("%s %d" % (CLASS_NAMES[c], cnt_tr[c]) for c in range(CLASSES))),
              "quantisation: w1_frac %d, w2_frac %d (%s; largest int8 taps |w1| %d, |w2| %d); biases "
              "|b1| <= %d, |b2| <= %d LSB" % (q["w1_frac"], q["w2_frac"],
+                                            "the finest holding the auto-encoder's weights, not coarser than "
+                                            "--w1-frac/--w2-frac" if a.method == "ae" and a.w1_frac is not None else
                                             "fixed before training" if a.w1_frac is not None else
                                             "from the stage-1 weights", int(np.abs(q["w1"]).max()),
                                             int(np.abs(q["w2"]).max()), int(np.abs(q["b1"]).max()),
                                             int(np.abs(q["b2"]).max())),
-             "validation, temporary 5-way layer: float model after stage 1 %s, %s class-balanced, %s binarised "
+             "validation, temporary 5-way layer%s: float model after stage 1 %s, %s class-balanced, %s binarised "
              "(classes 3-5 vs 1-2); k_convfeat_s16 features %s, %s class-balanced, %s binarised"
-             % (pct(float_val["acc"]), pct(float_val["balanced"]), pct(float_val["lethal"]), pct(fixed_val["acc"]),
+             % (" (trained alone over the frozen auto-encoder features; stage 1 is that)" if a.method == "ae" else "",
+                pct(float_val["acc"]), pct(float_val["balanced"]), pct(float_val["lethal"]), pct(fixed_val["acc"]),
                 pct(fixed_val["balanced"]), pct(fixed_val["lethal"])),
              "float model vs k_convfeat_s16 on the validation windows (max, mean |error| of 1.0; share of "
              "5-way decisions changed): the trained float weights %.5f, %.5f, %.2f%%; the stored weights as reals "
@@ -848,8 +1086,13 @@ def main():
              % (pct(w0_tr["acc"]), pct(w0_tr["balanced"]), pct(w0_tr["lethal"]), pct(w0_va["acc"]),
                 pct(w0_va["balanced"]), pct(w0_va["lethal"]),
                 ", ".join("%s %s" % (CLASS_NAMES[c], pct(w0_va["per"][c])) for c in range(CLASSES)))]
+    if aer is not None:
+        extra.insert(2, "auto-encoder (layer-wise, every window of the training logs, %d + %d epochs): "
+                        "validation reconstruction MSE layer 1 %.5f (window standardised per channel), layer 2 "
+                        "%.5f (%.3f of the pooled layer-1 maps' variance)"
+                     % (a.ae_epochs1, a.ae_epochs2, aer["val1"], aer["val2"], aer["rel2"]))
     run = {"datasets": summary, "config": cfg, "sha256": sha, "extra": extra, "table": tab.tolist()}
-    files = outputs(q, ref, w_q23, b_q23, run, golden)
+    files = outputs(q, ref, w_q23, b_q23, run, golden, a.method)
     dest = {"weights": a.out, "tests": a.tests}
     if a.check:
         dest = {"weights": os.path.join(a.work, "check", "weights"), "tests": os.path.join(a.work, "check", "tests")}
