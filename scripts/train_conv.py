@@ -217,11 +217,7 @@ def log_seed(desc):
 
 
 def load_dataset(d):
-    try:
-        with open(os.path.join(d, "meta.json")) as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as e:
-        die("%s: not a dataset (meta.json: %s)" % (d, e))
+    meta = tw.read_meta(d)
     parts = os.path.normpath(os.path.abspath(d)).split(os.sep)
     ds = {"dir": d, "name": "/".join(parts[-2:]), "meta": meta}
     for k in ("yuv_q10", "label", "p_q15", "frame_index", "frame_id"):

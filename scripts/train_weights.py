@@ -114,12 +114,17 @@ def yuv_to_rbf_u8(yuv):
     return out
 
 
-def load_dataset(d):
+def read_meta(d):
+    """meta.json of dataset directory d (lrv-dataset's), or die naming what is wrong."""
     try:
         with open(os.path.join(d, "meta.json")) as f:
-            meta = json.load(f)
+            return json.load(f)
     except (OSError, ValueError) as e:
         die("%s: not a dataset (meta.json: %s)" % (d, e))
+
+
+def load_dataset(d):
+    meta = read_meta(d)
     ds = {"dir": d, "name": os.path.basename(os.path.normpath(d)), "meta": meta}
     for k in ("yuv_q10", "rbf_u8", "label", "p_q15"):
         path = os.path.join(d, k + ".npy")
