@@ -95,7 +95,7 @@ PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(B
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
-        bench timing fuzz simcheck supcheck replaycheck ram ram-images weights deps-train sheets install clean help run
+        bench timing fuzz simcheck supcheck replaycheck eval ram ram-images weights deps-train sheets install clean help run
 
 help:
 	@echo "make run        log a held-out world, replay the long-range slow loop on it, print its error"
@@ -110,6 +110,7 @@ help:
 	@echo "                and their W0s -> weights/, tests/golden_conv_sup.h"
 	@echo "make supcheck   stereo supervisor vs ground truth, held-out worlds -> build/supcheck/supcheck.md"
 	@echo "make replaycheck long-range classifier vs ground truth, held-out worlds -> build/replaycheck/replaycheck.md"
+	@echo "make eval       every feature extractor vs ground truth on held-out worlds (seed fig. 6.2, 6.3) -> build/eval/"
 	@echo "make ram        static RAM of one eye's slow loop (.data + .bss, host and aarch64) -> build/ram.md"
 	@echo "make sheets     one contact sheet per biome -> build/sheets/"
 	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
@@ -166,15 +167,25 @@ simcheck: all
 	@$(BIN)/lrv-simcheck -o $(BUILD)/simcheck.md && echo "simcheck: wrote $(BUILD)/simcheck.md"
 
 # Training datasets from simulator logs of training seeds (never the held-out
-# 9000+), then the RBF centres, the supervised conv extractor and each one's
-# default weights W0 in weights/ (deterministic: git diff stays clean).
+# 9000+), then the RBF centres and the five convolutional extractors (seed
+# figure 6.2: supervised, auto-encoder, auto-encoder fine-tuned, DrLIM, DrLIM
+# fine-tuned), each with its default weights W0, in weights/ (deterministic:
+# git diff stays clean).  Datasets: seeds 1-3 (3 the validation split) and
+# 4-12, 16 frames a log; seeds 13-14, 48 frames, whose co-located pairs at
+# least 3 s apart see a spot again at about half the range (DrLIM's scale
+# change).  The extractors train two at a time (one thread each); each one's
+# progress lines carry its name, its whole log is build/train_work/<m>.log.
 BIOMES := meadow forest scrub park hills
+CONV_METHODS := sup ae-ft drlim-ft ae drlim
+PAIR_ARGS := --pairs 2000 --pair-radius 1
+LONG_PAIR_ARGS := --pairs 8000 --pair-radius 1 --pair-min-dt 3
+CONV_DATASETS = $(foreach d,datasets datasets_conv datasets_long,$(addprefix $(BUILD)/$(d)/,$(BIOMES)))
 weights: all deps-train
-	@scripts/make_datasets.sh $(BUILD)/datasets
+	@DATASET_ARGS="$(PAIR_ARGS)" scripts/make_datasets.sh $(BUILD)/datasets
 	@/usr/bin/python3 scripts/train_weights.py $(addprefix $(BUILD)/datasets/,$(BIOMES))
-	@SEEDS="4 5 6 7 8 9 10 11 12" scripts/make_datasets.sh $(BUILD)/datasets_conv
-	@/usr/bin/python3 scripts/train_conv.py $(addprefix $(BUILD)/datasets/,$(BIOMES)) $(addprefix $(BUILD)/datasets_conv/,$(BIOMES))
-
+	@SEEDS="4 5 6 7 8 9 10 11 12" DATASET_ARGS="$(PAIR_ARGS)" scripts/make_datasets.sh $(BUILD)/datasets_conv
+	@SEEDS="13 14" FRAMES=48 DATASET_ARGS="$(LONG_PAIR_ARGS)" scripts/make_datasets.sh $(BUILD)/datasets_long
+	@scripts/train_all.sh $(CONV_METHODS) -- $(CONV_DATASETS) -- --golden 32
 # The stereo supervisor against ground truth on held-out worlds of every biome.
 supcheck: all
 	@scripts/supcheck.sh $(BUILD)/supcheck
@@ -183,6 +194,11 @@ supcheck: all
 # biome, both extractors, online and fixed W0, and the adaptation runs.
 replaycheck: all
 	@scripts/replaycheck.sh $(BUILD)/replaycheck
+
+# Seed figures 6.2 and 6.3: every extractor (and DrLIM fine-tuned with fixed
+# W0, and the stereo labels) against ground truth on the held-out worlds.
+eval: all deps-train
+	@scripts/eval.sh $(BUILD)/eval
 
 # Static RAM of the slow loop: size(1) of a minimal flight image of one eye
 # against the same image without it (platform/ram/lrv_ram_image.c).

@@ -7,7 +7,8 @@
 # missing packages and fails.  --cross adds the cross compilers, qemu-user and
 # the arm64/i386 multiarch libraries that `make cross` links against; --train
 # adds Debian's CPU PyTorch for the offline trainers in scripts/ (`make
-# weights`; ~200 MB, not needed to build, run or test lrv).
+# weights`; ~200 MB, not needed to build, run or test lrv) and matplotlib for
+# the plots of `make eval`.
 set -euo pipefail
 
 host_pkgs=(
@@ -27,7 +28,7 @@ cross_pkgs=(
 )
 
 train_pkgs=(
-  python3 python3-numpy python3-torch
+  python3 python3-numpy python3-torch python3-matplotlib
 )
 
 want=("${host_pkgs[@]}")

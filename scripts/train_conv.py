@@ -3,7 +3,7 @@
 supervised training run) and the default regression weights W0 over its
 features, from datasets written by lrv-dataset, as weights/*.c|h.
 
-usage: scripts/train_conv.py DATASET_DIR... [--method sup|ae|ae-ft]
+usage: scripts/train_conv.py DATASET_DIR... [--method sup|ae|ae-ft|drlim|drlim-ft]
                              [--out weights] [--tests tests]
                              [--bin build/bin] [--work build/train_work/conv]
                              [--check] [options]
@@ -35,12 +35,101 @@ usage: scripts/train_conv.py DATASET_DIR... [--method sup|ae|ae-ft]
          and 2 exactly as sup from those weights (a fresh temporary 5-way
          layer; --epochs defaults to 8 here).  Writes conv_ae_ft.c|h
          (lrv_conv_ae_ft), w0_conv_ae_ft.c|h, golden_conv_ae_ft.h.
+  drlim  DrLIM (Hadsell et al., seed chapter 2), no labels in the extractor:
+         the 100 features G(x) of the same network trained as a siamese
+         network (both branches one set of weights) on pairs of windows,
+         contrastive loss of seed eq. 2.4 with the seed's convention
+             L = (1 - Y) 1/2 D^2 + Y 1/2 max(0, m - D)^2,
+             D = ||G(x1) - G(x2)||_2,
+         Y = 0 for a similar pair (co-located: pairs_similar.npy 1), Y = 1
+         for a dissimilar one (pairs_similar 0), averaged over mini-batches
+         of --batch pairs (each pair's two windows go through one batched
+         forward pass).  Margin --margin 5: the features lie in [-1, 1]^100,
+         so D <= 20; m = 5 = sqrt(100) / 2 lets a dissimilar pair stop
+         pushing once its features differ by 0.5 rms per feature (a quarter
+         of their range), which the network can reach without saturating
+         its hardtanh (a saturated feature carries no gradient, and
+         tests/lrv_conv_weights_suite.h wants fewer than 3/4 saturated); m = 10
+         would ask for 1.0 rms, features at opposite ends on average.
+         Measured (validation, seed 3): m = 10 left 57% of the features
+         saturated and a weaker temporary layer (39.0% class-balanced
+         against 41.5% at m = 5); m = 2.5 about the same (42.5%, 41%
+         saturated).  (Those three with --drlim-wd 1e-4.)  The
+         weight decay is strong (--drlim-wd 0.1, decoupled: each step
+         shrinks the weights by lr * 0.1) because many "dissimilar" pairs
+         (> 5 m apart) look alike, so the contrastive term never stops
+         pushing and, with the 1e-4 of the other stages, the weights grow
+         until the hardtanh saturates: 32% of the DrLIM features and 61% of
+         the drlim-ft ones ended at +-1 (the tests want fewer than half of
+         the golden features).  Measured, --drlim-wd 1e-4, 0.1, 0.2, 0.5, 2:
+         DrLIM features saturated 32%, 26%, 19%, 16%, 6%; its temporary
+         layer 41.5%, 42.6%, 41.9%, 41.8% class-balanced; W0 over its
+         features 43.1%, 44.9%, 44.9%, 44.3%; W0's decision on the float
+         model's features against the kernel's changed on 4.4%, 5.9%,
+         10.5%, 8.7% of the validation windows (no quantisation-aware
+         stage: the stored weights' rounding, mostly layer 1's on Y's
+         ~1.0 mean, moves the features by 0.005-0.008 on average);
+         drlim-ft saturated 61%, 46%, -, 33%, 54% and scored 53.9%,
+         56.0%, -, 54.5%, 54.8% class-balanced.  drlim-ft's saturation is
+         inherited from the DrLIM start, not from its DrLIM saturation
+         (--drlim-lr 3e-4: DrLIM 11%, drlim-ft 58%) nor from the length of
+         the fine-tuning (--epochs 2, 4, 8: 40%, 42%, 46%; 51.4%, 53.7%,
+         56.0% class-balanced): about 10 of the 100 DrLIM features are
+         dead (saturated on >= 95% of the windows, so no gradient), and
+         drlim-ft stays at 40-60% (the tests first allowed half, now 3/4).
+         Pairs: pairs.npy / pairs_similar.npy of every dataset
+         (lrv-dataset --pairs N: co-located windows, world points within
+         --pair-radius of each other by the measured pose, frames >= 1 s
+         apart, and as many pairs > 5 m apart; both windows always of one
+         log, so of one world); a pair is validation when its log is of
+         world seed --val-seed, else training; a pair with a window of a
+         held-out world (seed >= 9000) is refused as windows are; DrLIM
+         without pairs is refused.  --drlim-epochs passes over the training
+         pairs in an order drawn from the seed, AdamW (--drlim-lr 1e-3,
+         --drlim-wd 0.1; weights and biases), lr cosine, a pair mirrored
+         left-right as a whole with probability 1/2 (both views of the
+         mirrored world; --no-flip: never), weights kept in the int8 box of
+         the fixed scales after every step, then exported as ae (no
+         quantisation-aware stage; the finest scales holding the weights,
+         never coarser than --w1-frac, --w2-frac); the temporary 5-way layer
+         alone over the frozen features for --probe-epochs, as ae.
+         Progress per epoch: the contrastive loss on the training pairs
+         (running, and on a fixed 8192 of them) and on the validation
+         pairs, the mean D of similar and of dissimilar pairs, the share of
+         (similar, dissimilar) couples ordered correctly (D similar < D
+         dissimilar, ties half: the ROC area) and the class-balanced
+         accuracy of the rule "D < m/2 -> similar"; at the end the same on
+         the C kernel's features.  Writes conv_drlim.c|h (lrv_conv_drlim),
+         w0_conv_drlim.c|h (lrv_w0_conv_drlim), golden_conv_drlim.h.
+  drlim-ft  the drlim pre-training (same options, same result), then stages
+         1 and 2 exactly as sup from those weights (--epochs 8 by default, as
+         ae-ft).  Writes conv_drlim_ft.c|h (lrv_conv_drlim_ft),
+         w0_conv_drlim_ft.c|h, golden_conv_drlim_ft.h.
 The golden headers of every method use the same identifiers (GOLDEN_CONV_N,
 golden_conv_windows, ...; only the include guard differs), so one test source
 can be built against any of them.  --work defaults to build/train_work/conv
-(sup) and build/train_work/conv_<ae|ae_ft>.  The configuration hashed for
-sup is unchanged (no "method" key), so sup's outputs are those of the
-script before --method existed.
+(sup) and build/train_work/conv_<ae|ae_ft|drlim|drlim_ft>.  The configuration
+hashed for sup is unchanged (no "method" key), so sup's outputs are those of
+the script before --method existed; pairs.npy enters the hash of drlim and
+drlim-ft only, so adding pairs to a dataset changes neither sup's nor ae's
+outputs.
+
+Pairs data (`make weights`): the datasets carry their pairs themselves,
+lrv-dataset's other files being unchanged by --pairs (checked with cmp).
+The 16-frame logs (build/datasets, build/datasets_conv: DATASET_ARGS
+"--pairs 2000 --pair-radius 1", 1 m giving ~7 times the co-located
+candidates of 0.5 m) see a spot twice mostly 1-2 s apart at nearly the same
+range (range ratio median 1.005; 0.9% of the pairs in different pyramid
+rows): an 8 s log at <= 1.2 m/s seldom sees a spot from 20 m and again from
+10 m.  So `make weights` adds 48-frame logs of seeds 13 and 14
+(build/datasets_long, "--pairs 8000 --pair-radius 1 --pair-min-dt 3"):
+there 94-97% of the co-located pairs are in different pyramid rows, range
+ratio median 1.65-2.05 (90th percentile 2.2-3.4), the near-to-far change
+DrLIM is meant to learn invariance to.  Every method trains on the same
+dataset list (the long logs' labelled windows too).  Earlier, on the 8000
+short-log pairs a dataset: all pairs (no cap: ~290k training pairs instead
+of ~127k, 2 epochs, --drlim-wd 1e-4) gave the temporary layer 42.1% against
+41.5% and more saturation (44%), at twice the time.
 
 Runs with Debian's /usr/bin/python3, numpy and python3-torch (CPU).
 Deterministic: the same datasets and options give byte-identical files on
@@ -182,6 +271,10 @@ ONE = 16384       # K_CONVFEAT_ONE
 BIAS_MAX = 1 << 30
 CONV_MAGIC = b"LRVCONV1"
 KERNEL_SRC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "kernels", "k_convfeat_s16.c")
+DRLIM_EPOCHS = 3
+DRLIM_MARGIN = 5.0
+DRLIM_WD = 0.1
+PAIRS_ARGS = "--pairs 8000 --pair-radius 1"     # the lrv-dataset options of the default run's pairs (docstring)
 
 
 def log(msg):
@@ -242,6 +335,24 @@ def load_dataset(d):
         die("%s: frame_id names a log meta.json does not list" % d)
     ds["seed"] = seeds[li] if n else np.zeros(0, np.int64)
     ds["log_index"] = li
+    pp, ps = os.path.join(d, "pairs.npy"), os.path.join(d, "pairs_similar.npy")
+    if os.path.exists(pp) or os.path.exists(ps):
+        try:
+            P, Sim = np.load(pp), np.load(ps)
+        except (OSError, ValueError) as e:
+            die("%s: pairs: %s" % (d, e))
+        if (P.ndim != 2 or P.shape[1] != 2 or P.dtype != np.int32 or Sim.shape != (P.shape[0],)
+                or Sim.dtype != np.uint8):
+            die("%s: pairs.npy must be int32 (M, 2) and pairs_similar.npy uint8 (M,)" % d)
+        if len(P) and (P.min() < 0 or P.max() >= n or (P[:, 0] >= P[:, 1]).any() or Sim.max() > 1):
+            die("%s: pairs.npy names rows outside the window arrays (or i >= j), or pairs_similar is not 0/1" % d)
+        if len(P):
+            s1, s2 = ds["seed"][P[:, 0]], ds["seed"][P[:, 1]]
+            if (s1 >= 9000).any() or (s2 >= 9000).any():
+                die("%s: a pair has a window of a held-out world (seed >= 9000): never train on it" % d)
+            if (li[P[:, 0]] != li[P[:, 1]]).any():
+                die("%s: a pair joins windows of two logs (two worlds' coordinates are unrelated)" % d)
+        ds["pairs"], ds["pairs_similar"] = P, Sim
     return ds
 
 
@@ -478,6 +589,99 @@ def ae_pretrain(net, Xa, tr, va, mask, cfg):
     return res
 
 
+# ---- DrLIM: a siamese network on co-located pairs (--method drlim, drlim-ft) ------
+
+def contrastive(f1, f2, y, margin):
+    """Hadsell et al. (seed eq. 2.4), per pair: (1 - Y) 1/2 D^2 + Y 1/2 max(0, m - D)^2,
+    D = ||f1 - f2||_2, Y = 0 similar (co-located), 1 dissimilar.  Returns (loss, D)."""
+    d2 = ((f1 - f2) ** 2).sum(1)
+    d = torch.sqrt(d2 + 1e-12)          # the similar term uses D^2 itself (no sqrt at D = 0)
+    return (1.0 - y) * 0.5 * d2 + y * 0.5 * torch.clamp(margin - d, min=0.0) ** 2, d
+
+
+def pair_figures(d, y, margin):
+    """d: distances, y: 0 similar / 1 dissimilar (numpy).  The share of (similar, dissimilar)
+    couples ordered correctly (D similar < D dissimilar, ties half: the area under the ROC
+    curve), the balanced accuracy of the rule D < m/2 -> similar, mean D of each kind."""
+    ds, dd = np.sort(d[y == 0]), d[y == 1]
+    lo = np.searchsorted(ds, dd, "left")
+    hi = np.searchsorted(ds, dd, "right")
+    auc = float((lo + 0.5 * (hi - lo)).sum() / max(1, len(ds) * len(dd)))
+    acc = 0.5 * (float((ds < margin / 2).mean()) + float((dd >= margin / 2).mean())) if len(ds) and len(dd) else 0.0
+    return {"auc": auc, "thr_acc": acc, "d_sim": float(ds.mean()) if len(ds) else 0.0,
+            "d_dis": float(dd.mean()) if len(dd) else 0.0}
+
+
+def fmt_pairs(r):
+    return ("D similar %.3f, dissimilar %.3f; ordered %.2f%% (similar < dissimilar), D < m/2 rule %.2f%% balanced%s"
+            % (r["d_sim"], r["d_dis"], 100 * r["auc"], 100 * r["thr_acc"],
+               "; %.1f%% of features saturated" % (100 * r["sat"]) if "sat" in r else ""))
+
+
+def drlim_pretrain(net, Xa, P, Yp, tr, va, cfg):
+    """DrLIM: net.features (the 100 features G) trained as a siamese network, both
+    branches the same weights, contrastive loss contrastive() with margin
+    cfg["margin"] over the pairs P (M, 2) (rows of Xa, int16 (N, 3, 12, 25)),
+    Yp (M,) float 0 co-located / 1 not; tr, va: index tensors into P.  Returns
+    the figures of the last epoch."""
+    g = torch.Generator()
+    g.manual_seed(cfg["seed"] + 2000)
+    m, B = cfg["margin"], cfg["batch"]
+    sub = tr[torch.randperm(len(tr), generator=g)[:8192]]
+
+    @torch.no_grad()
+    def evaluate(idx):
+        net.eval()
+        ls, ds, sat = [], [], 0
+        for i in range(0, len(idx), 2048):
+            pi = P[idx[i:i + 2048]]
+            f = net.features(torch.cat([Xa[pi[:, 0]], Xa[pi[:, 1]]]).float() / 1024.0)
+            loss, d = contrastive(f[:len(pi)], f[len(pi):], Yp[idx[i:i + 2048]], m)
+            ls.append(loss)
+            ds.append(d)
+            sat += int((f.abs() >= 1.0).sum())
+        net.train()
+        r = pair_figures(torch.cat(ds).double().numpy(), Yp[idx].numpy(), m)
+        r["loss"] = float(torch.cat(ls).double().mean())
+        r["sat"] = sat / (2.0 * NF * max(1, len(idx)))
+        return r
+
+    r0 = evaluate(va)
+    log("  drlim epoch  0/%d: validation loss %.4f; %s" % (cfg["epochs"], r0["loss"], fmt_pairs(r0)))
+    opt = torch.optim.AdamW(net.parameters(), lr=cfg["lr"], weight_decay=cfg["wd"])
+    res = {"start": r0}
+    for ep in range(cfg["epochs"]):
+        t0 = time.time()
+        for pg in opt.param_groups:
+            pg["lr"] = cfg["lr"] * 0.5 * (1.0 + np.cos(np.pi * ep / cfg["epochs"]))
+        perm = tr[torch.randperm(len(tr), generator=g)]
+        flip = torch.rand(len(perm), generator=g) < 0.5
+        tot = 0.0
+        for i in range(0, len(perm), B):
+            b = perm[i:i + B]
+            pi = P[b]
+            x = torch.cat([Xa[pi[:, 0]], Xa[pi[:, 1]]]).float() / 1024.0
+            if cfg["flip"]:
+                fl = flip[i:i + B].repeat(2)       # a pair is mirrored as a whole (both views of the mirrored world)
+                x = torch.where(fl[:, None, None, None], x.flip(3), x)
+            f = net.features(x)
+            loss = contrastive(f[:len(b)], f[len(b):], Yp[b], m)[0].mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            if net.fracs is not None:
+                net.project()
+            tot += float(loss) * len(b)
+        rt, rv = evaluate(sub), evaluate(va)
+        log("  drlim epoch %2d/%d: loss %.4f; train (%d pairs) %.4f, %s; validation %.4f, %s; %.1f s"
+            % (ep + 1, cfg["epochs"], tot / len(tr), len(sub), rt["loss"], fmt_pairs(rt), rv["loss"], fmt_pairs(rv),
+               time.time() - t0))
+        res["train"], res["val"], res["train_loss"] = rt, rv, tot / len(tr)
+    if cfg["epochs"] == 0:
+        res["train"], res["val"], res["train_loss"] = evaluate(sub), r0, float("nan")
+    return res
+
+
 # ---- export and the three feature computations ---------------------------------
 
 def export(net, tab):
@@ -589,6 +793,16 @@ TRAINED_AS = {
            "decoders not stored), inside the int8 range of the scales below and",
            "rounded to them after training; network, data split and rules: the",
            "docstring of"],
+    "drlim": ["Trained without labels",
+              "as a siamese network on co-located pairs (DrLIM, contrastive loss of",
+              "Hadsell et al.; no decoder), inside the int8 range of the scales below",
+              "and rounded to them after training; network, data split and rules: the",
+              "docstring of"],
+    "drlim-ft": ["Pre-trained as a",
+                 "siamese network on co-located pairs (DrLIM, contrastive loss), then",
+                 "fine-tuned supervised (a temporary 5-way output layer, not stored),",
+                 "quantisation-aware at the scales below; network, data split and rules:",
+                 "the docstring of"],
     "ae-ft": ["Pre-trained as a",
               "layer-wise convolutional auto-encoder (reconstruction criterion),",
               "then fine-tuned supervised (a temporary 5-way output layer, not",
@@ -771,20 +985,21 @@ def main():
                     "from lrv-dataset directories, as weights/*.c|h (see the module docstring for every rule).")
     ap.add_argument("datasets", nargs="+", metavar="DATASET_DIR")
     ap.add_argument("--out", default="weights", help="weights directory (default weights)")
-    ap.add_argument("--method", default="sup", choices=("sup", "ae", "ae-ft"),
+    ap.add_argument("--method", default="sup", choices=("sup", "ae", "ae-ft", "drlim", "drlim-ft"),
                     help="sup: supervised (default); ae: layer-wise convolutional auto-encoder; ae-ft: ae, then "
-                         "fine-tuned with labels like sup")
+                         "fine-tuned with labels like sup; drlim: siamese, contrastive loss on co-located pairs "
+                         "(pairs.npy); drlim-ft: drlim, then fine-tuned like sup")
     ap.add_argument("--tests", default="tests", help="where golden_conv_<method>.h goes (default tests)")
     ap.add_argument("--bin", default="build/bin", help="where lrv-dataset is (default build/bin)")
     ap.add_argument("--work", default=None,
-                    help="scratch directory (default build/train_work/conv, build/train_work/conv_<method> for ae, "
-                         "ae-ft)")
+                    help="scratch directory (default build/train_work/conv, build/train_work/conv_<method> for the "
+                         "others)")
     ap.add_argument("--check", action="store_true",
                     help="write into WORK/check and compare with --out and --tests: exit 1 if they differ")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--val-seed", type=int, default=3, help="world seed of the validation split (default 3)")
     ap.add_argument("--epochs", type=int, default=None,
-                    help="supervised epochs of stage 1 (default 16; ae-ft, which fine-tunes: 8)")
+                    help="supervised epochs of stage 1 (default 16; ae-ft and drlim-ft, which fine-tune: 8)")
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--wd", type=float, default=1e-4)
     ap.add_argument("--batch", type=int, default=128)
@@ -804,10 +1019,17 @@ def main():
     ap.add_argument("--ae-lr", type=float, default=2e-3, help="auto-encoder AdamW lr, cosine (default 2e-3)")
     ap.add_argument("--ae-wd", type=float, default=1e-4, help="auto-encoder AdamW weight decay (default 1e-4)")
     ap.add_argument("--probe-epochs", type=int, default=3,
-                    help="ae: epochs of the temporary 5-way layer alone over the frozen features (default 3)")
+                    help="ae, drlim: epochs of the temporary 5-way layer alone over the frozen features (default 3)")
+    ap.add_argument("--drlim-epochs", type=int, default=DRLIM_EPOCHS,
+                    help="DrLIM passes over the training pairs (default %d)" % DRLIM_EPOCHS)
+    ap.add_argument("--drlim-lr", type=float, default=1e-3, help="DrLIM AdamW lr, cosine (default 1e-3)")
+    ap.add_argument("--drlim-wd", type=float, default=DRLIM_WD,
+                    help="DrLIM AdamW (decoupled) weight decay (default %g: see the docstring)" % DRLIM_WD)
+    ap.add_argument("--margin", type=float, default=DRLIM_MARGIN,
+                    help="DrLIM margin m (default %g: see the docstring)" % DRLIM_MARGIN)
     a = ap.parse_args()
     if a.epochs is None:
-        a.epochs = 8 if a.method == "ae-ft" else 16
+        a.epochs = 8 if a.method in ("ae-ft", "drlim-ft") else 16
     if a.work is None:
         a.work = "build/train_work/conv" if a.method == "sup" else "build/train_work/conv_" + method_names(a.method)["m"]
     for k, lo in (("w1_frac", 4), ("w2_frac", 0)):
@@ -820,6 +1042,10 @@ def main():
             ap.error("--%s must be auto or %d..15, not %r" % (k.replace("_", "-"), lo, v))
     if (a.w1_frac is None) != (a.w2_frac is None):
         ap.error("--w1-frac and --w2-frac are both auto or both numbers")
+    if not a.margin > 0:
+        ap.error("--margin must be > 0")
+    drlim = a.method in ("drlim", "drlim-ft")
+    frozen = a.method in ("ae", "drlim")      # no labels reach the extractor: probe only, no stage 2
     t_all = time.time()
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
@@ -832,6 +1058,15 @@ def main():
     names = [d["name"] for d in dsets]
     if len(set(names)) != len(names):
         die("dataset names (last two directory components) must differ: %s" % names)
+    if drlim:
+        nop = [d["dir"] for d in dsets if "pairs" not in d]
+        if len(nop) == len(dsets):
+            die("--method %s needs co-located pairs, and no dataset has pairs.npy: make them with lrv-dataset "
+                "--pairs N (scripts/make_datasets.sh with DATASET_ARGS=\"%s\", see the docstring)"
+                % (a.method, PAIRS_ARGS))
+        if nop:
+            die("--method %s: no pairs.npy in %s (every dataset needs its pairs: remake it with lrv-dataset --pairs N)"
+                % (a.method, ", ".join(nop)))
     cfg = {"seed": a.seed, "val_seed": a.val_seed, "epochs": a.epochs, "lr": a.lr, "wd": a.wd, "batch": a.batch,
            "flip": not a.no_flip, "w1_frac": "auto" if a.w1_frac is None else a.w1_frac,
            "w2_frac": "auto" if a.w2_frac is None else a.w2_frac, "qat_epochs": a.qat_epochs, "qat_lr": a.qat_lr,
@@ -840,7 +1075,7 @@ def main():
            "w0": {"epochs": a.w0_epochs, "lr": a.w0_lr, "l2": a.w0_l2, "target": "hard", "balance": True,
                   "optimizer": "full-batch adam(0.9,0.999,1e-8)"},
            "torch": torch.__version__, "threads": 1, "datasets": names}
-    if a.method != "sup":
+    if a.method in ("ae", "ae-ft"):
         cfg["method"] = a.method
         cfg["ae"] = {"epochs1": a.ae_epochs1, "epochs2": a.ae_epochs2, "lr": a.ae_lr, "wd": a.ae_wd,
                      "data": "every window (labelled or not) of the training logs",
@@ -851,31 +1086,58 @@ def main():
             cfg["probe_epochs"] = a.probe_epochs
             for k in ("epochs", "qat_epochs", "qat_lr"):
                 del cfg[k]
+    if drlim:
+        cfg["method"] = a.method
+        cfg["drlim"] = {"epochs": a.drlim_epochs, "lr": a.drlim_lr, "wd": a.drlim_wd, "margin": a.margin,
+                        "data": "pairs.npy of the training logs (pairs_similar 1 -> Y = 0, 0 -> Y = 1), both windows "
+                                "mirrored together",
+                        "loss": "contrastive (seed eq. 2.4): (1 - Y) D^2 / 2 + Y max(0, m - D)^2 / 2, D = ||G(x1) - "
+                                "G(x2)||_2 of the 100 features, mean over the pair mini-batch"}
+        if a.method == "drlim":
+            cfg["loss"] = "none for the extractor; temporary Linear(100, 5) alone (class-balanced cross-entropy)"
+            cfg["probe_epochs"] = a.probe_epochs
+            for k in ("epochs", "qat_epochs", "qat_lr"):
+                del cfg[k]
     h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
     h.update(tab.astype("<i4").tobytes())
-    summary, Xs, Ys, Ss, Ps, where, XAs, SAs = [], [], [], [], [], [], [], []
+    summary, Xs, Ys, Ss, Ps, where, XAs, SAs, PAs, YAs = [], [], [], [], [], [], [], [], [], []
+    off = 0
     for ds in dsets:
-        for k in ("yuv_q10", "label", "p_q15", "frame_index", "frame_id"):
+        keys = ("yuv_q10", "label", "p_q15", "frame_index", "frame_id")
+        for k in keys + (("pairs", "pairs_similar") if drlim else ()):
             h.update(ds["name"].encode() + b"\0" + k.encode() + b"\0")
             h.update(np.ascontiguousarray(ds[k]).tobytes())
         sel = np.nonzero(ds["label"] > 0)[0]
         if a.method != "sup":
             XAs.append(ds["yuv_q10"])
             SAs.append(ds["seed"])
+        if drlim:
+            PAs.append(ds["pairs"].astype(np.int64) + off)
+            YAs.append(ds["pairs_similar"])
+        off += ds["label"].shape[0]
         Xs.append(ds["yuv_q10"][sel])
         Ys.append(ds["label"][sel].astype(np.int64) - 1)
         Ss.append(ds["seed"][sel])
         Ps.append(ds["p_q15"][sel].astype(np.int64))
         where += [(len(summary), int(i)) for i in sel]
         cls = np.bincount(ds["label"], minlength=CLASSES + 1)
+        if "pairs" in ds:
+            pv = ds["seed"][ds["pairs"][:, 0]] == a.val_seed
+            psim = ds["pairs_similar"] == 1
+            pcount = [int((psim & ~pv).sum()), int((~psim & ~pv).sum()),
+                      int((psim & pv).sum()), int((~psim & pv).sum())]
+        else:
+            pcount = None
         summary.append({"name": ds["name"], "windows": int(ds["label"].shape[0]), "labelled": int(len(sel)),
+                        "pairs": pcount,
                         "class": [int(v) for v in cls], "logs": [lg["name"] for lg in ds["meta"].get("logs", [])],
                         "val_logs": [lg["name"] for lg, s in zip(ds["meta"].get("logs", []),
                                                                   [log_seed(lg.get("description", "")) for lg in
                                                                    ds["meta"].get("logs", [])]) if s == a.val_seed]})
-        log("dataset %s: %d windows, %d labelled (%s); logs %s"
+        log("dataset %s: %d windows, %d labelled (%s); logs %s%s"
             % (ds["name"], ds["label"].shape[0], len(sel),
-               " ".join("%s %d" % (nm, v) for nm, v in zip(CLASS_NAMES, cls[1:])), ", ".join(summary[-1]["logs"])))
+               " ".join("%s %d" % (nm, v) for nm, v in zip(CLASS_NAMES, cls[1:])), ", ".join(summary[-1]["logs"]),
+               "" if pcount is None else "; pairs (similar/dissimilar) train %d/%d, validation %d/%d" % tuple(pcount)))
     sha = h.hexdigest()
     Xq = np.concatenate(Xs)
     Y = np.concatenate(Ys)
@@ -903,8 +1165,40 @@ def main():
                127 / 2.0 ** a.w2_frac))
     trainer = Trainer(net, X, Yt, tr, va, {"seed": a.seed, "batch": a.batch, "flip": not a.no_flip})
     t0 = time.time()
-    aer = None
-    if a.method != "sup":
+    aer = dlr = None
+    if drlim:
+        Xa_t = torch.from_numpy(np.concatenate(XAs))
+        Sa = np.concatenate(SAs)
+        del XAs
+        Pa = np.concatenate(PAs)
+        Ya = 1.0 - np.concatenate(YAs).astype(np.float32)        # Y = 0 co-located (similar), 1 not
+        pv, pv2 = Sa[Pa[:, 0]] == a.val_seed, Sa[Pa[:, 1]] == a.val_seed
+        if (pv != pv2).any():
+            die("internal: a pair straddles the split")       # pairs join windows of one log, so of one world
+        ptr, pva = np.nonzero(~pv)[0], np.nonzero(pv)[0]
+        if len(ptr) == 0 or len(pva) == 0 or (Ya[ptr] == 0).all() or (Ya[ptr] == 1).all():
+            die("need similar and dissimilar training pairs and validation pairs (seed %d)" % a.val_seed)
+        drlim_counts = {"windows": int(len(Sa)), "train_windows": int((Sa != a.val_seed).sum()),
+                        "val_windows": int((Sa == a.val_seed).sum()),
+                        "train_sim": int((Ya[ptr] == 0).sum()), "train_dis": int((Ya[ptr] == 1).sum()),
+                        "val_sim": int((Ya[pva] == 0).sum()), "val_dis": int((Ya[pva] == 1).sum())}
+        log("DrLIM pre-training (%s): %d windows (labelled or not; labels unused), pairs: train %d similar + %d "
+            "dissimilar, validation (seed %d) %d + %d; %d epochs, AdamW lr %g cosine, wd %g, %d pairs a batch, "
+            "margin %g, %s"
+            % (a.method, drlim_counts["windows"], drlim_counts["train_sim"], drlim_counts["train_dis"], a.val_seed,
+               drlim_counts["val_sim"], drlim_counts["val_dis"], a.drlim_epochs, a.drlim_lr, a.drlim_wd, a.batch,
+               a.margin, "pairs mirrored as a whole" if not a.no_flip else "no mirroring"))
+        dlr = drlim_pretrain(net, Xa_t, torch.from_numpy(Pa), torch.from_numpy(Ya), torch.from_numpy(ptr),
+                             torch.from_numpy(pva), {"seed": a.seed, "batch": a.batch, "flip": not a.no_flip,
+                                                     "epochs": a.drlim_epochs, "lr": a.drlim_lr, "wd": a.drlim_wd,
+                                                     "margin": a.margin})
+        del Xa_t
+        dlr["time"] = time.time() - t0
+        dlr.update(drlim_counts)
+        val_pairs = Pa[pva]
+        log("DrLIM: %.1f s; validation contrastive loss %.4f (start %.4f); %s"
+            % (dlr["time"], dlr["val"]["loss"], dlr["start"]["loss"], fmt_pairs(dlr["val"])))
+    elif a.method != "sup":
         Xa_np = np.concatenate(XAs)
         Sa = np.concatenate(SAs)
         del XAs
@@ -918,18 +1212,18 @@ def main():
         aer["time"] = time.time() - t0
         log("auto-encoder: %.1f s; validation reconstruction MSE layer 1 %.5f (standardised window), layer 2 %.5f "
             "(%.3f of its target's variance)" % (aer["time"], aer["val1"], aer["val2"], aer["rel2"]))
-    if a.method == "ae" and net.fracs is not None:
+    if frozen and net.fracs is not None:
         # No quantisation-aware stage follows: store the weights at the finest scales that hold them (never
         # coarser than the given ones), so the int8 range is used (tests/test_conv_weights.c asks for it).
         with torch.no_grad():
             m1, m2 = float(net.w1().abs().max()), float((net.c2.weight * mask).abs().max())
         f1, f2 = max(net.fracs[0], pick_frac(m1, 4, 15)), max(net.fracs[1], pick_frac(m2, 0, 15))
-        log("ae: max|w1| %.4f, max|w2| %.4f: stored at w1_frac %d, w2_frac %d (given %d, %d)"
-            % (m1, m2, f1, f2, net.fracs[0], net.fracs[1]))
+        log("%s: max|w1| %.4f, max|w2| %.4f: stored at w1_frac %d, w2_frac %d (given %d, %d)"
+            % (a.method, m1, m2, f1, f2, net.fracs[0], net.fracs[1]))
         net.fracs = (f1, f2)
-    if a.method == "ae":
-        log("temporary 5-way layer alone over the frozen auto-encoder features: %d epochs, AdamW lr %g cosine"
-            % (a.probe_epochs, a.lr))
+    if frozen:
+        log("temporary 5-way layer alone over the frozen %s features: %d epochs, AdamW lr %g cosine"
+            % ("auto-encoder" if a.method == "ae" else "DrLIM", a.probe_epochs, a.lr))
         enc = [p for p in net.parameters() if not any(p is h for h in net.head.parameters())]
         for p in enc:
             p.requires_grad_(False)      # frozen: no labels reach the extractor
@@ -938,7 +1232,8 @@ def main():
             p.requires_grad_(True)
     else:
         log("stage 1 (float%s): %d epochs, AdamW lr %g cosine, wd %g, batch %d, %s"
-            % ("" if a.method == "sup" else ", fine-tuning the auto-encoder", a.epochs, a.lr, a.wd, a.batch,
+            % ("" if a.method == "sup" else ", fine-tuning the %s" % ("DrLIM network" if drlim else "auto-encoder"),
+               a.epochs, a.lr, a.wd, a.batch,
                "left-right mirroring" if not a.no_flip else "no mirroring"))
         float_val = trainer.run("float", a.epochs, a.lr, a.wd)
     if net.fracs is None:
@@ -953,9 +1248,10 @@ def main():
     log("post-training quantisation of the stage-1 network, validation: float vs k_convfeat_s16 integer model max "
         "|error| %.5f, mean %.5f; 5-way decision changed on %.2f%%; float %s; fixed %s"
         % (ptq["max"], ptq["mean"], 100 * ptq["changed"], fmt_scores(ptq["float"]), fmt_scores(ptq["fixed"])))
-    if a.method == "ae":
+    if frozen:
         qat_val = float_val
-        log("no quantisation-aware stage (the auto-encoder is not trained with labels): post-training quantisation")
+        log("no quantisation-aware stage (the %s is not trained with labels): post-training quantisation"
+            % ("auto-encoder" if a.method == "ae" else "DrLIM network"))
     else:
         net.qat = True
         log("stage 2 (quantisation-aware): %d epochs, lr %g cosine" % (a.qat_epochs, a.qat_lr))
@@ -975,7 +1271,7 @@ def main():
     if not os.access(exe, os.X_OK):
         die("%s not found (build it first)" % exe)
     t0 = time.time()
-    parts = []
+    parts, fulls = [], []
     for k, ds in enumerate(dsets):
         fpath = os.path.join(a.work, ds["name"].replace("/", "_") + ".feat_conv.npy")
         r = subprocess.run([exe, "--features-conv", wbin, os.path.join(ds["dir"], "yuv_q10.npy"), "-o", fpath],
@@ -986,6 +1282,8 @@ def main():
         if f.shape != (ds["label"].shape[0], NF) or f.dtype != np.int16:
             die("%s: unexpected feature array %s %s" % (fpath, f.dtype, f.shape))
         parts.append(f[ds["label"] > 0])
+        if drlim:
+            fulls.append(f)
     F_c = np.concatenate(parts)
     t_c = time.time() - t0
     t0 = time.time()
@@ -996,6 +1294,17 @@ def main():
         die("the integer model and k_convfeat_s16 differ on %d of %d windows" % (ndiff, len(F_c)))
     log("features: k_convfeat_s16 (lrv-dataset --features-conv) on every window in %.1f s; the integer model "
         "equals it exactly on all %d labelled windows (%.1f s)" % (t_c, len(F_c), t_i))
+    if drlim:
+        Fa = np.concatenate(fulls).astype(np.float64) / ONE
+        del fulls
+        dv = np.sqrt(((Fa[val_pairs[:, 0]] - Fa[val_pairs[:, 1]]) ** 2).sum(1))
+        yv = Ya[pva].astype(np.float64)
+        dlr["fixed"] = pair_figures(dv, yv, a.margin)
+        dlr["fixed"]["loss"] = float(((1 - yv) * 0.5 * dv ** 2 + yv * 0.5 * np.maximum(0.0, a.margin - dv) ** 2).mean())
+        del Fa
+        log("DrLIM validation pairs on the k_convfeat_s16 features%s: contrastive loss %.4f; %s"
+            % (" of the fine-tuned network" if a.method == "drlim-ft" else "", dlr["fixed"]["loss"],
+               fmt_pairs(dlr["fixed"])))
     lat = compare(F_c[va_np], ref, Xq[va_np], Y[va_np], net, tab)
     deq = compare(F_c[va_np], dequantised(q), Xq[va_np], Y[va_np], net, tab)
     fixed_val = lat["fixed"]
@@ -1061,13 +1370,16 @@ def main():
              "|b1| <= %d, |b2| <= %d LSB" % (q["w1_frac"], q["w2_frac"],
                                             "the finest holding the auto-encoder's weights, not coarser than "
                                             "--w1-frac/--w2-frac" if a.method == "ae" and a.w1_frac is not None else
+                                            "the finest holding the DrLIM weights, not coarser than "
+                                            "--w1-frac/--w2-frac" if a.method == "drlim" and a.w1_frac is not None else
                                             "fixed before training" if a.w1_frac is not None else
                                             "from the stage-1 weights", int(np.abs(q["w1"]).max()),
                                             int(np.abs(q["w2"]).max()), int(np.abs(q["b1"]).max()),
                                             int(np.abs(q["b2"]).max())),
              "validation, temporary 5-way layer%s: float model after stage 1 %s, %s class-balanced, %s binarised "
              "(classes 3-5 vs 1-2); k_convfeat_s16 features %s, %s class-balanced, %s binarised"
-             % (" (trained alone over the frozen auto-encoder features; stage 1 is that)" if a.method == "ae" else "",
+             % (" (trained alone over the frozen auto-encoder features; stage 1 is that)" if a.method == "ae" else
+                " (trained alone over the frozen DrLIM features; stage 1 is that)" if a.method == "drlim" else "",
                 pct(float_val["acc"]), pct(float_val["balanced"]), pct(float_val["lethal"]), pct(fixed_val["acc"]),
                 pct(fixed_val["balanced"]), pct(fixed_val["lethal"])),
              "float model vs k_convfeat_s16 on the validation windows (max, mean |error| of 1.0; share of "
@@ -1087,6 +1399,20 @@ def main():
                         "validation reconstruction MSE layer 1 %.5f (window standardised per channel), layer 2 "
                         "%.5f (%.3f of the pooled layer-1 maps' variance)"
                      % (a.ae_epochs1, a.ae_epochs2, aer["val1"], aer["val2"], aer["rel2"]))
+    if dlr is not None:
+        extra.insert(2, "DrLIM pairs (lrv-dataset --pairs; both windows of a pair from one log): training %d similar "
+                        "(co-located), %d dissimilar; validation (seed %d) %d similar, %d dissimilar; windows %d "
+                        "(training logs %d, validation %d); per dataset (train similar/dissimilar, validation "
+                        "similar/dissimilar): %s"
+                     % (dlr["train_sim"], dlr["train_dis"], a.val_seed, dlr["val_sim"], dlr["val_dis"], dlr["windows"],
+                        dlr["train_windows"], dlr["val_windows"],
+                        ", ".join("%s %d/%d %d/%d" % ((s_["name"],) + tuple(s_["pairs"])) for s_ in summary)))
+        extra.insert(3, "DrLIM (siamese, contrastive loss of seed eq. 2.4, margin %g, %d epochs): validation "
+                        "pairs, float model: contrastive loss %.4f (untrained %.4f), %s; k_convfeat_s16 features%s: "
+                        "loss %.4f, %s"
+                     % (a.margin, a.drlim_epochs, dlr["val"]["loss"], dlr["start"]["loss"],
+                        fmt_pairs(dlr["val"]), " of the fine-tuned network" if a.method == "drlim-ft" else "",
+                        dlr["fixed"]["loss"], fmt_pairs(dlr["fixed"])))
     run = {"datasets": summary, "config": cfg, "sha256": sha, "extra": extra, "table": tab.tolist()}
     files = outputs(q, ref, w_q23, b_q23, run, golden, a.method)
     dest = {"weights": a.out, "tests": a.tests}

@@ -23,11 +23,22 @@ void sup_cfg_default(sup_cfg_t *cfg)
     cfg->min_points = 2000;
     cfg->ground_thresh_mm = 150;
     cfg->min_plane0_pct = 25;
-    cfg->min_facet_permille = 80;
+    /* 2%: a facet's share of the points understates the ground it covers by the
+     * fall of point density with range; on training logs (seeds 4-6, every
+     * biome) the further planes holding 2-8% of the points lay at 8-13 m mean
+     * range, those above 8% at 5-8 m, and refusing the far ones left the
+     * terrain past ~8 m to plane 0 (false obstacles on gentle rises).  Below
+     * 2% gave the same labels; the other facet tests still guard. */
+    cfg->min_facet_permille = 20;
     cfg->facet_join_mm = 300;
     cfg->facet_join_pct = 5;
     cfg->facet_min_cos = 0.96592583f;   /* cos(15 deg) */
     cfg->facet_margin_mm = 500;
+    /* 90%: with far facets admitted (2% above), a facet extrapolated toward the
+     * robot ran through low scrub beside plane 0 and made it ground (missed
+     * obstacles within 8 m on scrub-5/7 rose 40%); plane 0 is fitted to the
+     * near ground and holds 90% of its points within 5-8 m (training logs) */
+    cfg->facet_near_pct = 90;
     cfg->face_rise_mm = 250;
     cfg->face_rows = 64;
     cfg->moments_filter = 1;
@@ -64,6 +75,7 @@ const char *sup_cfg_check(const sup_cfg_t *c)
     if (c->facet_join_mm < 0 || c->facet_join_pct < 0 || c->facet_join_pct > 100)
         return "facet_join_mm below 0 or facet_join_pct outside 0..100";
     if (c->facet_margin_mm < 0) return "facet_margin_mm below 0";
+    if (c->facet_near_pct < 0 || c->facet_near_pct > 100) return "facet_near_pct outside 0..100";
     if (c->face_rise_mm < 0 || c->face_rows < 0 || c->face_rows > 64) return "face_rise_mm below 0 or face_rows outside 0..64";
     if (!(c->facet_min_cos >= 0.0f && c->facet_min_cos <= 1.0f))
         return "facet_min_cos outside 0..1";
@@ -309,24 +321,46 @@ static int32_t point_range_mm(const sup_state_t *s, int32_t i)
 }
 
 /* Where each further plane applies: the 5th..95th percentile of the ground
- * range of its own points, widened by facet_margin_mm; plane 0 applies
- * everywhere.  Points whose nearest plane does not apply at their range take
- * the nearest plane that does. */
+ * range of its own points, widened by facet_margin_mm, but never nearer than
+ * the range within which plane 0 holds facet_near_pct of its own points
+ * (within ground_thresh of it); plane 0 applies everywhere.  Points whose
+ * nearest plane does not apply at their range take the nearest plane that
+ * does. */
 static void plane_domains(sup_state_t *s)
 {
     static const int32_t everywhere = INT32_MAX;
     uint32_t hist[GP_MAX_PLANES][RANGE_BINS];
     memset(hist, 0, sizeof hist);
     int32_t own[GP_MAX_PLANES] = { 0 };
+    int32_t n0 = 0;
     const int32_t th = s->cfg.ground_thresh_mm;
     for (int32_t i = 0; i < s->n_points; i++) {
         const int k = s->plane_pt[i];
         const int32_t d = s->dist_pt[i];
-        if (k == 0 || k >= s->planes.n_planes || d > th || d < -th) continue;
+        const int32_t d0 = k == 0 ? d : dist_to(s, i, 0);
+        const int in0 = d0 <= th && d0 >= -th;
+        const int ink = k > 0 && k < s->planes.n_planes && d <= th && d >= -th;
+        if (!in0 && !ink) continue;
         int32_t b = point_range_mm(s, i) / RANGE_BIN_MM;
         if (b >= RANGE_BINS) b = RANGE_BINS - 1;
-        hist[k][b]++;
-        own[k]++;
+        if (in0) {
+            hist[0][b]++;
+            n0++;
+        }
+        if (ink) {
+            hist[k][b]++;
+            own[k]++;
+        }
+    }
+    /* near edge of the further planes: the bin holding plane 0's facet_near_pct quantile */
+    int32_t near_mm = 0;
+    {
+        const int64_t q = (int64_t)n0 * s->cfg.facet_near_pct / 100;
+        int64_t acc = 0;
+        for (int b = 0; b < RANGE_BINS; b++) {
+            if (acc <= q && acc + hist[0][b] > q) near_mm = b * RANGE_BIN_MM;
+            acc += hist[0][b];
+        }
     }
     s->plane_rmin_mm[0] = 0;
     s->plane_rmax_mm[0] = everywhere;
@@ -339,6 +373,7 @@ static void plane_domains(sup_state_t *s)
             acc += (int32_t)hist[k][b];
         }
         s->plane_rmin_mm[k] = lo * RANGE_BIN_MM - s->cfg.facet_margin_mm;
+        if (s->plane_rmin_mm[k] < near_mm) s->plane_rmin_mm[k] = near_mm;
         s->plane_rmax_mm[k] = (hi + 1) * RANGE_BIN_MM + s->cfg.facet_margin_mm;
     }
     for (int32_t i = 0; i < s->n_points; i++) {

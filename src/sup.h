@@ -104,6 +104,8 @@ typedef struct {
     int face_rows;              /* ground only if it is within ground_thresh of plane 0 */
     int32_t facet_margin_mm;    /* a further plane applies only to points whose ground range is
                                  * within its own points' 5th..95th percentile range -+ this *//* ... and its normal within this cosine of plane 0's (cos 15 deg) */
+    int32_t facet_near_pct;     /* ... and never nearer than the ground range holding this share (%)
+                                 * of plane 0's points: there plane 0 is the ground */
     int moments_filter;         /* 1: run the moments filter of false obstacles */
     int region;                 /* moments region side, px (seed: 10) */
     int32_t low_mean_mm, high_mean_mm;   /* (mean < low_mean and var < high_var) or */

@@ -40,6 +40,8 @@ typedef struct {
     double box_x, box_half_w, box_h;
     int wall;                /* a vertical wall at x = wall_x filling the view */
     double wall_x;
+    int rise;                /* beyond x = rise_x the ground rises: z = (x - rise_x) * rise_slope */
+    double rise_x, rise_slope;
 } scene_t;
 
 /* Grey level seen along a ray from c in direction d (body frame). */
@@ -50,6 +52,28 @@ static uint8_t cast(const scene_t *sc, const double c[3], const double d[3])
     if (d[2] < -1e-9) {
         best = -c[2] / d[2];
         what = 1;
+    }
+    if (sc->rise && c[0] + best * d[0] > sc->rise_x) {
+        /* past the crease the flat ground is hidden by the rise, or the ray
+         * meets the rise first (it meets one of the two) */
+        const double den = d[2] - sc->rise_slope * d[0];
+        const double s = (sc->rise_slope * (c[0] - sc->rise_x) - c[2]) / den;
+        if (s > 0 && c[0] + s * d[0] >= sc->rise_x) {
+            best = s;
+            what = 1;
+        } else if (!(d[2] < -1e-9)) {
+            what = 0;
+        }
+    } else if (sc->rise && !(d[2] < -1e-9) && d[0] > 1e-9) {
+        /* looking above the horizon: the rise may still be hit */
+        const double den = d[2] - sc->rise_slope * d[0];
+        if (den < -1e-12) {
+            const double s = (sc->rise_slope * (c[0] - sc->rise_x) - c[2]) / den;
+            if (s > 0 && c[0] + s * d[0] >= sc->rise_x) {
+                best = s;
+                what = 1;
+            }
+        }
     }
     if (sc->box && d[0] > 1e-9) {
         const double s = (sc->box_x - c[0]) / d[0];
@@ -188,7 +212,7 @@ static void test_sup_flat_ground(void **state)
 static void test_sup_box_obstacle(void **state)
 {
     (void)state;
-    const scene_t sc = { 1, 7.0, 1.0, 1.5, 0, 0 };
+    const scene_t sc = { 1, 7.0, 1.0, 1.5, 0, 0, 0, 0, 0 };
     sup_cam_t cam;
     test_cam(&cam);
     render(&sc, &cam);
@@ -250,6 +274,71 @@ static void test_sup_box_obstacle(void **state)
     assert_int_equal(near_ground, near_windows);
 }
 
+/* Flat ground, then from 11 m a gentle rise (0.12, 6.8 deg: well within the
+ * drivable slopes) that lifts the ground 0.24 m above plane 0 by 13 m.
+ * Plane 0 is fitted to the dense near ground; the rise holds only a few
+ * per cent of the points (point density falls with range), so it is ground
+ * only if that further plane is kept as a facet.  And a further plane never
+ * applies where plane 0 holds 90% of its points (sup.h facet_near_pct). */
+static void rise_counts(int min_facet_permille, int *far_pts, int *far_obst, int *near_other, int *near_ground,
+                        int *n_planes)
+{
+    sup_cfg_t cfg;
+    sup_cfg_default(&cfg);
+    test_cam(&cfg.cam);
+    if (min_facet_permille >= 0) cfg.min_facet_permille = min_facet_permille;
+    assert_int_equal(sup_init(&g_s, &cfg), LRV_OK);
+    sup_out_t out;
+    int n;
+    assert_true(run(&out, &n));
+    *n_planes = out.planes.n_planes;
+    *far_pts = *far_obst = *near_other = *near_ground = 0;
+    const uint8_t *f = sup_flags(&g_s), *pl = sup_plane_of_pixel(&g_s);
+    for (int32_t i = 0; i < g_s.n_points; i++) {
+        const double x = g_s.xyz[3 * i] / 1000.0;
+        const int32_t px = g_s.pix_of[i];
+        if (x > 13.0) {   /* 0.24 m and more above plane 0 */
+            (*far_pts)++;
+            *far_obst += (f[px] & SUP_PIX_OBST) != 0;
+        }
+        if (x < 4.0 && (f[px] & SUP_PIX_GROUND)) {
+            (*near_ground)++;
+            *near_other += pl[px] != 0;
+        }
+    }
+    for (int k = 0; k < out.planes.n_planes; k++)
+        print_message("  plane %d n %.3f %.3f %.3f d %.3f inliers %d\n", k, out.planes.planes[k].plane.n[0],
+                      out.planes.planes[k].plane.n[1], out.planes.planes[k].plane.n[2], out.planes.planes[k].plane.d,
+                      (int)out.planes.planes[k].inliers);
+}
+
+static void test_sup_far_rise(void **state)
+{
+    (void)state;
+    scene_t sc;
+    memset(&sc, 0, sizeof sc);
+    sc.rise = 1;
+    sc.rise_x = 11.0;
+    sc.rise_slope = 0.12;
+    sup_cam_t cam;
+    test_cam(&cam);
+    render(&sc, &cam);
+    int fp, fo, no, ng, np;
+    rise_counts(-1, &fp, &fo, &no, &ng, &np);
+    print_message("rise from 11 m, defaults: %d planes (%d points); beyond 13 m %d of %d points obstacles; within 4 m %d of %d "
+                  "ground points not on plane 0\n", np, (int)g_s.n_points, fo, fp, no, ng);
+    assert_true(fp > 2000);
+    assert_true(np >= 2);
+    assert_true(fo * 10 < fp);        /* the rise is ground */
+    assert_true(ng > 50000);
+    assert_int_equal(no, 0);          /* near the robot plane 0 is the ground */
+    int fp8, fo8, no8, ng8, np8;
+    rise_counts(80, &fp8, &fo8, &no8, &ng8, &np8);   /* the earlier 8% share: the rise's facet refused */
+    print_message("rise from 11 m, facets need 8%% of the points: %d planes; beyond 13 m %d of %d points obstacles\n",
+                  np8, fo8, fp8);
+    assert_true(fo8 * 2 > fp8);
+}
+
 static void expect_unsupervised(const char *what, const char *reason_part)
 {
     init_default();
@@ -302,7 +391,7 @@ static void test_sup_bad_frames(void **state)
 static void test_sup_wall(void **state)
 {
     (void)state;
-    const scene_t sc = { 0, 0, 0, 0, 1, 1.2 };
+    const scene_t sc = { 0, 0, 0, 0, 1, 1.2, 0, 0, 0 };
     sup_cam_t cam;
     test_cam(&cam);
     render(&sc, &cam);
@@ -312,7 +401,7 @@ static void test_sup_wall(void **state)
 static void test_sup_deterministic(void **state)
 {
     (void)state;
-    const scene_t sc = { 1, 8.0, 1.5, 1.0, 0, 0 };
+    const scene_t sc = { 1, 8.0, 1.5, 1.0, 0, 0, 0, 0, 0 };
     sup_cam_t cam;
     test_cam(&cam);
     render(&sc, &cam);
@@ -365,6 +454,11 @@ static void test_sup_bad_args(void **state)
     bad = cfg;
     bad.low_var_mm2 = bad.high_var_mm2 + 1;
     assert_non_null(strstr(sup_cfg_check(&bad), "moments"));
+    bad = cfg;
+    bad.facet_near_pct = 101;
+    assert_non_null(strstr(sup_cfg_check(&bad), "facet_near_pct"));
+    bad.facet_near_pct = -1;
+    assert_non_null(strstr(sup_cfg_check(&bad), "facet_near_pct"));
     assert_int_equal(sup_init(&g_s, &cfg), LRV_OK);
     sup_out_t out;
     sup_in_t in = { g_l, g_r, W, H };
@@ -395,6 +489,7 @@ int main(void)
         cmocka_unit_test(test_sup_bad_args),
         cmocka_unit_test(test_sup_flat_ground),
         cmocka_unit_test(test_sup_box_obstacle),
+        cmocka_unit_test(test_sup_far_rise),
         cmocka_unit_test(test_sup_bad_frames),
         cmocka_unit_test(test_sup_wall),
         cmocka_unit_test(test_sup_deterministic),

@@ -7,70 +7,86 @@
  * scripts/train_conv.py.
  *
  * Training run:
- *   dataset datasets/meadow: 9702 windows, 5868 labelled (super-ground 1335, ground 1252, footline
- *       198, obstacle 528, super-obstacle 2555), 3834 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
+ *   dataset datasets/meadow: 9679 windows, 5835 labelled (super-ground 1984, ground 1311, footline
+ *       175, obstacle 400, super-obstacle 1965), 3844 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
  *       meadow-3.lrv
- *   dataset datasets/forest: 13771 windows, 10567 labelled (super-ground 359, ground 650, footline
- *       606, obstacle 1023, super-obstacle 7929), 3204 unlabelled; logs forest-1.lrv,
+ *   dataset datasets/forest: 13246 windows, 9990 labelled (super-ground 460, ground 855, footline
+ *       722, obstacle 1127, super-obstacle 6826), 3256 unlabelled; logs forest-1.lrv,
  *       forest-2.lrv, forest-3.lrv
- *   dataset datasets/scrub: 10481 windows, 6772 labelled (super-ground 1212, ground 781, footline
- *       282, obstacle 491, super-obstacle 4006), 3709 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
+ *   dataset datasets/scrub: 10461 windows, 6751 labelled (super-ground 1621, ground 785, footline
+ *       272, obstacle 498, super-obstacle 3575), 3710 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
  *       scrub-3.lrv
- *   dataset datasets/park: 7650 windows, 3373 labelled (super-ground 951, ground 399, footline
- *       158, obstacle 83, super-obstacle 1782), 4277 unlabelled; logs park-1.lrv, park-2.lrv,
+ *   dataset datasets/park: 7671 windows, 3398 labelled (super-ground 1215, ground 167, footline
+ *       163, obstacle 73, super-obstacle 1780), 4273 unlabelled; logs park-1.lrv, park-2.lrv,
  *       park-3.lrv
- *   dataset datasets/hills: 9158 windows, 5150 labelled (super-ground 785, ground 615, footline
- *       400, obstacle 466, super-obstacle 2884), 4008 unlabelled; logs hills-1.lrv, hills-2.lrv,
+ *   dataset datasets/hills: 9324 windows, 5343 labelled (super-ground 1357, ground 940, footline
+ *       287, obstacle 484, super-obstacle 2275), 3981 unlabelled; logs hills-1.lrv, hills-2.lrv,
  *       hills-3.lrv
- *   dataset datasets_conv/meadow: 26984 windows, 14982 labelled (super-ground 4436, ground 4289,
- *       footline 384, obstacle 1438, super-obstacle 4435), 12002 unlabelled; logs meadow-4.lrv,
+ *   dataset datasets_conv/meadow: 27391 windows, 15461 labelled (super-ground 6146, ground 4636,
+ *       footline 301, obstacle 1205, super-obstacle 3173), 11930 unlabelled; logs meadow-4.lrv,
  *       meadow-5.lrv, meadow-6.lrv, meadow-7.lrv, meadow-8.lrv, meadow-9.lrv, meadow-10.lrv,
  *       meadow-11.lrv, meadow-12.lrv
- *   dataset datasets_conv/forest: 39874 windows, 30051 labelled (super-ground 1816, ground 2158,
- *       footline 2399, obstacle 2688, super-obstacle 20990), 9823 unlabelled; logs forest-4.lrv,
+ *   dataset datasets_conv/forest: 39099 windows, 29173 labelled (super-ground 2237, ground 2869,
+ *       footline 2378, obstacle 3409, super-obstacle 18280), 9926 unlabelled; logs forest-4.lrv,
  *       forest-5.lrv, forest-6.lrv, forest-7.lrv, forest-8.lrv, forest-9.lrv, forest-10.lrv,
  *       forest-11.lrv, forest-12.lrv
- *   dataset datasets_conv/scrub: 28748 windows, 17313 labelled (super-ground 2112, ground 2110,
- *       footline 800, obstacle 2179, super-obstacle 10112), 11435 unlabelled; logs scrub-4.lrv,
+ *   dataset datasets_conv/scrub: 28429 windows, 16966 labelled (super-ground 2956, ground 2513,
+ *       footline 743, obstacle 1939, super-obstacle 8815), 11463 unlabelled; logs scrub-4.lrv,
  *       scrub-5.lrv, scrub-6.lrv, scrub-7.lrv, scrub-8.lrv, scrub-9.lrv, scrub-10.lrv,
  *       scrub-11.lrv, scrub-12.lrv
- *   dataset datasets_conv/park: 20290 windows, 7470 labelled (super-ground 3074, ground 1240,
- *       footline 470, obstacle 338, super-obstacle 2348), 12820 unlabelled; logs park-4.lrv,
+ *   dataset datasets_conv/park: 20656 windows, 7901 labelled (super-ground 3873, ground 1406,
+ *       footline 354, obstacle 182, super-obstacle 2086), 12755 unlabelled; logs park-4.lrv,
  *       park-5.lrv, park-6.lrv, park-7.lrv, park-8.lrv, park-9.lrv, park-10.lrv, park-11.lrv,
  *       park-12.lrv
- *   dataset datasets_conv/hills: 37574 windows, 27257 labelled (super-ground 4426, ground 5511,
- *       footline 1572, obstacle 2893, super-obstacle 12855), 10317 unlabelled; logs hills-4.lrv,
+ *   dataset datasets_conv/hills: 37869 windows, 27615 labelled (super-ground 6006, ground 7262,
+ *       footline 1258, obstacle 2801, super-obstacle 10288), 10254 unlabelled; logs hills-4.lrv,
  *       hills-5.lrv, hills-6.lrv, hills-7.lrv, hills-8.lrv, hills-9.lrv, hills-10.lrv,
  *       hills-11.lrv, hills-12.lrv
+ *   dataset datasets_long/meadow: 23294 windows, 16214 labelled (super-ground 3249, ground 4229,
+ *       footline 469, obstacle 1987, super-obstacle 6280), 7080 unlabelled; logs meadow-13.lrv,
+ *       meadow-14.lrv
+ *   dataset datasets_long/forest: 27192 windows, 20658 labelled (super-ground 2160, ground 3587,
+ *       footline 1686, obstacle 2750, super-obstacle 10475), 6534 unlabelled; logs forest-13.lrv,
+ *       forest-14.lrv
+ *   dataset datasets_long/scrub: 20314 windows, 12746 labelled (super-ground 1697, ground 1557,
+ *       footline 734, obstacle 1121, super-obstacle 7637), 7568 unlabelled; logs scrub-13.lrv,
+ *       scrub-14.lrv
+ *   dataset datasets_long/park: 13438 windows, 5046 labelled (super-ground 3222, ground 707,
+ *       footline 57, obstacle 80, super-obstacle 980), 8392 unlabelled; logs park-13.lrv,
+ *       park-14.lrv
+ *   dataset datasets_long/hills: 22099 windows, 14803 labelled (super-ground 3251, ground 1750,
+ *       footline 1037, obstacle 1309, super-obstacle 7456), 7296 unlabelled; logs hills-13.lrv,
+ *       hills-14.lrv
  *   configuration: {"batch": 128, "datasets": ["datasets/meadow", "datasets/forest",
  *       "datasets/scrub", "datasets/park", "datasets/hills", "datasets_conv/meadow",
  *       "datasets_conv/forest", "datasets_conv/scrub", "datasets_conv/park",
- *       "datasets_conv/hills"], "epochs": 16, "flip": true, "loss": "class-balanced softmax
- *       cross-entropy, temporary Linear(100, 5)", "lr": 0.003, "optimizer": "adamw, cosine lr",
- *       "qat_epochs": 5, "qat_lr": 0.0002, "seed": 1, "threads": 1, "torch": "1.13.0a0",
- *       "val_seed": 3, "w0": {"balance": true, "epochs": 1500, "l2": 0.0001, "lr": 0.05,
- *       "optimizer": "full-batch adam(0.9,0.999,1e-8)", "target": "hard"}, "w1_frac": 9,
- *       "w2_frac": 7, "wd": 0.0001}
- *   sha256(configuration + data): c0b5a4a8589e993cb2cfdfd400827c8bfa92ab2fb2ee708534dc7fcdfd9dad45
+ *       "datasets_conv/hills", "datasets_long/meadow", "datasets_long/forest",
+ *       "datasets_long/scrub", "datasets_long/park", "datasets_long/hills"], "epochs": 16, "flip":
+ *       true, "loss": "class-balanced softmax cross-entropy, temporary Linear(100, 5)", "lr":
+ *       0.003, "optimizer": "adamw, cosine lr", "qat_epochs": 5, "qat_lr": 0.0002, "seed": 1,
+ *       "threads": 1, "torch": "1.13.0a0", "val_seed": 3, "w0": {"balance": true, "epochs": 1500,
+ *       "l2": 0.0001, "lr": 0.05, "optimizer": "full-batch adam(0.9,0.999,1e-8)", "target":
+ *       "hard"}, "w1_frac": 9, "w2_frac": 7, "wd": 0.0001}
+ *   sha256(configuration + data): dba921e1737469bca024955aa54a97df7a903cb8a6da68dceb68d334699ea4a5
  *   split: validation = the logs of world seed 3 (meadow-3.lrv, forest-3.lrv, scrub-3.lrv,
- *       park-3.lrv, hills-3.lrv): 11269 labelled windows (super-ground 1502, ground 1338, footline
- *       600, obstacle 1005, super-obstacle 6824); training: the other logs, 117534 labelled
- *       windows (super-ground 19004, ground 17667, footline 6669, obstacle 11122, super-obstacle
- *       63072)
+ *       park-3.lrv, hills-3.lrv): 11101 labelled windows (super-ground 2093, ground 1110, footline
+ *       631, obstacle 1001, super-obstacle 6266); training: the other logs, 186799 labelled
+ *       windows (super-ground 39341, ground 33464, footline 10005, obstacle 18364, super-obstacle
+ *       85625)
  *   quantisation: w1_frac 9, w2_frac 7 (fixed before training; largest int8 taps |w1| 128, |w2|
- *       128); biases |b1| <= 278162, |b2| <= 2104424 LSB
- *   validation, temporary 5-way layer: float model after stage 1 74.4%, 61.5% class-balanced,
- *       91.3% binarised (classes 3-5 vs 1-2); k_convfeat_s16 features 74.1%, 61.5% class-balanced,
- *       90.9% binarised
+ *       128); biases |b1| <= 338363, |b2| <= 3314507 LSB
+ *   validation, temporary 5-way layer: float model after stage 1 65.1%, 58.7% class-balanced,
+ *       82.2% binarised (classes 3-5 vs 1-2); k_convfeat_s16 features 67.2%, 59.0% class-balanced,
+ *       84.7% binarised
  *   float model vs k_convfeat_s16 on the validation windows (max, mean |error| of 1.0; share of
- *       5-way decisions changed): the trained float weights 0.08512, 0.00911, 5.04%; the stored
- *       weights as reals (int / 2^frac: the kernel's own rounding only) 0.000510, 0.000041, 0.03%;
- *       post-training quantisation of the stage-1 float network (before stage 2) 0.04691, 0.00464,
- *       2.38%
- *   W0 over k_convfeat_s16 features (stored weights, arg-max of the 5 regressions): train 67.8%,
- *       63.6% class-balanced, 87.4% binarised; validation 69.4%, 60.5% class-balanced, 91.4%
- *       binarised; validation per class: super-ground 70.8%, ground 43.4%, footline 57.5%,
- *       obstacle 53.3%, super-obstacle 77.5%
+ *       5-way decisions changed): the trained float weights 0.05965, 0.00628, 3.17%; the stored
+ *       weights as reals (int / 2^frac: the kernel's own rounding only) 0.000449, 0.000044, 0.11%;
+ *       post-training quantisation of the stage-1 float network (before stage 2) 0.06566, 0.00670,
+ *       1.46%
+ *   W0 over k_convfeat_s16 features (stored weights, arg-max of the 5 regressions): train 68.3%,
+ *       64.7% class-balanced, 88.5% binarised; validation 65.2%, 59.4% class-balanced, 86.8%
+ *       binarised; validation per class: super-ground 68.4%, ground 51.7%, footline 58.8%,
+ *       obstacle 48.1%, super-obstacle 70.0%
  */
 #ifndef LRV_WEIGHTS_CONV_SUP_H
 #define LRV_WEIGHTS_CONV_SUP_H
@@ -79,7 +95,7 @@
 
 #include "k_convfeat_s16.h"
 
-#define LRV_CONV_SUP_SHA256 "c0b5a4a8589e993cb2cfdfd400827c8bfa92ab2fb2ee708534dc7fcdfd9dad45"
+#define LRV_CONV_SUP_SHA256 "dba921e1737469bca024955aa54a97df7a903cb8a6da68dceb68d334699ea4a5"
 
 extern const k_convfeat_weights_t lrv_conv_sup;   /* w1_frac 9, w2_frac 7 */
 extern const size_t lrv_conv_sup_size;            /* bytes of lrv_conv_sup */

@@ -6,70 +6,86 @@
  * features by k_convfeat_s16 itself).  Rule: the docstring of scripts/train_conv.py.
  *
  * Training run:
- *   dataset datasets/meadow: 9702 windows, 5868 labelled (super-ground 1335, ground 1252, footline
- *       198, obstacle 528, super-obstacle 2555), 3834 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
+ *   dataset datasets/meadow: 9679 windows, 5835 labelled (super-ground 1984, ground 1311, footline
+ *       175, obstacle 400, super-obstacle 1965), 3844 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
  *       meadow-3.lrv
- *   dataset datasets/forest: 13771 windows, 10567 labelled (super-ground 359, ground 650, footline
- *       606, obstacle 1023, super-obstacle 7929), 3204 unlabelled; logs forest-1.lrv,
+ *   dataset datasets/forest: 13246 windows, 9990 labelled (super-ground 460, ground 855, footline
+ *       722, obstacle 1127, super-obstacle 6826), 3256 unlabelled; logs forest-1.lrv,
  *       forest-2.lrv, forest-3.lrv
- *   dataset datasets/scrub: 10481 windows, 6772 labelled (super-ground 1212, ground 781, footline
- *       282, obstacle 491, super-obstacle 4006), 3709 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
+ *   dataset datasets/scrub: 10461 windows, 6751 labelled (super-ground 1621, ground 785, footline
+ *       272, obstacle 498, super-obstacle 3575), 3710 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
  *       scrub-3.lrv
- *   dataset datasets/park: 7650 windows, 3373 labelled (super-ground 951, ground 399, footline
- *       158, obstacle 83, super-obstacle 1782), 4277 unlabelled; logs park-1.lrv, park-2.lrv,
+ *   dataset datasets/park: 7671 windows, 3398 labelled (super-ground 1215, ground 167, footline
+ *       163, obstacle 73, super-obstacle 1780), 4273 unlabelled; logs park-1.lrv, park-2.lrv,
  *       park-3.lrv
- *   dataset datasets/hills: 9158 windows, 5150 labelled (super-ground 785, ground 615, footline
- *       400, obstacle 466, super-obstacle 2884), 4008 unlabelled; logs hills-1.lrv, hills-2.lrv,
+ *   dataset datasets/hills: 9324 windows, 5343 labelled (super-ground 1357, ground 940, footline
+ *       287, obstacle 484, super-obstacle 2275), 3981 unlabelled; logs hills-1.lrv, hills-2.lrv,
  *       hills-3.lrv
- *   dataset datasets_conv/meadow: 26984 windows, 14982 labelled (super-ground 4436, ground 4289,
- *       footline 384, obstacle 1438, super-obstacle 4435), 12002 unlabelled; logs meadow-4.lrv,
+ *   dataset datasets_conv/meadow: 27391 windows, 15461 labelled (super-ground 6146, ground 4636,
+ *       footline 301, obstacle 1205, super-obstacle 3173), 11930 unlabelled; logs meadow-4.lrv,
  *       meadow-5.lrv, meadow-6.lrv, meadow-7.lrv, meadow-8.lrv, meadow-9.lrv, meadow-10.lrv,
  *       meadow-11.lrv, meadow-12.lrv
- *   dataset datasets_conv/forest: 39874 windows, 30051 labelled (super-ground 1816, ground 2158,
- *       footline 2399, obstacle 2688, super-obstacle 20990), 9823 unlabelled; logs forest-4.lrv,
+ *   dataset datasets_conv/forest: 39099 windows, 29173 labelled (super-ground 2237, ground 2869,
+ *       footline 2378, obstacle 3409, super-obstacle 18280), 9926 unlabelled; logs forest-4.lrv,
  *       forest-5.lrv, forest-6.lrv, forest-7.lrv, forest-8.lrv, forest-9.lrv, forest-10.lrv,
  *       forest-11.lrv, forest-12.lrv
- *   dataset datasets_conv/scrub: 28748 windows, 17313 labelled (super-ground 2112, ground 2110,
- *       footline 800, obstacle 2179, super-obstacle 10112), 11435 unlabelled; logs scrub-4.lrv,
+ *   dataset datasets_conv/scrub: 28429 windows, 16966 labelled (super-ground 2956, ground 2513,
+ *       footline 743, obstacle 1939, super-obstacle 8815), 11463 unlabelled; logs scrub-4.lrv,
  *       scrub-5.lrv, scrub-6.lrv, scrub-7.lrv, scrub-8.lrv, scrub-9.lrv, scrub-10.lrv,
  *       scrub-11.lrv, scrub-12.lrv
- *   dataset datasets_conv/park: 20290 windows, 7470 labelled (super-ground 3074, ground 1240,
- *       footline 470, obstacle 338, super-obstacle 2348), 12820 unlabelled; logs park-4.lrv,
+ *   dataset datasets_conv/park: 20656 windows, 7901 labelled (super-ground 3873, ground 1406,
+ *       footline 354, obstacle 182, super-obstacle 2086), 12755 unlabelled; logs park-4.lrv,
  *       park-5.lrv, park-6.lrv, park-7.lrv, park-8.lrv, park-9.lrv, park-10.lrv, park-11.lrv,
  *       park-12.lrv
- *   dataset datasets_conv/hills: 37574 windows, 27257 labelled (super-ground 4426, ground 5511,
- *       footline 1572, obstacle 2893, super-obstacle 12855), 10317 unlabelled; logs hills-4.lrv,
+ *   dataset datasets_conv/hills: 37869 windows, 27615 labelled (super-ground 6006, ground 7262,
+ *       footline 1258, obstacle 2801, super-obstacle 10288), 10254 unlabelled; logs hills-4.lrv,
  *       hills-5.lrv, hills-6.lrv, hills-7.lrv, hills-8.lrv, hills-9.lrv, hills-10.lrv,
  *       hills-11.lrv, hills-12.lrv
+ *   dataset datasets_long/meadow: 23294 windows, 16214 labelled (super-ground 3249, ground 4229,
+ *       footline 469, obstacle 1987, super-obstacle 6280), 7080 unlabelled; logs meadow-13.lrv,
+ *       meadow-14.lrv
+ *   dataset datasets_long/forest: 27192 windows, 20658 labelled (super-ground 2160, ground 3587,
+ *       footline 1686, obstacle 2750, super-obstacle 10475), 6534 unlabelled; logs forest-13.lrv,
+ *       forest-14.lrv
+ *   dataset datasets_long/scrub: 20314 windows, 12746 labelled (super-ground 1697, ground 1557,
+ *       footline 734, obstacle 1121, super-obstacle 7637), 7568 unlabelled; logs scrub-13.lrv,
+ *       scrub-14.lrv
+ *   dataset datasets_long/park: 13438 windows, 5046 labelled (super-ground 3222, ground 707,
+ *       footline 57, obstacle 80, super-obstacle 980), 8392 unlabelled; logs park-13.lrv,
+ *       park-14.lrv
+ *   dataset datasets_long/hills: 22099 windows, 14803 labelled (super-ground 3251, ground 1750,
+ *       footline 1037, obstacle 1309, super-obstacle 7456), 7296 unlabelled; logs hills-13.lrv,
+ *       hills-14.lrv
  *   configuration: {"batch": 128, "datasets": ["datasets/meadow", "datasets/forest",
  *       "datasets/scrub", "datasets/park", "datasets/hills", "datasets_conv/meadow",
  *       "datasets_conv/forest", "datasets_conv/scrub", "datasets_conv/park",
- *       "datasets_conv/hills"], "epochs": 16, "flip": true, "loss": "class-balanced softmax
- *       cross-entropy, temporary Linear(100, 5)", "lr": 0.003, "optimizer": "adamw, cosine lr",
- *       "qat_epochs": 5, "qat_lr": 0.0002, "seed": 1, "threads": 1, "torch": "1.13.0a0",
- *       "val_seed": 3, "w0": {"balance": true, "epochs": 1500, "l2": 0.0001, "lr": 0.05,
- *       "optimizer": "full-batch adam(0.9,0.999,1e-8)", "target": "hard"}, "w1_frac": 9,
- *       "w2_frac": 7, "wd": 0.0001}
- *   sha256(configuration + data): c0b5a4a8589e993cb2cfdfd400827c8bfa92ab2fb2ee708534dc7fcdfd9dad45
+ *       "datasets_conv/hills", "datasets_long/meadow", "datasets_long/forest",
+ *       "datasets_long/scrub", "datasets_long/park", "datasets_long/hills"], "epochs": 16, "flip":
+ *       true, "loss": "class-balanced softmax cross-entropy, temporary Linear(100, 5)", "lr":
+ *       0.003, "optimizer": "adamw, cosine lr", "qat_epochs": 5, "qat_lr": 0.0002, "seed": 1,
+ *       "threads": 1, "torch": "1.13.0a0", "val_seed": 3, "w0": {"balance": true, "epochs": 1500,
+ *       "l2": 0.0001, "lr": 0.05, "optimizer": "full-batch adam(0.9,0.999,1e-8)", "target":
+ *       "hard"}, "w1_frac": 9, "w2_frac": 7, "wd": 0.0001}
+ *   sha256(configuration + data): dba921e1737469bca024955aa54a97df7a903cb8a6da68dceb68d334699ea4a5
  *   split: validation = the logs of world seed 3 (meadow-3.lrv, forest-3.lrv, scrub-3.lrv,
- *       park-3.lrv, hills-3.lrv): 11269 labelled windows (super-ground 1502, ground 1338, footline
- *       600, obstacle 1005, super-obstacle 6824); training: the other logs, 117534 labelled
- *       windows (super-ground 19004, ground 17667, footline 6669, obstacle 11122, super-obstacle
- *       63072)
+ *       park-3.lrv, hills-3.lrv): 11101 labelled windows (super-ground 2093, ground 1110, footline
+ *       631, obstacle 1001, super-obstacle 6266); training: the other logs, 186799 labelled
+ *       windows (super-ground 39341, ground 33464, footline 10005, obstacle 18364, super-obstacle
+ *       85625)
  *   quantisation: w1_frac 9, w2_frac 7 (fixed before training; largest int8 taps |w1| 128, |w2|
- *       128); biases |b1| <= 278162, |b2| <= 2104424 LSB
- *   validation, temporary 5-way layer: float model after stage 1 74.4%, 61.5% class-balanced,
- *       91.3% binarised (classes 3-5 vs 1-2); k_convfeat_s16 features 74.1%, 61.5% class-balanced,
- *       90.9% binarised
+ *       128); biases |b1| <= 338363, |b2| <= 3314507 LSB
+ *   validation, temporary 5-way layer: float model after stage 1 65.1%, 58.7% class-balanced,
+ *       82.2% binarised (classes 3-5 vs 1-2); k_convfeat_s16 features 67.2%, 59.0% class-balanced,
+ *       84.7% binarised
  *   float model vs k_convfeat_s16 on the validation windows (max, mean |error| of 1.0; share of
- *       5-way decisions changed): the trained float weights 0.08512, 0.00911, 5.04%; the stored
- *       weights as reals (int / 2^frac: the kernel's own rounding only) 0.000510, 0.000041, 0.03%;
- *       post-training quantisation of the stage-1 float network (before stage 2) 0.04691, 0.00464,
- *       2.38%
- *   W0 over k_convfeat_s16 features (stored weights, arg-max of the 5 regressions): train 67.8%,
- *       63.6% class-balanced, 87.4% binarised; validation 69.4%, 60.5% class-balanced, 91.4%
- *       binarised; validation per class: super-ground 70.8%, ground 43.4%, footline 57.5%,
- *       obstacle 53.3%, super-obstacle 77.5%
+ *       5-way decisions changed): the trained float weights 0.05965, 0.00628, 3.17%; the stored
+ *       weights as reals (int / 2^frac: the kernel's own rounding only) 0.000449, 0.000044, 0.11%;
+ *       post-training quantisation of the stage-1 float network (before stage 2) 0.06566, 0.00670,
+ *       1.46%
+ *   W0 over k_convfeat_s16 features (stored weights, arg-max of the 5 regressions): train 68.3%,
+ *       64.7% class-balanced, 88.5% binarised; validation 65.2%, 59.4% class-balanced, 86.8%
+ *       binarised; validation per class: super-ground 68.4%, ground 51.7%, footline 58.8%,
+ *       obstacle 48.1%, super-obstacle 70.0%
  */
 #include "w0_conv.h"
 
@@ -78,82 +94,82 @@
 alignas(16) const k_logreg_weights_t lrv_w0_conv = {
     .w = {
         { /* super-ground */
-            -2160314, 5325494, 1001665, -8181256, 6008508, -7966226, -4768075, -7007106,
-            -4764508, -17182638, 1917549, -3278942, -7487432, -5036283, -5498193, 6011461,
-            -6088837, 13970401, -5839818, -1663790, 11716527, -7042396, -5807146, 868758,
-            -4871673, 94793, 416031, 10343482, 5178263, 515879, -3503172, -8188717,
-            -3128041, 3433977, 486634, 4972235, 11748340, 2567335, 1876280, 2546779,
-            4422279, -1094364, -2593930, -9410097, 11019879, -646861, -3881294, -82426,
-            -2077280, 2463734, 1430528, -2417534, -13851926, -21904, -10230009, 4554531,
-            8473974, 4236710, -9536816, -1522871, -8370168, 5903682, 9789211, -11402064,
-            -1958222, -12310865, 8990699, -17250884, -7508853, -793799, 11043822, 13096079,
-            10820408, -12096628, 11252320, -2756022, 5141789, -571789, 11064707, -2349827,
-            13952198, 13400691, 16477971, 6507731, -6398784, 10529400, 4299928, 6790398,
-            5640455, 18908268, 8209222, 4013360, 5567432, 16735243, -17859764, -7730863,
-            -1339653, -2279240, -2585048, 7667637,
+            -6640895, 2787284, -4737234, 3707772, 10596496, 1858858, -1614711, -4034010,
+            -747985, 4665266, 7381538, -2149926, 3224928, 4645977, 9161050, -17169053,
+            2778106, 6632299, -5885969, 192687, 3874485, -5618688, -9995895, -8430749,
+            -5683484, 3102455, -7119711, -1453668, 12137497, 8217140, -3265538, 2260082,
+            3181246, -10674584, -1551938, 1421573, 5156755, 1013653, -456596, -1969701,
+            -4414317, 4901213, -7637594, -215016, -301892, 5069825, -473535, 431620,
+            3883902, 8682538, 2034247, -5663566, -11937511, 8969476, -15249017, 5578365,
+            2394396, -252591, -3257391, -7285641, 9381688, 10767090, -9542829, -6176341,
+            -6424995, -3757405, 15297080, -23000308, 7133974, -5067539, 4727734, 10950697,
+            3518356, -11266568, 4259360, -976360, 4288767, 2365960, 1292514, 4969346,
+            4237622, 11539415, -1247625, 4236554, -7495633, -1795541, -958914, 3139586,
+            19895912, 9656516, 1937555, -4472750, -9903105, 4007409, -1140473, -1817782,
+            -9347428, -14961079, -8698631, -15690288,
         },
         { /* ground */
-            -1559934, 4784305, -1099158, 3977733, 2330518, -1425948, -5708424, -4664241,
-            -2036944, -5736593, 2807383, -6094881, -5189208, -1725697, 4359378, 2309880,
-            -6408411, 6628133, -3711569, -3367616, 5953216, -2073689, -2721723, 1324760,
-            -5871630, 3331752, -2270086, 1937431, 43962, 1733566, 3117192, -2299787,
-            -68406, 1495212, 4525212, 3360512, 4808949, 2161429, 3135293, -4824445,
-            3366027, -2324391, 967293, -2252095, -114496, -1726494, -210727, -1536205,
-            2726759, 1815338, 3094808, -2553479, -6850791, -6954693, -11947033, 5104124,
-            3835683, -3358844, -9838204, 759088, 1027743, 11365004, 6642540, -8128394,
-            10086489, -322257, 8411378, 3077554, -6886348, -9040183, 6347449, 7556765,
-            8704933, 224071, 3024626, -183325, -3358454, 1681876, 10770851, -157918,
-            5726050, 6850328, 5525132, 4682762, -2396999, 6235576, 1722842, -3201275,
-            7357610, 7843917, 1610672, 3341614, -1406374, 8226035, -13052146, -3397826,
-            -6442973, -3933796, -855399, 2691159,
+            -5179101, 3340680, -4417095, 4873277, 1443232, 2857126, 1976371, 264377,
+            -962923, 2153662, -1528302, -255957, 3510957, 2131561, 2362062, -5401603,
+            -546603, 1427710, -5153726, 2463829, 1351122, -5965441, -3682379, -7244717,
+            -5416274, 3079619, -3281894, 553057, 7999779, 4647557, -3994768, -341428,
+            1808199, -6111103, -752793, 357427, 7180598, -752323, 3977184, -3088818,
+            -1844208, 3055448, -2168861, -2716982, -2417905, -1852161, 2434908, -2105117,
+            -1005787, 8939731, 7263114, -4954292, -6087242, 4881158, -4708918, 2851110,
+            5937715, -3863589, -4420287, -3143430, 10556099, -975876, -10550546, -764726,
+            420261, -5010048, -6826199, -13953057, 5750736, -743030, 1638533, 6419474,
+            9619239, -5041691, 826487, -1331019, -623123, -664959, 1204635, -4341028,
+            2264354, 8810777, -3548455, 5112983, -3633736, -1276127, 849882, 441506,
+            8667016, 7886114, 1818572, 2532532, -5594112, 9874185, -6475440, -891050,
+            -9412206, -6357403, -1961833, -9335165,
         },
         { /* footline */
-            -2946190, 3184252, 2725999, -2240217, -9507689, 3988206, 7300074, 4931441,
-            2984664, -1042978, -287346, 391357, 7581130, -3409602, -4950125, -4225085,
-            -3559184, -2179602, 2880885, -3443892, -4288658, 2205172, -3939537, 802046,
-            -4603178, -5451083, 2218160, -1329798, 1307256, -3144763, -6803502, 7704397,
-            5296204, -6485696, -532533, -6902687, 4298242, 3854048, -2201895, 6133798,
-            -1784252, 3987259, -407785, 2840567, -426731, -559418, 6076203, -2634332,
-            -3143402, -1992677, -10941643, 8855359, 7502232, -2636572, 7893471, -3889888,
-            -3728922, -7834475, 12708593, -9840775, -5248224, -5061810, -13015972, 2967740,
-            -3820147, 6943619, 396367, 6432065, 6589456, 10416428, 2850186, -8011918,
-            -6324, 764838, 7737399, -7853961, 5132128, -336439, 2839742, -5653717,
-            5230003, -7810307, 2248883, 1363188, 5207093, -12259052, 1802275, -6484487,
-            -7010452, 5416874, 3143068, 7118363, -3920056, -5997696, 6064286, 7718565,
-            6187752, -348170, -8153549, 5125327,
+            -1854119, 2798032, 4891443, 2110739, 3544141, -1823794, -6103071, 4033989,
+            -1548774, -5334464, -450852, 2775311, 2804509, -6456324, -3965923, -1936887,
+            -3936894, 3382664, 5686126, 542170, -8412898, 4802861, -3447945, 1899979,
+            334993, -1938663, 4262330, -2653590, -2788779, -6454083, -151893, 3821355,
+            5192364, -1910956, 4464251, -911044, 1102529, 4817037, -3633122, 2490639,
+            -4448160, -6673695, -602521, 2661264, -51071, 3061566, 4159373, 2932083,
+            2992873, -3095737, -12188042, 5985312, 4867814, -13786997, 8049674, 3427513,
+            -6978818, -7989391, 4849413, -8556199, -13075196, -5761032, -2695109, -4597416,
+            6414684, 1464762, -4262480, 9474331, -8039227, -4203354, -2940916, 4863903,
+            -5239576, 5423627, -10970675, -7435202, 12191890, 3343210, 6711109, 8185887,
+            -2840581, -1440569, 9068082, 8130479, -1674042, -4901244, 1535123, -6129542,
+            601794, -6755479, -6296535, 15136464, -9760844, -2819986, 10937040, 4231606,
+            -3297761, -1393144, -4794409, 1645454,
         },
         { /* obstacle */
-            603914, -3611156, -7886001, 3608598, 2955469, 839959, 526902, -1152283,
-            -6249253, 11896919, -3956404, 3327321, -841790, 3324982, 843936, 1988210,
-            7331844, -7814799, 1081365, 8904297, -2753972, 962798, 3774684, -1787761,
-            6332528, -2478608, -869129, -1837324, -7204, 6599776, -1404993, 722622,
-            -2432360, 6459394, -2681370, 1192376, -5894784, -4657335, 85519, -3871951,
-            2960426, -5585347, 1448150, -482502, -1115496, 1015350, -468275, 1220638,
-            926999, -2889038, 10810550, -6847935, -2092879, 6789917, -3811662, -919059,
-            -3315967, 4602937, 5395420, 2741399, 10653899, -2279832, 5396914, 6438860,
-            -5630549, -285226, -12433096, 8385695, -602438, 144391, -7877467, -2585300,
-            -6977934, 3804901, -8628568, 3890364, -1570491, 671644, -12288176, 7756104,
-            -7111776, -2343567, -3332212, -6472228, 2402169, 3612607, -5608783, 10535062,
-            4402725, -17743067, -1669401, -11924462, -1715171, -4615607, 2432033, 2818010,
-            -6616906, 4877811, 8954417, -8860994,
+            5416344, -8267648, -5942603, -4160758, -8177424, 45353, 4810467, -466372,
+            451289, 4813778, 1830027, 628636, -2023786, 863492, 1997913, 9218162,
+            1298000, -5430751, 82289, -3664675, 2508633, -2423425, 7254754, 2547015,
+            2944851, 1999647, 476766, -3167114, 1149463, 1375706, -1038145, -3570790,
+            -6464049, 1714581, -2742221, -3979755, -3975414, -6271735, 609029, 1046399,
+            2390343, 3746673, 5196937, -3843427, 1234634, -1883054, -4678680, -1915498,
+            -1756316, -301906, 9667459, -477675, 7281847, 8685378, -2668885, -6659499,
+            -1034280, 8749882, 2291317, 3785485, 2363394, 2300904, 7207802, 3417764,
+            6297589, 3571755, -7135498, 8782749, 2126598, 5819996, 786822, -12242636,
+            1737180, 3371985, 6563755, 13059079, -6807866, -1983675, -2459207, -7581140,
+            -1289460, -4559801, -8171711, -4656419, 9175596, 2122133, -6509778, -969383,
+            -533622, 42108, 5812919, -3093628, 9406362, 114017, -5448918, -3648412,
+            8280473, 12559534, 7975372, 6538019,
         },
         { /* super-obstacle */
-            1268375, -5547337, -4233203, -5245076, 4081151, -2018471, -1035151, -4770919,
-            -2229863, 6952856, -8466391, 2289618, -5690735, 4616901, -619027, -296390,
-            11404616, -4474149, 4409178, 4405943, 529997, -742630, 2590959, 9583222,
-            11978261, 146871, -3774395, -3673623, 3930724, 3796367, 4010865, -1895344,
-            -7305968, 4292538, -3759923, 6228769, -9070292, -2909892, 4394209, -5845910,
-            3383540, 403591, -3029529, 3576052, -1993021, 6067258, -396674, 2000930,
-            -1368218, 18593, 4717848, -7943244, 1278946, 3307975, 1122640, -2576090,
-            2751910, 15569728, -182038, -2153584, 1032324, -11798219, 2315427, 8762012,
-            -1652211, -275641, 1824948, 2033747, -10978300, 9707659, -10318615, -3617801,
-            -8937492, 658011, -3781749, 78638, -4423332, 277276, -14424082, 3188614,
-            -25711246, -2978443, -16237787, -11260363, 8819799, -2281651, -9569061, -1573869,
-            -6588416, -15147403, -12680141, -21068346, 7013986, -12737811, 16090670, -2641446,
-            2740832, 7854627, 7683948, -14779846,
+            6194520, -4152835, -5769480, -5508762, -2167912, 5938254, 6890120, -4256088,
+            3704230, 1328334, -1283452, 373365, -5264769, 5279018, 2466526, 1993764,
+            4965282, -4908856, -3468890, -809267, 4142360, -19168, 5500914, 8473421,
+            7601189, -6288447, -2911965, -3833670, 1277010, 3507811, 5014615, -7292156,
+            -7612505, 3584695, -4140165, -2696603, -5236693, -7839405, -401739, 387121,
+            8820182, 3575555, 4424117, -468256, 743273, 525724, -3180886, -3515799,
+            -5897670, -2136563, 4325044, -8075844, 8290742, 7919570, 1077485, -11596633,
+            2239929, 15306496, -12769031, 9969971, 7152934, 2664569, 6934043, 4845379,
+            -5079242, 9801457, -2334395, 9656996, -2055173, 5971691, -4160049, -11011929,
+            -7859472, -5299900, 16618986, 7983817, -8462916, -11008257, -6130737, -20160623,
+            3854306, -19175979, 2362675, -6773367, 17033040, -3638608, -11710615, -5737790,
+            -15787153, -4476349, -8526513, -17603543, 10440186, -6782941, -7894326, -3748620,
+            11581410, 10806031, 10403241, 19608658,
         },
     },
-    .b = { -11954303, -9457084, -22658508, -27124992, -24764305 },
+    .b = { -26358967, -27737444, -22767451, -17208535, -20719580 },
 };
 
 const size_t lrv_w0_conv_size = sizeof lrv_w0_conv;

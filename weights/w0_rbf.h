@@ -6,28 +6,28 @@
  * Rule: the docstring of scripts/train_weights.py.
  *
  * Training run:
- *   dataset meadow: 9702 windows, 5868 labelled (super-ground 1335, ground 1252, footline 198,
- *       obstacle 528, super-obstacle 2555), 3834 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
+ *   dataset meadow: 9679 windows, 5835 labelled (super-ground 1984, ground 1311, footline 175,
+ *       obstacle 400, super-obstacle 1965), 3844 unlabelled; logs meadow-1.lrv, meadow-2.lrv,
  *       meadow-3.lrv
- *   dataset forest: 13771 windows, 10567 labelled (super-ground 359, ground 650, footline 606,
- *       obstacle 1023, super-obstacle 7929), 3204 unlabelled; logs forest-1.lrv, forest-2.lrv,
+ *   dataset forest: 13246 windows, 9990 labelled (super-ground 460, ground 855, footline 722,
+ *       obstacle 1127, super-obstacle 6826), 3256 unlabelled; logs forest-1.lrv, forest-2.lrv,
  *       forest-3.lrv
- *   dataset scrub: 10481 windows, 6772 labelled (super-ground 1212, ground 781, footline 282,
- *       obstacle 491, super-obstacle 4006), 3709 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
+ *   dataset scrub: 10461 windows, 6751 labelled (super-ground 1621, ground 785, footline 272,
+ *       obstacle 498, super-obstacle 3575), 3710 unlabelled; logs scrub-1.lrv, scrub-2.lrv,
  *       scrub-3.lrv
- *   dataset park: 7650 windows, 3373 labelled (super-ground 951, ground 399, footline 158,
- *       obstacle 83, super-obstacle 1782), 4277 unlabelled; logs park-1.lrv, park-2.lrv,
+ *   dataset park: 7671 windows, 3398 labelled (super-ground 1215, ground 167, footline 163,
+ *       obstacle 73, super-obstacle 1780), 4273 unlabelled; logs park-1.lrv, park-2.lrv,
  *       park-3.lrv
- *   dataset hills: 9158 windows, 5150 labelled (super-ground 785, ground 615, footline 400,
- *       obstacle 466, super-obstacle 2884), 4008 unlabelled; logs hills-1.lrv, hills-2.lrv,
+ *   dataset hills: 9324 windows, 5343 labelled (super-ground 1357, ground 940, footline 287,
+ *       obstacle 484, super-obstacle 2275), 3981 unlabelled; logs hills-1.lrv, hills-2.lrv,
  *       hills-3.lrv
  *   configuration: {"balance": true, "beta_floor_d2": 300.0, "datasets": ["meadow", "forest",
  *       "scrub", "park", "hills"], "epochs": 1500, "k": 100, "kmeans_iters": 30, "kmeans_max":
  *       20000, "l2": 0.0001, "lr": 0.05, "optimizer": "full-batch adam(0.9,0.999,1e-8)",
  *       "rbf_cols": [7, 17], "rbf_rows": [1, 11], "seed": 1, "target": "hard"}
- *   sha256(configuration + data): 92aa96cd19fa2c6c1fcc77402d9137555df19870bca93b3d1acac95cd9b80f0d
- *   k-means: 20000 of 50762 windows; W0 training accuracy per class: super-ground 60.8%, ground
- *       36.9%, footline 58.1%, obstacle 42.0%, super-obstacle 54.7%
+ *   sha256(configuration + data): 8fbedc0ff03d1baa142225b9b01013c93bed4b21c95c66f41631a6a85436c039
+ *   k-means: 20000 of 50381 windows; W0 training accuracy per class: super-ground 59.5%, ground
+ *       38.1%, footline 57.8%, obstacle 32.8%, super-obstacle 61.0%
  */
 #ifndef LRV_WEIGHTS_W0_RBF_H
 #define LRV_WEIGHTS_W0_RBF_H
@@ -36,7 +36,7 @@
 
 #include "k_logreg_s16.h"
 
-#define LRV_W0_RBF_SHA256 "92aa96cd19fa2c6c1fcc77402d9137555df19870bca93b3d1acac95cd9b80f0d"   /* equals LRV_RBF_CENTRES_SHA256 of its centres */
+#define LRV_W0_RBF_SHA256 "8fbedc0ff03d1baa142225b9b01013c93bed4b21c95c66f41631a6a85436c039"   /* equals LRV_RBF_CENTRES_SHA256 of its centres */
 
 extern const k_logreg_weights_t lrv_w0_rbf;   /* Q8.23 */
 extern const size_t lrv_w0_rbf_size;          /* bytes of lrv_w0_rbf */

@@ -162,6 +162,8 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, const lrv_
             f->near_wrong += one.cls.band_wrong[0];
             f->lab_px += one.lab.px;
             f->lab_wrong += one.lab.wrong;
+            f->onlab_px += one.cls_on_lab.px;
+            f->onlab_wrong += one.cls_on_lab.wrong;
         }
     }
     if (st != LRV_OK) {

@@ -100,6 +100,7 @@ typedef struct {
     int64_t px, wrong;                   /* classifier, covered pixels */
     int64_t near_px, near_wrong;         /* ... band 0 */
     int64_t lab_px, lab_wrong;           /* stereo labels */
+    int64_t onlab_px, onlab_wrong;       /* the classifier on the labels' pixels */
 } lrv_rp_frame_stat_t;
 
 typedef struct {

@@ -30,16 +30,60 @@
 #include "slowloop.h"
 #include "w0_rbf.h"
 
-/* The trained conv extractor and its W0 (weights/conv_sup.h, w0_conv.h,
- * made by scripts/train_conv.py). */
+/* The trained convolutional extractors and their W0s (weights/conv_*.h,
+ * w0_conv*.h, made by scripts/train_conv.py --method ...). */
+#include "conv_ae.h"
+#include "conv_ae_ft.h"
+#include "conv_drlim.h"
+#include "conv_drlim_ft.h"
 #include "conv_sup.h"
 #include "w0_conv.h"
+#include "w0_conv_ae.h"
+#include "w0_conv_ae_ft.h"
+#include "w0_conv_drlim.h"
+#include "w0_conv_drlim_ft.h"
 
 #define PROG "lrv-replay"
 #define W LRV_RP_W
 #define H LRV_RP_H
 #define CAP_H 22   /* caption line under the triptych */
-#define DEFAULT_FEATURES SL_FEATURES_CONV
+
+/* The six extractors of seed figure 6.2, each with its own default
+ * regression weights W0; all but rbf share the SPEC-4 network
+ * (k_convfeat_s16) and differ only in how its weights were learnt. */
+typedef struct {
+    const char *name;                      /* --features value */
+    const char *what;                      /* for --help */
+    int kind;                              /* sl_features_t */
+    const k_convfeat_weights_t *conv;      /* SL_FEATURES_CONV */
+    const k_logreg_weights_t *w0;
+} extractor_t;
+
+static const extractor_t k_extractors[] = {
+    { "rbf", "100 k-means RBF centres on the central 10x10 patch (weights/rbf_centres.c)", SL_FEATURES_RBF, NULL,
+      &lrv_w0_rbf },
+    { "cnn", "the convnet trained supervised, temporary 5-way layer (weights/conv_sup.c)", SL_FEATURES_CONV,
+      &lrv_conv_sup, &lrv_w0_conv },
+    { "ae", "the convnet as a layer-wise convolutional auto-encoder (weights/conv_ae.c)", SL_FEATURES_CONV,
+      &lrv_conv_ae, &lrv_w0_conv_ae },
+    { "ae-ft", "the auto-encoder fine-tuned with labels (weights/conv_ae_ft.c)", SL_FEATURES_CONV, &lrv_conv_ae_ft,
+      &lrv_w0_conv_ae_ft },
+    { "drlim", "the convnet trained by DrLIM on co-located pairs (weights/conv_drlim.c)", SL_FEATURES_CONV,
+      &lrv_conv_drlim, &lrv_w0_conv_drlim },
+    { "drlim-ft", "DrLIM fine-tuned with labels (weights/conv_drlim_ft.c)", SL_FEATURES_CONV, &lrv_conv_drlim_ft,
+      &lrv_w0_conv_drlim_ft },
+};
+#define N_EXTRACTORS ((int)(sizeof k_extractors / sizeof k_extractors[0]))
+/* The default: the extractor with the lowest held-out error in make eval. */
+#define DEFAULT_EXTRACTOR 2   /* ae: 13.44% overall in make eval, against 14.05-14.73% for the others */
+
+static int find_extractor(const char *name)
+{
+    if (!strcmp(name, "conv")) name = "cnn";   /* the name before issue 6 */
+    for (int i = 0; i < N_EXTRACTORS; i++)
+        if (!strcmp(name, k_extractors[i].name)) return i;
+    return -1;
+}
 
 static const char *k_def_error =
     "binarised (footline, obstacle, super-obstacle = lethal; ground, super-ground = traversable) against the "
@@ -72,8 +116,11 @@ static void usage(FILE *f)
             "error by distance band (0-12, 12-30, 30-60, 60-100, 100+ m) beside the error of the\n"
             "stereo labels, and with several logs the adaptation at each change of log.\n"
             "\n"
-            "  --features F   conv (default: the supervised convnet of weights/conv_sup.c) or\n"
-            "                 rbf (100 k-means centres, weights/rbf_centres.c), each with its W0\n"
+            "  --features F   the feature extractor, each with its own W0 (default %s):\n",
+            k_extractors[DEFAULT_EXTRACTOR].name);
+    for (int i = 0; i < N_EXTRACTORS; i++) fprintf(f, "                   %-9s %s\n", k_extractors[i].name, k_extractors[i].what);
+    fprintf(f,
+            "                 (conv is accepted for cnn)\n"
             "  --fixed-w0     keep the default weights W0: no online learning\n"
             "  --lr K         SGD learning rate 2^-K per sample (K 1..30; default the slow loop's)\n"
             "  --decay K      weight decay toward W0 2^-K per trained sample (K 1..30; default the\n"
@@ -114,7 +161,7 @@ typedef struct {
     const char *logs[LRV_RP_MAX_LOGS];
     int n_logs;
     const char *png, *json;
-    int features, fixed_w0, eye_mask, max_frames, quiet, png_every;
+    int extractor, fixed_w0, eye_mask, max_frames, quiet, png_every;   /* extractor: k_extractors[] */
     int lr_log2, decay_log2;          /* 0: default */
     int label_max_m;                  /* 0: default */
 } opts_t;
@@ -122,7 +169,7 @@ typedef struct {
 static int parse_args(int argc, char **argv, opts_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->features = DEFAULT_FEATURES;
+    o->extractor = DEFAULT_EXTRACTOR;
     o->eye_mask = 3;
     o->max_frames = -1;
     o->png_every = 1;
@@ -145,9 +192,13 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 else if (!strcmp(v, "both")) o->eye_mask = 3;
                 else { fprintf(stderr, PROG ": --eye must be left, right or both, not '%s'\n", v); return -1; }
             } else if (!strcmp(a, "--features")) {
-                if (!strcmp(v, "rbf")) o->features = SL_FEATURES_RBF;
-                else if (!strcmp(v, "conv")) o->features = SL_FEATURES_CONV;
-                else { fprintf(stderr, PROG ": --features must be rbf or conv, not '%s'\n", v); return -1; }
+                o->extractor = find_extractor(v);
+                if (o->extractor < 0) {
+                    fprintf(stderr, PROG ": --features must be one of");
+                    for (int e = 0; e < N_EXTRACTORS; e++) fprintf(stderr, " %s", k_extractors[e].name);
+                    fprintf(stderr, ", not '%s'\n", v);
+                    return -1;
+                }
             } else {
                 char *end;
                 errno = 0;
@@ -322,7 +373,7 @@ static void print_summary(const opts_t *o, double median)
         }
     }
     snprintf(title, sizeof title, "%s%s: features %s, %s", o->n_logs > 1 ? "all logs, " : "",
-             o->n_logs > 1 ? "state carried over" : o->logs[0], o->features == SL_FEATURES_RBF ? "rbf" : "conv",
+             o->n_logs > 1 ? "state carried over" : o->logs[0], k_extractors[o->extractor].name,
              o->fixed_w0 ? "fixed W0" : "online learning");
     print_eval(title, &g_run.total);
     for (int c = 1; c < g_run.n_logs; c++) {
@@ -451,7 +502,7 @@ static int write_json(const opts_t *o, double median)
         fprintf(f, "%s", l + 1 < g_run.n_logs ? ", " : "");
     }
     fprintf(f, "],\n  \"features\": \"%s\",\n  \"fixed_w0\": %s,\n  \"eye\": \"%s\",\n",
-            o->features == SL_FEATURES_RBF ? "rbf" : "conv", o->fixed_w0 ? "true" : "false",
+            k_extractors[o->extractor].name, o->fixed_w0 ? "true" : "false",
             o->eye_mask == 3 ? "both" : o->eye_mask == 1 ? "left" : "right");
     {
         sl_cfg_t d;
@@ -494,6 +545,8 @@ static int write_json(const opts_t *o, double median)
         json_num_or_null(f, s->near_px > 0 ? (double)s->near_wrong / (double)s->near_px : -1.0);
         fprintf(f, ", \"stereo_label_pixels\": %lld, \"stereo_label_error\": ", (long long)s->lab_px);
         json_num_or_null(f, lrv_rp_frame_label_error(s));
+        fprintf(f, ", \"classifier_error_on_label_pixels\": ");
+        json_num_or_null(f, s->onlab_px > 0 ? (double)s->onlab_wrong / (double)s->onlab_px : -1.0);
         fprintf(f, "}%s\n", k + 1 < g_run.n_series ? "," : "");
     }
     fprintf(f, "  ],\n  \"adaptation\": [");
@@ -535,23 +588,23 @@ int main(int argc, char **argv)
     }
     lrv_rp_run_cfg_t cfg;
     memset(&cfg, 0, sizeof cfg);
-    cfg.features = o.features;
+    const extractor_t *ex = &k_extractors[o.extractor];
+    cfg.features = ex->kind;
     cfg.fixed_w0 = o.fixed_w0;
     cfg.eye_mask = o.eye_mask;
     cfg.max_frames = o.max_frames;
     if (o.lr_log2) cfg.lr_q31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
     if (o.decay_log2) cfg.decay_q31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
-    if (o.features == SL_FEATURES_RBF) {
+    cfg.w0 = ex->w0;
+    if (ex->kind == SL_FEATURES_RBF) {
         if (k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf) != LRV_OK) {
             fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
             return 1;
         }
         cfg.rbf = &g_rbf;
-        cfg.w0 = &lrv_w0_rbf;
     } else {
-        cfg.conv = &lrv_conv_sup;
-        cfg.w0 = &lrv_w0_conv;
+        cfg.conv = ex->conv;
     }
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");

@@ -54,7 +54,7 @@ static void usage(FILE *f)
             "                 low_mean_mm, high_mean_mm, low_var_mm2, high_var_mm2,\n"
             "                 region_min_points, foot_min_per_px, min_cover_q15, min_plane0_pct,\n"
             "                 min_facet_permille, facet_join_mm, facet_join_pct, facet_margin_mm,\n"
-            "                 face_rise_mm\n"
+            "                 facet_near_pct, face_rise_mm\n"
             "  --quiet        no per-frame lines\n"
             "  -h, --help     this text\n");
 }
@@ -177,6 +177,7 @@ static int apply_set(sup_cfg_t *c, const char *kv, long v)
         { "facet_join_mm", offsetof(sup_cfg_t, facet_join_mm) },
         { "facet_join_pct", offsetof(sup_cfg_t, facet_join_pct) },
         { "facet_margin_mm", offsetof(sup_cfg_t, facet_margin_mm) },
+        { "facet_near_pct", offsetof(sup_cfg_t, facet_near_pct) },
         { "face_rise_mm", offsetof(sup_cfg_t, face_rise_mm) },
     };
     const size_t klen = (size_t)(strchr(kv, '=') - kv);

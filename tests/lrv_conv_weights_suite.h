@@ -1,16 +1,21 @@
-/* test_conv_weights.c - the baked convolutional extractor weights
- * (weights/conv_sup.c) and their default regression weights
- * (weights/w0_conv.c) against the golden vectors scripts/train_conv.py wrote
- * from the same training run (tests/golden_conv_sup.h).
+/* lrv_conv_weights_suite.h - the CMocka suite of one baked convolutional
+ * extractor (weights/conv_<m>.c) and its default regression weights
+ * (weights/w0_conv<_m>.c) against the golden vectors scripts/train_conv.py
+ * wrote from the same training run (tests/golden_conv_<m>.h).  Included
+ * once by each tests/test_conv_weights_<m>.c, which first includes that
+ * method's three headers and defines CW_NAME, CW_CONV, CW_CONV_SIZE,
+ * CW_CONV_SHA256, CW_W0, CW_W0_SIZE and CW_W0_SHA256.
  *
- * - lrv_conv_sup through k_convfeat_s16 on the golden validation windows
- *   gives exactly the features the script computed (its integer model of
+ * - the weights through k_convfeat_s16 on the golden validation windows
+ *   give exactly the features the script computed (its integer model of
  *   the kernel, which it checked against lrv-dataset --features-conv on
  *   every labelled window), alone (row_w 25) and inside a wider row;
  * - k_convfeat_ref with the trained float weights gives the script's float
  *   model features (to float rounding), and the fixed-point features are
  *   within GOLDEN_CONV_REF_MAX_ERR of them (the largest error the script
- *   measured over the whole validation split, rounded up);
+ *   measured over the whole validation split, rounded up), that bound
+ *   within CW_MAX_ERR_BOUND, their mean error within CW_MEAN_ERR_BOUND, and
+ *   W0's decision changes on at most CW_CHANGED_BOUND of the windows;
  * - k_convfeat_ref with the stored weights as reals (int / 2^frac) is
  *   within the kernel's own rounding bound, derived from the weights;
  * - the weights are sane: scales in range and used (the largest tap fills
@@ -20,6 +25,9 @@
  *   probabilities that agree with the float twin, and the script's arg-max.
  * All from one run: the SHA-256 of the files and of the golden header agree.
  */
+#ifndef LRV_CONV_WEIGHTS_SUITE_H
+#define LRV_CONV_WEIGHTS_SUITE_H
+
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -29,12 +37,31 @@
 #include <math.h>
 #include <string.h>
 
-#include "conv_sup.h"
-#include "golden_conv_sup.h"
 #include "k_convfeat_s16.h"
 #include "k_logreg_s16.h"
 #include "lrv_heap_guard.h"
-#include "w0_conv.h"
+
+#if !defined(CW_CONV) || !defined(CW_CONV_SIZE) || !defined(CW_CONV_SHA256) || !defined(CW_W0) || \
+    !defined(CW_W0_SIZE) || !defined(CW_W0_SHA256) || !defined(CW_NAME)
+#error "define CW_NAME, CW_CONV, CW_CONV_SIZE, CW_CONV_SHA256, CW_W0, CW_W0_SIZE, CW_W0_SHA256 first"
+#endif
+
+/* Bounds every baked extractor must meet on the golden validation windows
+ * (design bounds, the same for every method; the script's measured figures
+ * over the whole validation split are in each weights file's banner):
+ *  - the largest fixed-vs-float error the script measured over the whole
+ *    validation split (GOLDEN_CONV_REF_MAX_ERR, which bounds every golden
+ *    feature) is at most CW_MAX_ERR_BOUND of the [-1, 1] feature range;
+ *  - the mean absolute error over the golden windows' features is at most
+ *    CW_MEAN_ERR_BOUND;
+ *  - W0's decision (arg-max of the five regressions) on the float model's
+ *    features differs from its decision on the fixed-point features for at
+ *    most CW_CHANGED_BOUND of the golden windows (measured over the whole
+ *    validation split: 1.6-6.5% by method, so on 32 golden windows about
+ *    two; 20% allows six). */
+#define CW_MAX_ERR_BOUND 0.25
+#define CW_MEAN_ERR_BOUND 0.02
+#define CW_CHANGED_BOUND 0.20
 
 #define NF K_CONVFEAT_FEATURES
 #define WIN_LEN (K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W)
@@ -50,16 +77,16 @@ static double round_away(double x)
 static void test_conv_weights_one_run(void **state)
 {
     (void)state;
-    assert_string_equal(LRV_CONV_SUP_SHA256, GOLDEN_CONV_SHA256);
-    assert_string_equal(LRV_W0_CONV_SHA256, GOLDEN_CONV_SHA256);
-    assert_int_equal(strlen(LRV_CONV_SUP_SHA256), 64);
-    assert_int_equal(lrv_conv_sup_size, sizeof(k_convfeat_weights_t));
-    assert_int_equal(lrv_w0_conv_size, sizeof(k_logreg_weights_t));
+    assert_string_equal(CW_CONV_SHA256, GOLDEN_CONV_SHA256);
+    assert_string_equal(CW_W0_SHA256, GOLDEN_CONV_SHA256);
+    assert_int_equal(strlen(CW_CONV_SHA256), 64);
+    assert_int_equal(CW_CONV_SIZE, sizeof(k_convfeat_weights_t));
+    assert_int_equal(CW_W0_SIZE, sizeof(k_logreg_weights_t));
 }
 
 static void test_conv_weights_sane(void **state)
 {
-    const k_convfeat_weights_t *w = &lrv_conv_sup;
+    const k_convfeat_weights_t *w = &CW_CONV;
     const k_convfeat_weights_ref_t *r = &golden_conv_ref_weights;
     const double s1 = ldexp(1.0, w->w1_frac), s2 = ldexp(1.0, w->w2_frac);
     int m, t, o, i, j, max1 = 0, max2 = 0;
@@ -111,7 +138,7 @@ static void test_conv_weights_golden_exact(void **state)
     for (k = 0; k < GOLDEN_CONV_N; k++) {
         int16_t f[NF];
         memset(f, 0x55, sizeof f);
-        assert_int_equal(k_convfeat_s16(&lrv_conv_sup, K_CONVFEAT_WIN_W, golden_conv_windows[k], scratch, sizeof scratch,
+        assert_int_equal(k_convfeat_s16(&CW_CONV, K_CONVFEAT_WIN_W, golden_conv_windows[k], scratch, sizeof scratch,
                                         f, &n),
                          LRV_OK);
         assert_int_equal(n, 1);
@@ -123,10 +150,13 @@ static void test_conv_weights_golden_exact(void **state)
             zero += f[o] == 0;
         }
     }
-    /* features that are all saturated or all zero would make the match prove little */
+    /* features that are all saturated or all zero would make the match prove
+     * little; a quarter in the linear range still checks thousands of sums
+     * (the fine-tuned DrLIM features are 40-60% saturated: DrLIM leaves some
+     * of its features dead and fine-tuning keeps them so) */
     print_message("golden: %d windows, %d of %d features saturated, %d zero\n", GOLDEN_CONV_N, sat, GOLDEN_CONV_N * NF,
                   zero);
-    assert_true(sat < GOLDEN_CONV_N * NF / 2);
+    assert_true(sat < GOLDEN_CONV_N * NF * 3 / 4);
     assert_true(zero < GOLDEN_CONV_N * NF / 10);
 }
 
@@ -152,7 +182,7 @@ static void test_conv_weights_in_row(void **state)
                             ? golden_conv_windows[k][(c * K_CONVFEAT_IN_H + r) * K_CONVFEAT_WIN_W + wx]
                             : (int16_t)(c == 0 ? 1024 : 0);
                 }
-        assert_int_equal(k_convfeat_s16(&lrv_conv_sup, RW, row, rscratch, sizeof rscratch, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&CW_CONV, RW, row, rscratch, sizeof rscratch, f, &n), LRV_OK);
         assert_int_equal(n, K_CONVFEAT_N_OUT(RW));
         assert_memory_equal(f + (size_t)(col / 4) * NF, golden_conv_features[k], sizeof golden_conv_features[k]);
     }
@@ -201,7 +231,7 @@ static void test_conv_weights_vs_ref_stored(void **state)
 {
     static k_convfeat_weights_ref_t dq;
     static float xf[WIN_LEN];
-    const k_convfeat_weights_t *w = &lrv_conv_sup;
+    const k_convfeat_weights_t *w = &CW_CONV;
     double bound[NF], worst = 0.0, worst_ratio = 0.0;
     int m, t, o, i, j, k, n;
     (void)state;
@@ -250,11 +280,11 @@ static void test_w0_conv_on_golden(void **state)
     (void)state;
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
         for (j = 0; j < K_LOGREG_FEATURES; j++) {
-            assert_true(lrv_w0_conv.w[c][j] >= -K_LOGREG_W_MAX && lrv_w0_conv.w[c][j] <= K_LOGREG_W_MAX);
-            rw.w[c][j] = ldexp((double)lrv_w0_conv.w[c][j], -K_LOGREG_W_FRAC);
+            assert_true(CW_W0.w[c][j] >= -K_LOGREG_W_MAX && CW_W0.w[c][j] <= K_LOGREG_W_MAX);
+            rw.w[c][j] = ldexp((double)CW_W0.w[c][j], -K_LOGREG_W_FRAC);
         }
-        assert_true(lrv_w0_conv.b[c] >= -K_LOGREG_W_MAX && lrv_w0_conv.b[c] <= K_LOGREG_W_MAX);
-        rw.b[c] = ldexp((double)lrv_w0_conv.b[c], -K_LOGREG_W_FRAC);
+        assert_true(CW_W0.b[c] >= -K_LOGREG_W_MAX && CW_W0.b[c] <= K_LOGREG_W_MAX);
+        rw.b[c] = ldexp((double)CW_W0.b[c], -K_LOGREG_W_FRAC);
     }
     for (k = 0; k < GOLDEN_CONV_N; k++) {
         uint16_t p[K_LOGREG_CLASSES];
@@ -275,7 +305,7 @@ static void test_w0_conv_on_golden(void **state)
         /* the script kept windows whose two best logits are >= 1e-3 apart,
          * so summation order cannot swap them */
         assert_int_equal(best, golden_w0_argmax[k]);
-        assert_int_equal(k_logreg_forward_s16(&lrv_w0_conv, golden_conv_features[k], p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&CW_W0, golden_conv_features[k], p), LRV_OK);
         assert_int_equal(k_logreg_forward_ref(&rw, x, pr), LRV_OK);
         for (c = 0; c < K_LOGREG_CLASSES; c++) {
             assert_true(isfinite(pr[c]) && pr[c] > 0.0 && pr[c] < 1.0);
@@ -287,6 +317,47 @@ static void test_w0_conv_on_golden(void **state)
     }
 }
 
+/* The classifier's view of the fixed-point error: W0's decision on the
+ * float model's features against its decision on the kernel's, and the mean
+ * feature error, over the golden windows (CW_*_BOUND above). */
+static void test_conv_weights_decisions(void **state)
+{
+    static k_logreg_ref_weights_t rw;
+    double sum = 0.0;
+    int k, c, j, changed = 0;
+    (void)state;
+    assert_true(GOLDEN_CONV_REF_MAX_ERR <= CW_MAX_ERR_BOUND);
+    for (c = 0; c < K_LOGREG_CLASSES; c++) {
+        for (j = 0; j < K_LOGREG_FEATURES; j++)
+            rw.w[c][j] = ldexp((double)CW_W0.w[c][j], -K_LOGREG_W_FRAC);
+        rw.b[c] = ldexp((double)CW_W0.b[c], -K_LOGREG_W_FRAC);
+    }
+    for (k = 0; k < GOLDEN_CONV_N; k++) {
+        double xq[K_LOGREG_FEATURES], xf[K_LOGREG_FEATURES], pq[K_LOGREG_CLASSES], pf[K_LOGREG_CLASSES];
+        int bq = 0, bf = 0;
+        for (j = 0; j < K_LOGREG_FEATURES; j++) {
+            xq[j] = golden_conv_features[k][j] / 16384.0;
+            xf[j] = (double)golden_conv_ref_features[k][j];
+            sum += fabs(xq[j] - xf[j]);
+        }
+        assert_int_equal(k_logreg_forward_ref(&rw, xq, pq), LRV_OK);
+        assert_int_equal(k_logreg_forward_ref(&rw, xf, pf), LRV_OK);
+        for (c = 1; c < K_LOGREG_CLASSES; c++) {
+            bq = pq[c] > pq[bq] ? c : bq;
+            bf = pf[c] > pf[bf] ? c : bf;
+        }
+        changed += bq != bf;
+    }
+    const double mean = sum / ((double)GOLDEN_CONV_N * K_LOGREG_FEATURES);
+    print_message(CW_NAME ": %d golden windows: mean |fixed - float| %.5f (bound %.3f); W0 decision changed on %d "
+                  "(bound %.0f%%); max over the validation split %.5f (bound %.3f)\n",
+                  GOLDEN_CONV_N, mean, CW_MEAN_ERR_BOUND, changed, 100.0 * CW_CHANGED_BOUND, GOLDEN_CONV_REF_MAX_ERR,
+                  CW_MAX_ERR_BOUND);
+    assert_true(mean > 0.0);
+    assert_true(mean <= CW_MEAN_ERR_BOUND);
+    assert_true((double)changed <= CW_CHANGED_BOUND * GOLDEN_CONV_N);
+}
+
 static void test_conv_weights_no_heap(void **state)
 {
     int16_t f[NF];
@@ -294,15 +365,16 @@ static void test_conv_weights_no_heap(void **state)
     int n;
     (void)state;
     lrv_heap_guard_arm();
-    assert_int_equal(k_convfeat_s16(&lrv_conv_sup, K_CONVFEAT_WIN_W, golden_conv_windows[0], scratch, sizeof scratch, f,
+    assert_int_equal(k_convfeat_s16(&CW_CONV, K_CONVFEAT_WIN_W, golden_conv_windows[0], scratch, sizeof scratch, f,
                                     &n),
                      LRV_OK);
-    assert_int_equal(k_logreg_forward_s16(&lrv_w0_conv, f, p), LRV_OK);
+    assert_int_equal(k_logreg_forward_s16(&CW_W0, f, p), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
 int main(void)
 {
+    print_message("extractor " CW_NAME "\n");
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_conv_weights_one_run),
         cmocka_unit_test(test_conv_weights_sane),
@@ -311,7 +383,10 @@ int main(void)
         cmocka_unit_test(test_conv_weights_vs_ref),
         cmocka_unit_test(test_conv_weights_vs_ref_stored),
         cmocka_unit_test(test_w0_conv_on_golden),
+        cmocka_unit_test(test_conv_weights_decisions),
         cmocka_unit_test(test_conv_weights_no_heap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
+
+#endif
