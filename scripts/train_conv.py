@@ -1081,11 +1081,6 @@ def main():
                      "data": "every window (labelled or not) of the training logs",
                      "loss": "layer-wise MSE: layer 1 -> per-channel standardised window, layer 2 -> pooled "
                              "layer-1 maps; decoders ConvTranspose2d"}
-        if a.method == "ae":
-            cfg["loss"] = "none for the extractor; temporary Linear(100, 5) alone (class-balanced cross-entropy)"
-            cfg["probe_epochs"] = a.probe_epochs
-            for k in ("epochs", "qat_epochs", "qat_lr"):
-                del cfg[k]
     if drlim:
         cfg["method"] = a.method
         cfg["drlim"] = {"epochs": a.drlim_epochs, "lr": a.drlim_lr, "wd": a.drlim_wd, "margin": a.margin,
@@ -1093,11 +1088,11 @@ def main():
                                 "mirrored together",
                         "loss": "contrastive (seed eq. 2.4): (1 - Y) D^2 / 2 + Y max(0, m - D)^2 / 2, D = ||G(x1) - "
                                 "G(x2)||_2 of the 100 features, mean over the pair mini-batch"}
-        if a.method == "drlim":
-            cfg["loss"] = "none for the extractor; temporary Linear(100, 5) alone (class-balanced cross-entropy)"
-            cfg["probe_epochs"] = a.probe_epochs
-            for k in ("epochs", "qat_epochs", "qat_lr"):
-                del cfg[k]
+    if a.method in ("ae", "drlim"):   # no labels reach the extractor: no stage 1 or 2
+        cfg["loss"] = "none for the extractor; temporary Linear(100, 5) alone (class-balanced cross-entropy)"
+        cfg["probe_epochs"] = a.probe_epochs
+        for k in ("epochs", "qat_epochs", "qat_lr"):
+            del cfg[k]
     h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
     h.update(tab.astype("<i4").tobytes())
     summary, Xs, Ys, Ss, Ps, where, XAs, SAs, PAs, YAs = [], [], [], [], [], [], [], [], [], []
