@@ -42,13 +42,17 @@ NM     := $(CROSS)nm
 WARN     := -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wstrict-prototypes \
             -Wmissing-prototypes -Wvla -Wundef
 DEFS     := -DLRV_FLIGHT -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
-INCS     := -Ikernels -Isrc -Iweights -Iplatform -Itests
+# Flight code (kernels/, src/, weights/) sees only its own folders: an
+# #include of a platform/ or tests/ header from it does not compile.
+INCS_FLIGHT := -Ikernels -Isrc -Iweights
+INCS     := $(INCS_FLIGHT) -Iplatform -Itests
 OPT      := -O2 -g -ffp-contract=off $(ARCH)
 ifeq ($(T),asan)
   OPT    := -O1 -g -ffp-contract=off -fno-omit-frame-pointer
   SAN    := -fsanitize=address,undefined -fno-sanitize-recover=all
 endif
-CFLAGS   := -std=c11 $(OPT) $(SAN) $(WARN) $(DEFS) $(INCS) -MMD -MP
+CFLAGS_BASE := -std=c11 $(OPT) $(SAN) $(WARN) $(DEFS) -MMD -MP
+CFLAGS   := $(CFLAGS_BASE) $(INCS)
 CXXFLAGS := -std=c++17 $(OPT) $(SAN) -Wall -Wextra -Werror $(DEFS) $(INCS) -MMD -MP
 LDFLAGS  := $(SAN)
 # Tests link flight code through these wraps so the heap guard sees every
@@ -56,8 +60,21 @@ LDFLAGS  := $(SAN)
 WRAP     := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
 
 # ---- sources ---------------------------------------------------------------
-# Flight code: kernels/ and src/ (programs' mains excluded: *_main.c).
-FLIGHT_SRC   := $(filter-out %_main.c,$(wildcard kernels/*.c src/*.c weights/*.c))
+# Flight code: kernels/ and src/ (programs' mains excluded: *_main.c).  A
+# kernel's SIMD path files are built only for their target (lrv_simd.h):
+# k_*_sse2.c and k_*_avx2.c on x86, k_*_neon.c on aarch64, by the compiler's
+# target machine; on any other target only the portable C.
+TARGET_ARCH_NAME := $(firstword $(subst -, ,$(shell $(CC) -dumpmachine 2>/dev/null)))
+SIMD_X86     := $(wildcard kernels/*_sse2.c kernels/*_avx2.c)
+SIMD_NEON    := $(wildcard kernels/*_neon.c)
+ifneq ($(filter x86_64 i386 i486 i586 i686,$(TARGET_ARCH_NAME)),)
+  SIMD_OFF   := $(SIMD_NEON)
+else ifeq ($(TARGET_ARCH_NAME),aarch64)
+  SIMD_OFF   := $(SIMD_X86)
+else
+  SIMD_OFF   := $(SIMD_X86) $(SIMD_NEON)
+endif
+FLIGHT_SRC   := $(filter-out %_main.c $(SIMD_OFF),$(wildcard kernels/*.c src/*.c weights/*.c))
 # Portable platform code, built for every target: the log format.
 PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
 # Host-only platform code: timing harness, benchmarks, the simulator, and
@@ -250,6 +267,17 @@ clean:
 $(OUT)/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
+
+# Flight objects: the flight-only include path.
+$(OUT)/obj/kernels/%.o: kernels/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
+$(OUT)/obj/src/%.o: src/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
+$(OUT)/obj/weights/%.o: weights/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
 
 $(OUT)/obj/%.o: %.cpp
 	@mkdir -p $(@D)

@@ -7,32 +7,32 @@
 
 #include "k_gauss_q15.h"
 
-#define N  K_CNORM_TAPS
-#define A  K_CNORM_ANCHOR
+#define N  K_CONTRAST_NORM_TAPS
+#define A  K_CONTRAST_NORM_ANCHOR
 #define HALF (N / 2)
 
-lrv_status_t k_contrast_norm_params_init(k_cnorm_params_t *p, float sigma)
+lrv_status_t k_contrast_norm_params_init(k_contrast_norm_params_t *p, float sigma)
 {
     if (!p || !isfinite(sigma) || !(sigma > 0.0f))
         return LRV_ERR_ARG;
-    return k_gauss_taps_q15(N, sigma, p->taps);
+    return k_gauss_taps_u16(N, sigma, p->taps);
 }
 
 size_t k_contrast_norm_u8_get_buffer_size(int width, int height)
 {
-    if (width < 1 || height < 1 || width > K_CNORM_MAX_DIM || height > K_CNORM_MAX_DIM)
+    if (width < 1 || height < 1 || width > K_CONTRAST_NORM_MAX_DIM || height > K_CONTRAST_NORM_MAX_DIM)
         return 0;
     return K_CONTRAST_NORM_U8_BUFFER_SIZE(width, height);
 }
 
-static lrv_status_t check_common(const k_cnorm_params_t *p, int width, int height, const uint8_t *y,
+static lrv_status_t check_common(const k_contrast_norm_params_t *p, int width, int height, const uint8_t *y,
                                  const void *out)
 {
     uint32_t sum = 0;
     int i;
     if (!p || !y || !out)
         return LRV_ERR_ARG;
-    if (width < 1 || height < 1 || width > K_CNORM_MAX_DIM || height > K_CNORM_MAX_DIM)
+    if (width < 1 || height < 1 || width > K_CONTRAST_NORM_MAX_DIM || height > K_CONTRAST_NORM_MAX_DIM)
         return LRV_ERR_SIZE;
     for (i = 0; i < N; i++) {
         if (p->taps[i] != p->taps[N - 1 - i])
@@ -47,7 +47,7 @@ static inline int clampi(int v, int n)
     return v < 0 ? 0 : v >= n ? n - 1 : v;
 }
 
-lrv_status_t k_contrast_norm_u8(const k_cnorm_params_t *p, int width, int height, const uint8_t *y,
+lrv_status_t k_contrast_norm_u8(const k_contrast_norm_params_t *p, int width, int height, const uint8_t *y,
                                 void *scratch, size_t scratch_bytes, int16_t *out_q5_10)
 {
     size_t stride;
@@ -63,7 +63,7 @@ lrv_status_t k_contrast_norm_u8(const k_cnorm_params_t *p, int width, int height
         return LRV_ERR_ARG;
     if (scratch_bytes < K_CONTRAST_NORM_U8_BUFFER_SIZE(width, height))
         return LRV_ERR_SIZE;
-    stride = K_CNORM_STRIDE(width);
+    stride = K_CONTRAST_NORM_STRIDE(width);
     hp = (uint16_t *)scratch;
     acc = (uint32_t *)(void *)(hp + stride * (size_t)height);
     row = (uint8_t *)(acc + stride);
@@ -108,7 +108,7 @@ lrv_status_t k_contrast_norm_u8(const k_cnorm_params_t *p, int width, int height
     return LRV_OK;
 }
 
-lrv_status_t k_contrast_norm_ref(const k_cnorm_params_t *p, int width, int height, const uint8_t *y,
+lrv_status_t k_contrast_norm_u8_ref(const k_contrast_norm_params_t *p, int width, int height, const uint8_t *y,
                                  double *out)
 {
     double w[N];

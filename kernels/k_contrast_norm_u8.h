@@ -2,8 +2,8 @@
  * luminance pixel divided by a smooth 16x16 weighted mean of its
  * neighbourhood plus one,
  *     out(x, y) = Y(x, y) / (sum_{i,j} K_i K_j Y(x + i - 8, y + j - 8) + 1),
- * i, j in 0..15, K the 16 u1_15 taps of k_gauss_taps_q15(16, sigma) (sum
- * exactly 32768, symmetric; default sigma K_CNORM_SIGMA = 3.0 px, the
+ * i, j in 0..15, K the 16 u1_15 taps of k_gauss_taps_u16(16, sigma) (sum
+ * exactly 32768, symmetric; default sigma K_CONTRAST_NORM_SIGMA = 3.0 px, the
  * outermost tap then 0.044 of the centre ones).  Anchor: tap 8 (OpenCV's
  * default for an even kernel, ksize / 2), so the window of pixel x is
  * x - 8 .. x + 7 and its centre sits half a pixel before x, in both
@@ -47,40 +47,40 @@
 
 #include "lrv_status.h"
 
-#define K_CNORM_TAPS     16
-#define K_CNORM_ANCHOR   8                     /* tap at offset 0 */
-#define K_CNORM_SIGMA    3.0f                  /* default sigma in px */
-#define K_CNORM_MAX_DIM  4096
-#define K_CNORM_ONE_Q10  1024                  /* 1.0 in the output's Q5.10 */
+#define K_CONTRAST_NORM_TAPS     16
+#define K_CONTRAST_NORM_ANCHOR   8                     /* tap at offset 0 */
+#define K_CONTRAST_NORM_SIGMA    3.0f                  /* default sigma in px */
+#define K_CONTRAST_NORM_MAX_DIM  4096
+#define K_CONTRAST_NORM_ONE_Q5_10  1024                  /* 1.0 in the output's Q5.10 */
 
-#define K_CNORM_STRIDE(w) (((size_t)(w) + 15u) & ~(size_t)15u)
+#define K_CONTRAST_NORM_STRIDE(w) (((size_t)(w) + 15u) & ~(size_t)15u)
 #define K_CONTRAST_NORM_U8_BUFFER_SIZE(w, h) \
-    (K_CNORM_STRIDE(w) * (size_t)(h) * 2u + K_CNORM_STRIDE(w) * 4u + K_CNORM_STRIDE(w) + 16u)
+    (K_CONTRAST_NORM_STRIDE(w) * (size_t)(h) * 2u + K_CONTRAST_NORM_STRIDE(w) * 4u + K_CONTRAST_NORM_STRIDE(w) + 16u)
 
 typedef struct {
-    uint16_t taps[K_CNORM_TAPS];               /* u1_15, symmetric, sum 32768 */
-} k_cnorm_params_t;
+    uint16_t taps[K_CONTRAST_NORM_TAPS];               /* u1_15, symmetric, sum 32768 */
+} k_contrast_norm_params_t;
 
-/* taps = k_gauss_taps_q15(16, sigma).  sigma finite and > 0 (LRV_ERR_ARG
+/* taps = k_gauss_taps_u16(16, sigma).  sigma finite and > 0 (LRV_ERR_ARG
  * otherwise, or for NULL).  Init-time: the taps use double arithmetic. */
-lrv_status_t k_contrast_norm_params_init(k_cnorm_params_t *p, float sigma);
+lrv_status_t k_contrast_norm_params_init(k_contrast_norm_params_t *p, float sigma);
 
 /* Scratch bytes for width x height (K_CONTRAST_NORM_U8_BUFFER_SIZE), 0 for
- * dimensions outside 1..K_CNORM_MAX_DIM. */
+ * dimensions outside 1..K_CONTRAST_NORM_MAX_DIM. */
 size_t k_contrast_norm_u8_get_buffer_size(int width, int height);
 
 /* y: width x height luminance bytes, row-major; out: width x height Q5.10
  * values.  Taps must be symmetric and sum to 32768 (LRV_ERR_RANGE
  * otherwise).  LRV_ERR_ARG on NULL or scratch not 4-byte aligned,
- * LRV_ERR_SIZE on dimensions outside 1..K_CNORM_MAX_DIM or a scratch smaller
+ * LRV_ERR_SIZE on dimensions outside 1..K_CONTRAST_NORM_MAX_DIM or a scratch smaller
  * than the buffer size.  out is not written on error. */
-lrv_status_t k_contrast_norm_u8(const k_cnorm_params_t *p, int width, int height, const uint8_t *y,
+lrv_status_t k_contrast_norm_u8(const k_contrast_norm_params_t *p, int width, int height, const uint8_t *y,
                                 void *scratch, size_t scratch_bytes, int16_t *out_q5_10);
 
 /* Float twin: the same taps as exact fractions (K_i / 32768), the same
  * window, anchor and borders, out = Y / (weighted sum + 1) in double with no
  * intermediate rounding.  Same checks, no scratch. */
-lrv_status_t k_contrast_norm_ref(const k_cnorm_params_t *p, int width, int height, const uint8_t *y,
+lrv_status_t k_contrast_norm_u8_ref(const k_contrast_norm_params_t *p, int width, int height, const uint8_t *y,
                                  double *out);
 
 #endif

@@ -213,11 +213,11 @@ static void l2_tail(const k_convfeat_weights_t *w, int o, int t0, int t1, const 
     }
 }
 
-size_t k_convfeat_get_buffer_size(int row_w)
+size_t k_convfeat_s16_get_buffer_size(int row_w)
 {
     if (row_w < K_CONVFEAT_WIN_W || row_w > K_CONVFEAT_MAX_W)
         return 0;
-    return K_CONVFEAT_SCRATCH_BYTES(row_w);
+    return K_CONVFEAT_S16_BUFFER_SIZE(row_w);
 }
 
 static int bias_ok(int32_t b)
@@ -285,11 +285,11 @@ int k_convfeat_path_available(k_convfeat_path_t path)
     case K_CONVFEAT_PATH_PORTABLE:
         return 1;
     case K_CONVFEAT_PATH_SSE2:
-        return lrv_simd_available(LRV_SIMD_SSE2);
+        return lrv_path_offered(LRV_PATH_SSE2);
     case K_CONVFEAT_PATH_AVX2:
-        return lrv_simd_available(LRV_SIMD_AVX2);
+        return lrv_path_offered(LRV_PATH_AVX2);
     case K_CONVFEAT_PATH_NEON:
-        return lrv_simd_available(LRV_SIMD_NEON);
+        return lrv_path_offered(LRV_PATH_NEON);
     default:
         return 0;
     }
@@ -316,7 +316,7 @@ lrv_status_t k_convfeat_s16_path(k_convfeat_path_t path, const k_convfeat_weight
     if (!w || !yuv || !scratch || !features || !n_out || ((uintptr_t)scratch & 1u))
         return LRV_ERR_ARG;
     if (row_w < K_CONVFEAT_WIN_W || row_w > K_CONVFEAT_MAX_W
-        || scratch_bytes < k_convfeat_get_buffer_size(row_w))
+        || scratch_bytes < k_convfeat_s16_get_buffer_size(row_w))
         return LRV_ERR_SIZE;
     if (w->w1_frac < 4 || w->w1_frac > 15 || w->w2_frac < 0 || w->w2_frac > 15)
         return LRV_ERR_RANGE;
@@ -332,6 +332,7 @@ lrv_status_t k_convfeat_s16_path(k_convfeat_path_t path, const k_convfeat_weight
     pw = K_CONVFEAT_POOLED_W(row_w);
     n = K_CONVFEAT_N_OUT(row_w);
     switch (path) {
+#if LRV_BUILD_X86
     case K_CONVFEAT_PATH_SSE2:
         k_convfeat_layer1_sse2(w, row_w, yuv, pooled);
         k_convfeat_layer2_sse2(w, pw, n, pooled, features);
@@ -340,10 +341,13 @@ lrv_status_t k_convfeat_s16_path(k_convfeat_path_t path, const k_convfeat_weight
         k_convfeat_layer1_avx2(w, row_w, yuv, pooled);
         k_convfeat_layer2_avx2(w, pw, n, pooled, features);
         break;
+#endif
+#if LRV_BUILD_NEON
     case K_CONVFEAT_PATH_NEON:
         k_convfeat_layer1_neon(w, row_w, yuv, pooled);
         k_convfeat_layer2_neon(w, pw, n, pooled, features);
         break;
+#endif
     default:
         k_convfeat_layer1_portable(w, row_w, yuv, pooled);
         k_convfeat_layer2_portable(w, pw, n, pooled, features);
@@ -364,7 +368,7 @@ static double hardtanh(double a)
     return a > 1.0 ? 1.0 : a < -1.0 ? -1.0 : a;
 }
 
-lrv_status_t k_convfeat_ref(const k_convfeat_weights_ref_t *w, int row_w, const float *yuv,
+lrv_status_t k_convfeat_s16_ref(const k_convfeat_weights_ref_t *w, int row_w, const float *yuv,
                             float *features, int *n_out)
 {
     double pooled[K_CONVFEAT_MAPS1][K_CONVFEAT_L1_H][K_CONVFEAT_WIN_W / K_CONVFEAT_POOL - 1];

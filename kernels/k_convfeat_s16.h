@@ -113,9 +113,9 @@
 #define K_CONVFEAT_POOLED_W(w) (((w) - 5) / 4)
 #define K_CONVFEAT_N_OUT(w)    (K_CONVFEAT_POOLED_W(w) - 4)
 /* Scratch of k_convfeat_s16 for width w (>= 25): the pooled maps,
- * 20 x 6 x P int16.  For static buffers; k_convfeat_get_buffer_size() is the
+ * 20 x 6 x P int16.  For static buffers; k_convfeat_s16_get_buffer_size() is the
  * checked twin. */
-#define K_CONVFEAT_SCRATCH_BYTES(w) \
+#define K_CONVFEAT_S16_BUFFER_SIZE(w) \
     ((size_t)K_CONVFEAT_MAPS1 * K_CONVFEAT_L1_H * (size_t)K_CONVFEAT_POOLED_W(w) * sizeof(int16_t))
 
 /* Layer-2 connections {input map, output map}, sorted by output then input. */
@@ -139,16 +139,16 @@ typedef struct {
     float b2[K_CONVFEAT_FEATURES];
 } k_convfeat_weights_ref_t;
 
-/* Scratch bytes k_convfeat_s16 needs for row_w (K_CONVFEAT_SCRATCH_BYTES);
+/* Scratch bytes k_convfeat_s16 needs for row_w (K_CONVFEAT_S16_BUFFER_SIZE);
  * 0 if row_w is outside 25..K_CONVFEAT_MAX_W. */
-size_t k_convfeat_get_buffer_size(int row_w);
+size_t k_convfeat_s16_get_buffer_size(int row_w);
 
 /* Features of every window of one pyramid row.
  *   w        quantised weights (read only)
  *   row_w    columns, 25..K_CONVFEAT_MAX_W
  *   yuv      Q5.10, three planes of 12 x row_w, row-major: sample (c, r, x)
  *            at yuv[(c * 12 + r) * row_w + x]
- *   scratch  caller-owned, >= k_convfeat_get_buffer_size(row_w) bytes,
+ *   scratch  caller-owned, >= k_convfeat_s16_get_buffer_size(row_w) bytes,
  *            2-byte aligned; contents on return unspecified
  *   features Q1.14, K_CONVFEAT_N_OUT(row_w) x 100: feature o of the window at
  *            columns 4k .. 4k + 24 at features[k * 100 + o]
@@ -163,7 +163,7 @@ lrv_status_t k_convfeat_s16(const k_convfeat_weights_t *w, int row_w, const int1
  * float result (features in [-1, 1]).  yuv as above but real values.  No
  * scratch (one window's pooled maps live on the stack, 4.8 KB).
  * LRV_ERR_ARG on NULL, LRV_ERR_SIZE on row_w. */
-lrv_status_t k_convfeat_ref(const k_convfeat_weights_ref_t *w, int row_w, const float *yuv,
+lrv_status_t k_convfeat_s16_ref(const k_convfeat_weights_ref_t *w, int row_w, const float *yuv,
                             float *features, int *n_out);
 
 #endif

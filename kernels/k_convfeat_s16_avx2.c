@@ -8,7 +8,10 @@
 
 #include <string.h>
 
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_convfeat_s16_avx2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <immintrin.h>
 
 /* The 4 pooled values of a block of 16 columns: int16 lanes 0, 1 (pools 0
@@ -47,17 +50,3 @@ static inline __attribute__((always_inline, target("avx2"))) void cf_avx2_store_
 
 #include "k_convfeat_s16_x86.h"
 
-#else
-
-void k_convfeat_layer1_avx2(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv, int16_t *pooled)
-{
-    k_convfeat_layer1_portable(w, row_w, yuv, pooled);
-}
-
-void k_convfeat_layer2_avx2(const k_convfeat_weights_t *w, int pw, int n, const int16_t *pooled,
-                            int16_t *features)
-{
-    k_convfeat_layer2_portable(w, pw, n, pooled, features);
-}
-
-#endif

@@ -11,7 +11,10 @@
 
 #include <string.h>
 
-#if defined(__aarch64__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_NEON
+#error "k_convfeat_s16_neon.c is built for aarch64 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <arm_neon.h>
 
 #define BN 8                          /* columns per block */
@@ -114,17 +117,3 @@ void k_convfeat_layer2_neon(const k_convfeat_weights_t *w, int pw, int n, const 
     }
 }
 
-#else
-
-void k_convfeat_layer1_neon(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv, int16_t *pooled)
-{
-    k_convfeat_layer1_portable(w, row_w, yuv, pooled);
-}
-
-void k_convfeat_layer2_neon(const k_convfeat_weights_t *w, int pw, int n, const int16_t *pooled,
-                            int16_t *features)
-{
-    k_convfeat_layer2_portable(w, pw, n, pooled, features);
-}
-
-#endif

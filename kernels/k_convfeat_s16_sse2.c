@@ -8,7 +8,10 @@
 
 #include <string.h>
 
-#if defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_convfeat_s16_sse2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <emmintrin.h>
 
 static inline __m128i cf_sse2_max32(__m128i a, __m128i b)
@@ -51,17 +54,3 @@ static inline void cf_sse2_store_pool(int16_t *dst, __m128i v)
 
 #include "k_convfeat_s16_x86.h"
 
-#else
-
-void k_convfeat_layer1_sse2(const k_convfeat_weights_t *w, int row_w, const int16_t *yuv, int16_t *pooled)
-{
-    k_convfeat_layer1_portable(w, row_w, yuv, pooled);
-}
-
-void k_convfeat_layer2_sse2(const k_convfeat_weights_t *w, int pw, int n, const int16_t *pooled,
-                            int16_t *features)
-{
-    k_convfeat_layer2_portable(w, pw, n, pooled, features);
-}
-
-#endif

@@ -1,61 +1,12 @@
 /* k_gauss_q15.c - quantized Gaussian taps, window fractions and a dense
  * separable blur; see k_gauss_q15.h for formats, rounding and bounds. */
 #include "k_gauss_q15.h"
+#include "lrv_math.h"
 
 #include <math.h>
 #include <string.h>
 
 #define HALF_MAX ((K_GAUSS_MAX_TAPS + 1) / 2)
-
-/* ---- deterministic exp ---------------------------------------------------- */
-
-/* ln 2 split so that k * LN2_HI is exact for |k| < 2^11 (fdlibm's split). */
-#define LN2_HI   6.93147180369123816490e-01
-#define LN2_LO   1.90821492927058770002e-10
-#define INV_LN2  1.44269504088896338700e+00
-
-/* 2^-k for 0 <= k <= 1022, built from its bit pattern (exact). */
-static double pow2_neg(int k)
-{
-    uint64_t bits = (uint64_t)(1023 - k) << 52;
-    double d;
-    memcpy(&d, &bits, sizeof d);
-    return d;
-}
-
-double k_gauss_exp_det(double x)
-{
-    double a, r, y, p;
-    int k;
-    if (!(x < 0.0))
-        return 1.0;                   /* x >= 0 or NaN */
-    a = -x;
-    if (a > 745.2)
-        return 0.0;                   /* below the smallest subnormal */
-    /* a = k ln2 + r, |r| <= ln2 / 2 (plus rounding); exp(-a) = 2^-k exp(-r) */
-    k = (int)(a * INV_LN2 + 0.5);
-    r = (a - (double)k * LN2_HI) - (double)k * LN2_LO;
-    y = -r;
-    /* Taylor series of exp(y) to y^13 / 13!, Horner; |y| <= 0.3466 leaves a
-     * truncation error below 5e-18. */
-    p = 1.0 / 6227020800.0;
-    p = p * y + 1.0 / 479001600.0;
-    p = p * y + 1.0 / 39916800.0;
-    p = p * y + 1.0 / 3628800.0;
-    p = p * y + 1.0 / 362880.0;
-    p = p * y + 1.0 / 40320.0;
-    p = p * y + 1.0 / 5040.0;
-    p = p * y + 1.0 / 720.0;
-    p = p * y + 1.0 / 120.0;
-    p = p * y + 1.0 / 24.0;
-    p = p * y + 1.0 / 6.0;
-    p = p * y + 0.5;
-    p = p * y + 1.0;
-    p = p * y + 1.0;
-    if (k <= 1022)
-        return p * pow2_neg(k);
-    return (p * pow2_neg(1022)) * pow2_neg(k - 1022);   /* subnormal result */
-}
 
 /* ---- taps ----------------------------------------------------------------- */
 
@@ -76,7 +27,7 @@ static void half_weights(int n, double sigma, double *w, int *m_out)
     for (k = 0; k < m; k++) {
         double xk = c - (double)k;    /* distance of tap k from the centre */
         double e = -(xk * xk - xc * xc) / s2;
-        w[k] = k_gauss_exp_det(e);
+        w[k] = lrv_exp_det(e);
     }
     *m_out = m;
 }
@@ -102,7 +53,7 @@ static void sift_down(uint16_t *h, int i)
     }
 }
 
-lrv_status_t k_gauss_taps_q15(int n_taps, float sigma, uint16_t *taps)
+lrv_status_t k_gauss_taps_u16(int n_taps, float sigma, uint16_t *taps)
 {
     double w[HALF_MAX], s = 0.0, total;
     uint16_t h[HALF_MAX];
@@ -155,7 +106,7 @@ lrv_status_t k_gauss_taps_q15(int n_taps, float sigma, uint16_t *taps)
     return LRV_OK;
 }
 
-lrv_status_t k_gauss_taps_ref(int n_taps, float sigma, double *wout)
+lrv_status_t k_gauss_taps_u16_ref(int n_taps, float sigma, double *wout)
 {
     double w[HALF_MAX], s = 0.0, total;
     int m, k, odd;
@@ -211,7 +162,7 @@ static lrv_status_t check_window_args(const uint16_t *tx, int nx, const uint16_t
     if (nx < 1 || nx > K_GAUSS_MAX_TAPS || ny < 1 || ny > K_GAUSS_MAX_TAPS || width < 1 || height < 1
         || width > K_GAUSS_MAX_DIM || height > K_GAUSS_MAX_DIM)
         return LRV_ERR_SIZE;
-    if (taps_sum(tx, nx) > K_GAUSS_ONE_Q15 || taps_sum(ty, ny) > K_GAUSS_ONE_Q15)
+    if (taps_sum(tx, nx) > K_GAUSS_ONE_UQ1_15 || taps_sum(ty, ny) > K_GAUSS_ONE_UQ1_15)
         return LRV_ERR_RANGE;
     return LRV_OK;
 }
@@ -225,11 +176,11 @@ static const uint64_t lane_of_flags[8] = {
 
 lrv_status_t k_gauss_window3_u8(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
                                 int width, int height, const uint8_t *flags, int x0, int y0,
-                                int32_t out_q15[3])
+                                int32_t out_uq1_15[3])
 {
     uint32_t a0 = 0, a1 = 0, a2 = 0;
     int ilo, ihi, jlo, jhi, i, j;
-    lrv_status_t st = check_window_args(taps_x, nx, taps_y, ny, width, height, flags, out_q15);
+    lrv_status_t st = check_window_args(taps_x, nx, taps_y, ny, width, height, flags, out_uq1_15);
     if (st != LRV_OK)
         return st;
     clip_range(x0, nx, width, &ilo, &ihi);
@@ -249,13 +200,13 @@ lrv_status_t k_gauss_window3_u8(const uint16_t *taps_x, int nx, const uint16_t *
         a1 += tyj * (uint32_t)((r >> 21) & LANE_MASK);
         a2 += tyj * (uint32_t)((r >> 42) & LANE_MASK);
     }
-    out_q15[0] = (int32_t)((a0 + (1u << 14)) >> 15);
-    out_q15[1] = (int32_t)((a1 + (1u << 14)) >> 15);
-    out_q15[2] = (int32_t)((a2 + (1u << 14)) >> 15);
+    out_uq1_15[0] = (int32_t)((a0 + (1u << 14)) >> 15);
+    out_uq1_15[1] = (int32_t)((a1 + (1u << 14)) >> 15);
+    out_uq1_15[2] = (int32_t)((a2 + (1u << 14)) >> 15);
     return LRV_OK;
 }
 
-lrv_status_t k_gauss_window3_ref(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
+lrv_status_t k_gauss_window3_u8_ref(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
                                  int width, int height, const uint8_t *flags, int x0, int y0,
                                  double out[3])
 {
@@ -404,7 +355,7 @@ lrv_status_t k_gauss_sep_u8(const uint16_t *taps, int n_taps, int width, int hei
         return LRV_ERR_ARG;
     if (!dims_ok(width, height, n_taps) || scratch_bytes < K_GAUSS_SEP_U8_BUFFER_SIZE(width, height, n_taps))
         return LRV_ERR_SIZE;
-    if (taps_sum(taps, n_taps) > K_GAUSS_ONE_Q15)
+    if (taps_sum(taps, n_taps) > K_GAUSS_ONE_UQ1_15)
         return LRV_ERR_RANGE;
     nb = (width + SEP_BLOCK - 1) / SEP_BLOCK;
     wp = nb * SEP_BLOCK;                     /* row stride of hbuf */
@@ -433,7 +384,7 @@ lrv_status_t k_gauss_sep_u8(const uint16_t *taps, int n_taps, int width, int hei
     return LRV_OK;
 }
 
-lrv_status_t k_gauss_sep_ref(const uint16_t *taps, int n_taps, int width, int height, const uint8_t *in,
+lrv_status_t k_gauss_sep_u8_ref(const uint16_t *taps, int n_taps, int width, int height, const uint8_t *in,
                              uint8_t *out)
 {
     int x, y, i, j, anchor;
@@ -441,7 +392,7 @@ lrv_status_t k_gauss_sep_ref(const uint16_t *taps, int n_taps, int width, int he
         return LRV_ERR_ARG;
     if (!dims_ok(width, height, n_taps))
         return LRV_ERR_SIZE;
-    if (taps_sum(taps, n_taps) > K_GAUSS_ONE_Q15)
+    if (taps_sum(taps, n_taps) > K_GAUSS_ONE_UQ1_15)
         return LRV_ERR_RANGE;
     anchor = n_taps / 2;
     /* direct 2-D sum per pixel: independent of the separable structure */

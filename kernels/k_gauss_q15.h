@@ -7,7 +7,7 @@
  * 32768 in the centre tap, which int16_t cannot hold.)  Tap i of n sits at
  * offset x_i = i - (n - 1) / 2 (half-integer offsets for even n), ideal
  * weight w_i = exp(-x_i^2 / (2 sigma^2)) / sum_j exp(-x_j^2 / (2 sigma^2)).
- * The exponential is k_gauss_exp_det(): range reduction by ln 2 (Cody-Waite,
+ * The exponential is lrv_exp_det(): range reduction by ln 2 (Cody-Waite,
  * two constants) and a degree-13 Taylor polynomial, in double with + - * /
  * only, so the taps are bit-identical on every IEEE target (x86-64, aarch64,
  * i686 with SSE2) whatever its libm.  Quantization, symmetric by
@@ -64,7 +64,7 @@
 #include "lrv_status.h"
 
 #define K_GAUSS_MAX_TAPS 255
-#define K_GAUSS_ONE_Q15  32768        /* one in u1_15 */
+#define K_GAUSS_ONE_UQ1_15  32768        /* one in u1_15 */
 #define K_GAUSS_MAX_DIM  8192         /* bound on width and height of the images */
 
 #define K_GAUSS_FLAG_GROUND   0x01u
@@ -75,29 +75,24 @@
  * n_taps u1_15 taps summing to exactly 32768, symmetric, non-increasing from
  * the centre out.  LRV_ERR_ARG on NULL or a non-finite sigma, LRV_ERR_SIZE on
  * n_taps out of range. */
-lrv_status_t k_gauss_taps_q15(int n_taps, float sigma, uint16_t *taps);
+lrv_status_t k_gauss_taps_u16(int n_taps, float sigma, uint16_t *taps);
 
 /* Float twin: the ideal normalized weights w_i (sum 1) in double, before
- * quantization.  (It uses k_gauss_exp_det too, so no flight object links
+ * quantization.  (It uses lrv_exp_det too, so no flight object links
  * libm's exp; tests/test_gauss.c checks that against libm and
  * tests/test_host_gauss.c these weights against cv::getGaussianKernel.) */
-lrv_status_t k_gauss_taps_ref(int n_taps, float sigma, double *w);
-
-/* exp(x) for x <= 0 in double arithmetic only (+ - * /), bit-identical on
- * every IEEE target; relative error below 1e-15 for x >= -700, 0 below
- * -745, 1 at x = 0; x > 0 is treated as 0 (returns 1). */
-double k_gauss_exp_det(double x);
+lrv_status_t k_gauss_taps_u16_ref(int n_taps, float sigma, double *w);
 
 /* Weighted G, F, O fractions of the window (x0, y0, nx, ny) of a width x
- * height map of flag bytes: out_q15[c] in 0..32768.  nx, ny in 1..255, taps
+ * height map of flag bytes: out_uq1_15[c] in 0..32768.  nx, ny in 1..255, taps
  * with sums <= 32768 each (LRV_ERR_RANGE otherwise).  x0, y0 may put the
  * window partly or wholly outside the image (|x0|, |y0| <= K_GAUSS_MAX_DIM). */
 lrv_status_t k_gauss_window3_u8(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
                                 int width, int height, const uint8_t *flags, int x0, int y0,
-                                int32_t out_q15[3]);
+                                int32_t out_uq1_15[3]);
 
 /* Float twin: the same sums in double, fractions in 0..1. */
-lrv_status_t k_gauss_window3_ref(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
+lrv_status_t k_gauss_window3_u8_ref(const uint16_t *taps_x, int nx, const uint16_t *taps_y, int ny,
                                  int width, int height, const uint8_t *flags, int x0, int y0,
                                  double out[3]);
 
@@ -121,7 +116,7 @@ lrv_status_t k_gauss_sep_u8(const uint16_t *taps, int n_taps, int width, int hei
 /* Float twin: the same taps as exact fractions, the same borders and anchor,
  * both passes in double with no intermediate rounding, the result rounded to
  * nearest and clamped to 0..255. */
-lrv_status_t k_gauss_sep_ref(const uint16_t *taps, int n_taps, int width, int height, const uint8_t *in,
+lrv_status_t k_gauss_sep_u8_ref(const uint16_t *taps, int n_taps, int width, int height, const uint8_t *in,
                              uint8_t *out);
 
 #endif

@@ -13,8 +13,8 @@ lrv_status_t k_gray_u8(int width, int height, const uint8_t *rgb, uint8_t *gray)
     n = (size_t)width * (size_t)height;
     for (i = 0; i < n; i++) {
         const uint8_t *p = rgb + 3u * i;
-        uint32_t v = (uint32_t)p[0] * K_GRAY_R_Q15 + (uint32_t)p[1] * K_GRAY_G_Q15 +
-                     (uint32_t)p[2] * K_GRAY_B_Q15 + (1u << 14);
+        uint32_t v = (uint32_t)p[0] * K_GRAY_R_UQ0_15 + (uint32_t)p[1] * K_GRAY_G_UQ0_15 +
+                     (uint32_t)p[2] * K_GRAY_B_UQ0_15 + (1u << 14);
         gray[i] = (uint8_t)(v >> 15);
     }
     return LRV_OK;

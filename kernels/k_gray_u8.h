@@ -21,9 +21,9 @@
 
 #include "lrv_status.h"
 
-#define K_GRAY_R_Q15 9798u
-#define K_GRAY_G_Q15 19235u
-#define K_GRAY_B_Q15 3735u
+#define K_GRAY_R_UQ0_15 9798u
+#define K_GRAY_G_UQ0_15 19235u
+#define K_GRAY_B_UQ0_15 3735u
 #define K_GRAY_MAX_DIM 16384
 
 lrv_status_t k_gray_u8(int width, int height, const uint8_t *rgb, uint8_t *gray);

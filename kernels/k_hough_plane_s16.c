@@ -58,7 +58,7 @@ lrv_status_t k_hough_table_init(k_hough_table_t *t, float slope_max,
             double n[3];
             bin_normal(slope_max, i, j, n);
             for (c = 0; c < 3; c++)
-                t->n_q14[i * K_HOUGH_BINS + j][c] = (int16_t)k_plane_round_d(n[c] * 16384.0);
+                t->n_q1_14[i * K_HOUGH_BINS + j][c] = (int16_t)k_plane_round_d(n[c] * 16384.0);
         }
     range = (uint32_t)(off_max_mm - off_min_mm);
     for (u = 0; u < range; u++)
@@ -144,7 +144,7 @@ lrv_status_t k_hough_vote_s16(const k_hough_table_t *t, const int16_t *xyz_mm, i
             uint16_t *row = votes->v + (size_t)c * K_HOUGH_BINS;
             const uint8_t *bin = t->off_bin;
             memset(h, 0, sizeof h);
-            block_offsets(&b, n8, -t->n_q14[c][0], -t->n_q14[c][1], -t->n_q14[c][2], t->off_bias,
+            block_offsets(&b, n8, -t->n_q1_14[c][0], -t->n_q1_14[c][1], -t->n_q1_14[c][2], t->off_bias,
                           t->off_range_mm);
             /* four histograms in turn: a run of equal bins does not stall on
              * its own store; slot 64 collects the points that cast no vote */

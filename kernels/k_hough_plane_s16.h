@@ -12,10 +12,10 @@
  * pitch bin i, roll bin j, offset bin k.
  *
  * Fixed point of k_hough_vote_s16 (the integer model the tests replay):
- *   n_q14      = round(n_ij * 2^14), Q1.14 int16_t, made once by
+ *   n_q1_14      = round(n_ij * 2^14), Q1.14 int16_t, made once by
  *                k_hough_table_init in double with sqrt only, rounded to
  *                nearest, ties away from zero.
- *   dot        = n_q14 . p_mm in int32_t, exact (|dot| < 16385 * 56756 < 2^30;
+ *   dot        = n_q1_14 . p_mm in int32_t, exact (|dot| < 16385 * 56756 < 2^30;
  *                no guard bits needed, 1 bit of headroom left).
  *   offset_mm  = round(-dot / 2^14), to nearest, ties away from zero, int32_t.
  *   u          = offset_mm - off_min_mm; no vote unless 0 <= u < range, with
@@ -62,7 +62,7 @@
 typedef struct {
     float slope_max;        /* |a|, |b| <= slope_max; bins uniform in slope */
     int32_t off_min_mm, off_max_mm;   /* offset range of the 64 offset bins */
-    int16_t n_q14[K_HOUGH_NORMALS][3];/* unit normals in Q1.14, index i_pitch * 64 + j_roll */
+    int16_t n_q1_14[K_HOUGH_NORMALS][3];/* unit normals in Q1.14, index i_pitch * 64 + j_roll */
     uint32_t off_range_mm;  /* off_max_mm - off_min_mm, 0 before a successful init */
     uint32_t off_bias;      /* 8191 - off_min_mm * 2^14 (mod 2^32): u = (v + off_bias + [v >= 0]) >> 14 */
     uint8_t off_bin[K_HOUGH_OFF_RANGE_MAX_MM + 1];   /* floor(64 u / range); [range] = 64, no vote */

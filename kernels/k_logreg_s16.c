@@ -4,19 +4,20 @@
  * sigmoid; the AVX2 and NEON sums and updates are k_logreg_s16_{avx2,neon}.c
  * (k_logreg_s16_paths.h says why they are bit-identical). */
 #include "k_logreg_s16.h"
+#include "lrv_math.h"
 #include "k_logreg_s16_paths.h"
 
 #include "k_gauss_q15.h"
 #include "lrv_fixed.h"
 #include "lrv_simd.h"
 
-/* sig_q30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
- * k_gauss_exp_det in double, rounded half up (all values positive).
+/* sig_uq2_30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
+ * lrv_exp_det in double, rounded half up (all values positive).
  * Generated with:
  *     for (i = 0; i <= 2048; i++)
- *         q = floor(1073741824.0 / (1.0 + k_gauss_exp_det(-i / 128.0)) + 0.5);
+ *         q = floor(1073741824.0 / (1.0 + lrv_exp_det(-i / 128.0)) + 0.5);
  * tests/test_logreg.c regenerates and compares every entry. */
-static const uint32_t sig_q30[K_LOGREG_SIG_N + 1] = {
+static const uint32_t sig_uq2_30[K_LOGREG_SIG_N + 1] = {
     0x20000000u, 0x201ffff5u, 0x203fffabu, 0x205ffee0u, 0x207ffd55u, 0x209ffacbu,
     0x20bff701u, 0x20dff1b6u, 0x20ffeaadu, 0x211fe1a4u, 0x213fd65cu, 0x215fc895u,
     0x217fb810u, 0x219fa48du, 0x21bf8dceu, 0x21df7391u, 0x21ff5599u, 0x221f33a7u,
@@ -362,7 +363,7 @@ static const uint32_t sig_q30[K_LOGREG_SIG_N + 1] = {
 };
 
 /* p in Q0.16 from acc in Q37 (see the header). */
-static uint16_t sigmoid_q16(int64_t acc)
+static uint16_t sigmoid_uq0_16(int64_t acc)
 {
     uint64_t m = acc < 0 ? (uint64_t)0 - (uint64_t)acc : (uint64_t)acc;
     uint64_t i = m >> 30;
@@ -371,7 +372,7 @@ static uint16_t sigmoid_q16(int64_t acc)
         v = (uint32_t)1 << 30;
     } else {
         uint64_t f = (m >> 14) & 0xffffu;
-        uint32_t lo = sig_q30[i], hi = sig_q30[i + 1];
+        uint32_t lo = sig_uq2_30[i], hi = sig_uq2_30[i + 1];
         v = lo + (uint32_t)(((uint64_t)(hi - lo) * f + 0x8000u) >> 16);
     }
     q = (v + 0x2000u) >> 14;                    /* 0..65536 */
@@ -390,9 +391,9 @@ int k_logreg_path_available(k_logreg_path_t path)
     case K_LOGREG_PATH_PORTABLE:
         return 1;
     case K_LOGREG_PATH_AVX2:
-        return lrv_simd_available(LRV_SIMD_AVX2);
+        return lrv_path_offered(LRV_PATH_AVX2);
     case K_LOGREG_PATH_NEON:
-        return lrv_simd_available(LRV_SIMD_NEON);
+        return lrv_path_offered(LRV_PATH_NEON);
     default:
         return 0;
     }
@@ -421,7 +422,7 @@ void k_logreg_acc_portable(const k_logreg_weights_t *w, const int16_t *x, int64_
     int c, j;
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
         const int32_t *wc = w->w[c];
-        int64_t a = (int64_t)w->b[c] * K_LOGREG_ONE_Q14;
+        int64_t a = (int64_t)w->b[c] * K_LOGREG_ONE_Q1_14;
         for (j = 0; j < K_LOGREG_FEATURES; j++)
             a += (int64_t)wc[j] * (int64_t)x[j];
         acc[c] = a;
@@ -434,43 +435,47 @@ static void forward_path(k_logreg_path_t path, const k_logreg_weights_t *w, cons
     int64_t acc[K_LOGREG_CLASSES];
     int c;
     switch (path) {
+#if LRV_BUILD_X86
     case K_LOGREG_PATH_AVX2: k_logreg_acc_avx2(w, x, acc); break;
+#endif
+#if LRV_BUILD_NEON
     case K_LOGREG_PATH_NEON: k_logreg_acc_neon(w, x, acc); break;
+#endif
     default:                 k_logreg_acc_portable(w, x, acc); break;
     }
     for (c = 0; c < K_LOGREG_CLASSES; c++)
-        p[c] = sigmoid_q16(acc[c]);
+        p[c] = sigmoid_uq0_16(acc[c]);
 }
 
-lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q14,
-                                  uint16_t p_q16[K_LOGREG_CLASSES])
+lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q1_14,
+                                  uint16_t p_uq0_16[K_LOGREG_CLASSES])
 {
-    if (!w || !x_q14 || !p_q16)
+    if (!w || !x_q1_14 || !p_uq0_16)
         return LRV_ERR_ARG;
-    forward_path(k_logreg_path_auto(), w, x_q14, p_q16);
+    forward_path(k_logreg_path_auto(), w, x_q1_14, p_uq0_16);
     return LRV_OK;
 }
 
 lrv_status_t k_logreg_forward_batch_s16_path(k_logreg_path_t path, const k_logreg_weights_t *w, int n,
-                                             const int16_t *x_q14, uint16_t *p_q16)
+                                             const int16_t *x_q1_14, uint16_t *p_uq0_16)
 {
     int k;
     if (!path_ok(path))
         return LRV_ERR_STATE;
-    if (!w || !x_q14 || !p_q16)
+    if (!w || !x_q1_14 || !p_uq0_16)
         return LRV_ERR_ARG;
     if (n < 0 || n > K_LOGREG_MAX_BATCH)
         return LRV_ERR_SIZE;
     path = resolve(path);
     for (k = 0; k < n; k++)
-        forward_path(path, w, x_q14 + (size_t)k * K_LOGREG_FEATURES, p_q16 + (size_t)k * K_LOGREG_CLASSES);
+        forward_path(path, w, x_q1_14 + (size_t)k * K_LOGREG_FEATURES, p_uq0_16 + (size_t)k * K_LOGREG_CLASSES);
     return LRV_OK;
 }
 
-lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q14,
-                                        uint16_t *p_q16)
+lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q1_14,
+                                        uint16_t *p_uq0_16)
 {
-    return k_logreg_forward_batch_s16_path(K_LOGREG_PATH_AUTO, w, n, x_q14, p_q16);
+    return k_logreg_forward_batch_s16_path(K_LOGREG_PATH_AUTO, w, n, x_q1_14, p_uq0_16);
 }
 
 static int32_t clamp_w(int64_t v)
@@ -513,39 +518,43 @@ void k_logreg_update_portable(int32_t *w, const int32_t *w0, const int16_t *x, i
 }
 
 lrv_status_t k_logreg_sgd_s16_path(k_logreg_path_t path, const k_logreg_sgd_t *cfg,
-                                   const k_logreg_weights_t *w0, const int16_t *x_q14,
-                                   const uint32_t t_q16[K_LOGREG_CLASSES], uint8_t active_mask,
+                                   const k_logreg_weights_t *w0, const int16_t *x_q1_14,
+                                   const uint32_t t_uq1_16[K_LOGREG_CLASSES], uint8_t active_mask,
                                    k_logreg_weights_t *w, uint16_t p_q16_out[K_LOGREG_CLASSES])
 {
     uint16_t p[K_LOGREG_CLASSES];
     int c;
     if (!path_ok(path))
         return LRV_ERR_STATE;
-    if (!cfg || !w0 || !x_q14 || !t_q16 || !w)
+    if (!cfg || !w0 || !x_q1_14 || !t_uq1_16 || !w)
         return LRV_ERR_ARG;
     if (active_mask & ~K_LOGREG_ALL_MASK)
         return LRV_ERR_ARG;
-    if (cfg->lr_q31 < 0 || cfg->decay_q31 < 0)
+    if (cfg->lr_q0_31 < 0 || cfg->decay_q0_31 < 0)
         return LRV_ERR_RANGE;
     for (c = 0; c < K_LOGREG_CLASSES; c++)
-        if (t_q16[c] > K_LOGREG_ONE_Q16)
+        if (t_uq1_16[c] > K_LOGREG_ONE_UQ1_16)
             return LRV_ERR_RANGE;
     path = resolve(path);
-    forward_path(path, w, x_q14, p);
+    forward_path(path, w, x_q1_14, p);
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
         int32_t e;
         int done = 0;
         if (!((active_mask >> c) & 1u))
             continue;
-        e = (int32_t)t_q16[c] - (int32_t)p[c];   /* -65535 .. 65536 */
+        e = (int32_t)t_uq1_16[c] - (int32_t)p[c];   /* -65535 .. 65536 */
+#if LRV_BUILD_X86
         if (path == K_LOGREG_PATH_AVX2)
-            done = k_logreg_update_avx2(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
-        else if (path == K_LOGREG_PATH_NEON)
-            done = k_logreg_update_neon(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
+            done = k_logreg_update_avx2(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
+#endif
+#if LRV_BUILD_NEON
+        if (path == K_LOGREG_PATH_NEON)
+            done = k_logreg_update_neon(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
+#endif
         if (!done)
-            k_logreg_update_portable(w->w[c], w0->w[c], x_q14, e, cfg->lr_q31, cfg->decay_q31);
-        w->b[c] = step_one(w->b[c], w0->b[c], (int64_t)cfg->lr_q31 * (int64_t)e, K_LOGREG_ONE_Q14,
-                           cfg->decay_q31);
+            k_logreg_update_portable(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
+        w->b[c] = step_one(w->b[c], w0->b[c], (int64_t)cfg->lr_q0_31 * (int64_t)e, K_LOGREG_ONE_Q1_14,
+                           cfg->decay_q0_31);
     }
     if (p_q16_out)
         for (c = 0; c < K_LOGREG_CLASSES; c++)
@@ -554,14 +563,14 @@ lrv_status_t k_logreg_sgd_s16_path(k_logreg_path_t path, const k_logreg_sgd_t *c
 }
 
 lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_t *w0,
-                              const int16_t *x_q14, const uint32_t t_q16[K_LOGREG_CLASSES],
+                              const int16_t *x_q1_14, const uint32_t t_uq1_16[K_LOGREG_CLASSES],
                               uint8_t active_mask, k_logreg_weights_t *w,
                               uint16_t p_q16_out[K_LOGREG_CLASSES])
 {
-    return k_logreg_sgd_s16_path(K_LOGREG_PATH_AUTO, cfg, w0, x_q14, t_q16, active_mask, w, p_q16_out);
+    return k_logreg_sgd_s16_path(K_LOGREG_PATH_AUTO, cfg, w0, x_q1_14, t_uq1_16, active_mask, w, p_q16_out);
 }
 
-lrv_status_t k_logreg_target(int label, uint32_t p_q16, uint32_t t_q16[K_LOGREG_CLASSES],
+lrv_status_t k_logreg_target(int label, uint32_t p_uq0_16, uint32_t t_uq1_16[K_LOGREG_CLASSES],
                              uint8_t *active_mask)
 {
     static const uint8_t masks[K_LOGREG_CLASSES] = {
@@ -572,12 +581,12 @@ lrv_status_t k_logreg_target(int label, uint32_t p_q16, uint32_t t_q16[K_LOGREG_
         K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_OBSTACLE),        /* super-obstacle */
     };
     int c;
-    if (!t_q16 || !active_mask || label < 0 || label >= K_LOGREG_CLASSES)
+    if (!t_uq1_16 || !active_mask || label < 0 || label >= K_LOGREG_CLASSES)
         return LRV_ERR_ARG;
-    if (p_q16 > K_LOGREG_ONE_Q16)
+    if (p_uq0_16 > K_LOGREG_ONE_UQ1_16)
         return LRV_ERR_RANGE;
     for (c = 0; c < K_LOGREG_CLASSES; c++)
-        t_q16[c] = c == label ? p_q16 : 0u;
+        t_uq1_16[c] = c == label ? p_uq0_16 : 0u;
     *active_mask = masks[label];
     return LRV_OK;
 }
@@ -587,14 +596,14 @@ lrv_status_t k_logreg_target(int label, uint32_t p_q16, uint32_t t_q16[K_LOGREG_
 static double sigmoid_ref(double z)
 {
     if (z >= 0.0)
-        return 1.0 / (1.0 + k_gauss_exp_det(-z));
+        return 1.0 / (1.0 + lrv_exp_det(-z));
     {
-        double e = k_gauss_exp_det(z);
+        double e = lrv_exp_det(z);
         return e / (1.0 + e);
     }
 }
 
-static void forward_ref(const k_logreg_ref_weights_t *w, const double *x, double p[K_LOGREG_CLASSES])
+static void forward_ref(const k_logreg_weights_ref_t *w, const double *x, double p[K_LOGREG_CLASSES])
 {
     int c, j;
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
@@ -605,7 +614,7 @@ static void forward_ref(const k_logreg_ref_weights_t *w, const double *x, double
     }
 }
 
-lrv_status_t k_logreg_forward_ref(const k_logreg_ref_weights_t *w, const double *x,
+lrv_status_t k_logreg_forward_s16_ref(const k_logreg_weights_ref_t *w, const double *x,
                                   double p[K_LOGREG_CLASSES])
 {
     if (!w || !x || !p)
@@ -620,9 +629,9 @@ static double clamp_ref(double v)
     return v > lim ? lim : v < -lim ? -lim : v;
 }
 
-lrv_status_t k_logreg_sgd_ref(double lr, double decay, const k_logreg_ref_weights_t *w0,
+lrv_status_t k_logreg_sgd_s16_ref(double lr, double decay, const k_logreg_weights_ref_t *w0,
                               const double *x, const double t[K_LOGREG_CLASSES], uint8_t active_mask,
-                              k_logreg_ref_weights_t *w, double p_out[K_LOGREG_CLASSES])
+                              k_logreg_weights_ref_t *w, double p_out[K_LOGREG_CLASSES])
 {
     double p[K_LOGREG_CLASSES];
     int c, j;

@@ -7,20 +7,20 @@
  *   0 super-ground, 1 ground, 2 footline, 3 obstacle, 4 super-obstacle.
  *
  * Formats.
- *   x_q14   int16_t Q1.14 feature, [-2, 2 - 2^-14].  The RBF extractor
+ *   x_q1_14   int16_t Q1.14 feature, [-2, 2 - 2^-14].  The RBF extractor
  *           (k_rbf_u8.h) writes Q1.14 directly (0..16384); a conv feature in
- *           int8 Q0.7 converts exactly with k_logreg_x_from_q7() (x * 128).
+ *           int8 Q0.7 converts exactly with k_logreg_x_from_q0_7() (x * 128).
  *   w, b    int32_t Q8.23 (weight * 2^23), held within +-K_LOGREG_W_MAX
  *           (+-128.0).  Why 32 bits: an SGD step is lr * (t - p) * x, about
  *           1e-3 * 0.01 * 0.1 = 1e-6 for a typical sample; Q8.23 resolves
  *           1.2e-7, so it moves the weight by ~8 LSB, where a 16-bit Q4.11
  *           weight (LSB 4.9e-4) would round it to zero and never learn.
- *   p_q16   uint16_t Q0.16 probability, 0..65535 (1.0 itself is not
+ *   p_uq0_16   uint16_t Q0.16 probability, 0..65535 (1.0 itself is not
  *           representable; see the sigmoid).
- *   t_q16   uint32_t Q0.16 target, 0..65536 (65536 = 1.0 exactly, so a hard
+ *   t_uq1_16   uint32_t Q0.16 target, 0..65536 (65536 = 1.0 exactly, so a hard
  *           label is exact; the supervisor's Q15 label fractions convert by
  *           << 1).  Larger values are LRV_ERR_RANGE.
- *   lr_q31, decay_q31   int32_t Q0.31 in [0, 1 - 2^-31]; negative is
+ *   lr_q0_31, decay_q0_31   int32_t Q0.31 in [0, 1 - 2^-31]; negative is
  *           LRV_ERR_RANGE.  lr is per sample; decay is the fraction of
  *           (w - w0) removed per sample that trains the class.
  *
@@ -29,7 +29,7 @@
  *                                               any int32 weights, no overflow
  *   p   = sigmoid(acc / 2^37) as below.
  * Sigmoid by table: S[i] = round(2^30 / (1 + exp(-i/128))), i = 0..2048
- * (z in [0, 16] at steps of 1/128; exp is k_gauss_exp_det, so the table is
+ * (z in [0, 16] at steps of 1/128; exp is lrv_exp_det, so the table is
  * the same on every target; tests/test_logreg.c regenerates every entry).
  * For m = |acc|: i = m >> 30, f = (m >> 14) & 0xffff (16 fraction bits of
  * the step); i >= 2048 gives v = 2^30, else
@@ -66,8 +66,8 @@
  * Decay toward W0.  With zero gradient (lr = 0) each active step maps the
  * offset d = w - w0 to d - round(decay * d / 2^31): geometric with factor
  * (1 - decay) while |decay * d| >= 2^30, and the step is zero, so d stops,
- * once |d| * decay < 2^30, i.e. within 2^30 / decay_q31 LSB of W0 (32 LSB
- * = 3.8e-6 for decay 2^-6); decay_q31 = 2^31 - 1 moves any |d| < 2^30
+ * once |d| * decay < 2^30, i.e. within 2^30 / decay_q0_31 LSB of W0 (32 LSB
+ * = 3.8e-6 for decay 2^-6); decay_q0_31 = 2^31 - 1 moves any |d| < 2^30
  * exactly onto W0 in one step.
  *
  * Saturation.  Every weight and bias a step writes is clamped to
@@ -109,8 +109,8 @@
 #define K_LOGREG_X_FRAC   14                       /* features Q1.14 */
 #define K_LOGREG_W_FRAC   23                       /* weights, biases Q8.23 */
 #define K_LOGREG_P_FRAC   16                       /* p, t Q0.16 */
-#define K_LOGREG_ONE_Q14  16384
-#define K_LOGREG_ONE_Q16  65536u
+#define K_LOGREG_ONE_Q1_14  16384
+#define K_LOGREG_ONE_UQ1_16  65536u
 #define K_LOGREG_W_MAX    ((int32_t)1 << 30)       /* |w|, |b| <= 128.0 */
 
 /* Sigmoid table: z in [0, 16] at 2^-K_LOGREG_SIG_STEP_LOG2 steps. */
@@ -125,31 +125,31 @@ typedef struct {
 } k_logreg_weights_t;
 
 typedef struct {
-    int32_t lr_q31;                   /* learning rate per sample, Q0.31, >= 0 */
-    int32_t decay_q31;                /* decay toward W0 per trained sample, Q0.31, >= 0 */
+    int32_t lr_q0_31;                   /* learning rate per sample, Q0.31, >= 0 */
+    int32_t decay_q0_31;                /* decay toward W0 per trained sample, Q0.31, >= 0 */
 } k_logreg_sgd_t;
 
 /* Float twin of the weights (the references below). */
 typedef struct {
     double w[K_LOGREG_CLASSES][K_LOGREG_FEATURES];
     double b[K_LOGREG_CLASSES];
-} k_logreg_ref_weights_t;
+} k_logreg_weights_ref_t;
 
 /* An int8 Q0.7 conv feature as Q1.14 (exact). */
-static inline int16_t k_logreg_x_from_q7(int8_t v)
+static inline int16_t k_logreg_x_from_q0_7(int8_t v)
 {
     return (int16_t)((int32_t)v * 128);
 }
 
-/* The five probabilities of one feature vector x_q14[K_LOGREG_FEATURES].
+/* The five probabilities of one feature vector x_q1_14[K_LOGREG_FEATURES].
  * LRV_ERR_ARG on NULL. */
-lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q14,
-                                  uint16_t p_q16[K_LOGREG_CLASSES]);
+lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q1_14,
+                                  uint16_t p_uq0_16[K_LOGREG_CLASSES]);
 
-/* The same for n vectors (x_q14[n][100] -> p_q16[n][5]), n in
+/* The same for n vectors (x_q1_14[n][100] -> p_uq0_16[n][5]), n in
  * 0..K_LOGREG_MAX_BATCH (LRV_ERR_SIZE otherwise); LRV_ERR_ARG on NULL. */
-lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q14,
-                                        uint16_t *p_q16);
+lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q1_14,
+                                        uint16_t *p_uq0_16);
 
 /* One SGD step on one sample (see above); w is updated in place, p_q16_out
  * (may be NULL) gets the forward pass before the update.  w0 may alias w
@@ -159,27 +159,27 @@ lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, cons
  * LRV_ERR_RANGE on a negative lr or decay or a target above 65536.  On an
  * error nothing is written. */
 lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_t *w0,
-                              const int16_t *x_q14, const uint32_t t_q16[K_LOGREG_CLASSES],
+                              const int16_t *x_q1_14, const uint32_t t_uq1_16[K_LOGREG_CLASSES],
                               uint8_t active_mask, k_logreg_weights_t *w,
                               uint16_t p_q16_out[K_LOGREG_CLASSES]);
 
 /* Target and mask of a sample labelled `label` (0..4) with probability
- * p_q16 (0..65536; 65536 for a hard label, the supervisor's p = G or O for
- * ground and obstacle): t[label] = p_q16, the rest 0; mask = all five
+ * p_uq0_16 (0..65536; 65536 for a hard label, the supervisor's p = G or O for
+ * ground and obstacle): t[label] = p_uq0_16, the rest 0; mask = all five
  * classes, minus ground for a super-ground sample and super-ground for a
  * ground one, minus super-obstacle for an obstacle sample and obstacle for a
  * super-obstacle one.  LRV_ERR_ARG on NULL or a label out of range,
- * LRV_ERR_RANGE on p_q16 > 65536. */
-lrv_status_t k_logreg_target(int label, uint32_t p_q16, uint32_t t_q16[K_LOGREG_CLASSES],
+ * LRV_ERR_RANGE on p_uq0_16 > 65536. */
+lrv_status_t k_logreg_target(int label, uint32_t p_uq0_16, uint32_t t_uq1_16[K_LOGREG_CLASSES],
                              uint8_t *active_mask);
 
-/* Float twins, in double with the exact sigmoid (through k_gauss_exp_det,
+/* Float twins, in double with the exact sigmoid (through lrv_exp_det,
  * no libm): forward, and the same SGD step w += lr (t - p) x - decay (w -
  * w0) on active classes, weights clamped to +-128.0. */
-lrv_status_t k_logreg_forward_ref(const k_logreg_ref_weights_t *w, const double *x,
+lrv_status_t k_logreg_forward_s16_ref(const k_logreg_weights_ref_t *w, const double *x,
                                   double p[K_LOGREG_CLASSES]);
-lrv_status_t k_logreg_sgd_ref(double lr, double decay, const k_logreg_ref_weights_t *w0,
+lrv_status_t k_logreg_sgd_s16_ref(double lr, double decay, const k_logreg_weights_ref_t *w0,
                               const double *x, const double t[K_LOGREG_CLASSES], uint8_t active_mask,
-                              k_logreg_ref_weights_t *w, double p_out[K_LOGREG_CLASSES]);
+                              k_logreg_weights_ref_t *w, double p_out[K_LOGREG_CLASSES]);
 
 #endif

@@ -8,7 +8,10 @@
  * reported unavailable). */
 #include "k_logreg_s16_paths.h"
 
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_logreg_s16_avx2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <immintrin.h>
 
 #define TGT __attribute__((target("avx2")))
@@ -67,7 +70,7 @@ TGT void k_logreg_acc_avx2(const k_logreg_weights_t *w, const int16_t *x, int64_
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
         int64_t v[2];
         _mm_storeu_si128((__m128i *)(void *)v, t[c]);
-        acc[c] = v[0] + v[1] + (int64_t)w->b[c] * K_LOGREG_ONE_Q14;
+        acc[c] = v[0] + v[1] + (int64_t)w->b[c] * K_LOGREG_ONE_Q1_14;
     }
 }
 
@@ -149,18 +152,3 @@ TGT int k_logreg_update_avx2(int32_t *w, const int32_t *w0, const int16_t *x, in
     return 1;
 }
 
-#else
-
-void k_logreg_acc_avx2(const k_logreg_weights_t *w, const int16_t *x, int64_t acc[K_LOGREG_CLASSES])
-{
-    k_logreg_acc_portable(w, x, acc);
-}
-
-int k_logreg_update_avx2(int32_t *w, const int32_t *w0, const int16_t *x, int32_t e, int32_t lr,
-                         int32_t decay)
-{
-    (void)w; (void)w0; (void)x; (void)e; (void)lr; (void)decay;
-    return 0;
-}
-
-#endif

@@ -7,7 +7,10 @@
  * unavailable). */
 #include "k_logreg_s16_paths.h"
 
-#if defined(__aarch64__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_NEON
+#error "k_logreg_s16_neon.c is built for aarch64 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <arm_neon.h>
 
 #if K_LOGREG_FEATURES % 4 != 0
@@ -29,7 +32,7 @@ void k_logreg_acc_neon(const k_logreg_weights_t *w, const int16_t *x, int64_t ac
         }
     }
     for (c = 0; c < K_LOGREG_CLASSES; c++)
-        acc[c] = vaddvq_s64(a[c]) + (int64_t)w->b[c] * K_LOGREG_ONE_Q14;
+        acc[c] = vaddvq_s64(a[c]) + (int64_t)w->b[c] * K_LOGREG_ONE_Q1_14;
 }
 
 /* sign(m) * ((|m| * k + 2^(n-1)) >> n) per lane, |m| <= 2^31 as uint32,
@@ -86,18 +89,3 @@ int k_logreg_update_neon(int32_t *w, const int32_t *w0, const int16_t *x, int32_
     return 1;
 }
 
-#else
-
-void k_logreg_acc_neon(const k_logreg_weights_t *w, const int16_t *x, int64_t acc[K_LOGREG_CLASSES])
-{
-    k_logreg_acc_portable(w, x, acc);
-}
-
-int k_logreg_update_neon(int32_t *w, const int32_t *w0, const int16_t *x, int32_t e, int32_t lr,
-                         int32_t decay)
-{
-    (void)w; (void)w0; (void)x; (void)e; (void)lr; (void)decay;
-    return 0;
-}
-
-#endif

@@ -50,10 +50,10 @@ k_logreg_path_t k_logreg_path_auto(void);
 /* The public kernels on a chosen path: LRV_ERR_STATE if it is not
  * available, else exactly as k_logreg_forward_batch_s16 / k_logreg_sgd_s16. */
 lrv_status_t k_logreg_forward_batch_s16_path(k_logreg_path_t path, const k_logreg_weights_t *w, int n,
-                                             const int16_t *x_q14, uint16_t *p_q16);
+                                             const int16_t *x_q1_14, uint16_t *p_uq0_16);
 lrv_status_t k_logreg_sgd_s16_path(k_logreg_path_t path, const k_logreg_sgd_t *cfg,
-                                   const k_logreg_weights_t *w0, const int16_t *x_q14,
-                                   const uint32_t t_q16[K_LOGREG_CLASSES], uint8_t active_mask,
+                                   const k_logreg_weights_t *w0, const int16_t *x_q1_14,
+                                   const uint32_t t_uq1_16[K_LOGREG_CLASSES], uint8_t active_mask,
                                    k_logreg_weights_t *w, uint16_t p_q16_out[K_LOGREG_CLASSES]);
 
 /* ---- the path functions (arguments checked by the caller) ---------------- */

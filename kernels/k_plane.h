@@ -7,11 +7,11 @@
  * n . p + d, positive above the plane.  Points reach the kernels as int16_t
  * millimetres (|coordinate| <= 32767 mm).
  *
- * Fixed-point form (k_plane_to_q14).  The normal goes to Q1.14 (n * 16384,
+ * Fixed-point form (k_plane_to_fixed).  The normal goes to Q1.14 (n * 16384,
  * int16_t) and the offset to whole millimetres (int32_t), both rounded to
  * nearest with ties away from zero.  A point's distance in Q14 millimetres is
- * then  n_q14 . p_mm + d_mm * 2^14,  exact in int32_t:
- *   |n_q14 . p_mm| <= |n_q14| |p_mm| <= K_PLANE_NQ14_NORM_MAX * 32767 * sqrt(3)
+ * then  n_q1_14 . p_mm + d_mm * 2^14,  exact in int32_t:
+ *   |n_q1_14 . p_mm| <= |n_q1_14| |p_mm| <= K_PLANE_NQ14_NORM_MAX * 32767 * sqrt(3)
  *                   = 16400 * 56755 < 9.31e8 < 2^30,
  *   |d_mm * 2^14|  <= K_PLANE_D_MM_MAX * 2^14 = 2^30,
  * so the sum stays below 2^31 - 1.  The conversion refuses (LRV_ERR_RANGE) a
@@ -33,7 +33,7 @@ typedef struct {
 } k_plane_t;
 
 #define K_PLANE_D_MM_MAX       65535       /* |d| <= 65.535 m in the fixed-point form */
-#define K_PLANE_NQ14_NORM_MAX  16400       /* |n_q14| (Euclidean) <= 16400 (1.00098) */
+#define K_PLANE_NQ14_NORM_MAX  16400       /* |n_q1_14| (Euclidean) <= 16400 (1.00098) */
 
 /* round(x) to nearest, ties away from zero, for |x| < 2^30, using only
  * comparisons and + - (the C cast truncates toward zero; the fraction left is
@@ -50,16 +50,16 @@ static inline int32_t k_plane_round_d(double x)
     return r;
 }
 
-/* The fixed-point form of pl: n_q14[i] = round(n[i] * 16384), d_mm =
+/* The fixed-point form of pl: n_q1_14[i] = round(n[i] * 16384), d_mm =
  * round(d * 1000), ties away from zero.  LRV_ERR_ARG on NULL, LRV_ERR_RANGE
  * for a plane outside the domain above (nothing written then). */
-static inline lrv_status_t k_plane_to_q14(const k_plane_t *pl, int16_t n_q14[3], int32_t *d_mm)
+static inline lrv_status_t k_plane_to_fixed(const k_plane_t *pl, int16_t n_q1_14[3], int32_t *d_mm)
 {
     int32_t q[3], dm;
     int64_t norm2;
     int i;
     double d;
-    if (!pl || !n_q14 || !d_mm)
+    if (!pl || !n_q1_14 || !d_mm)
         return LRV_ERR_ARG;
     for (i = 0; i < 3; i++) {
         double c = (double)pl->n[i];
@@ -77,7 +77,7 @@ static inline lrv_status_t k_plane_to_q14(const k_plane_t *pl, int16_t n_q14[3],
     if (dm > K_PLANE_D_MM_MAX || dm < -K_PLANE_D_MM_MAX)
         return LRV_ERR_RANGE;
     for (i = 0; i < 3; i++)
-        n_q14[i] = (int16_t)q[i];
+        n_q1_14[i] = (int16_t)q[i];
     *d_mm = dm;
     return LRV_OK;
 }

@@ -31,7 +31,7 @@ lrv_status_t k_plane_dist_s16(const k_plane_t *planes, int n_planes, const int16
     for (i = 0; i < n_planes; i++) {
         int16_t nq[3];
         int32_t d_mm;
-        lrv_status_t st = k_plane_to_q14(&planes[i], nq, &d_mm);
+        lrv_status_t st = k_plane_to_fixed(&planes[i], nq, &d_mm);
         if (st != LRV_OK)
             return st;
         n[i][0] = nq[0]; n[i][1] = nq[1]; n[i][2] = nq[2];
@@ -84,7 +84,7 @@ lrv_status_t k_plane_dist_s16_ref(const k_plane_t *planes, int n_planes, const i
     for (i = 0; i < n_planes; i++) {       /* same domain as the kernel */
         int16_t nq[3];
         int32_t d_mm;
-        lrv_status_t st = k_plane_to_q14(&planes[i], nq, &d_mm);
+        lrv_status_t st = k_plane_to_fixed(&planes[i], nq, &d_mm);
         if (st != LRV_OK)
             return st;
     }

@@ -2,9 +2,9 @@
  * K_PLANE_DIST_MAX_PLANES planes (thesis 4.4.2, the "plane distance" pd).
  *
  * Fixed point.  Each plane goes to its fixed-point form once per call
- * (k_plane_to_q14: normal in Q1.14, offset in whole mm, both rounded to
+ * (k_plane_to_fixed: normal in Q1.14, offset in whole mm, both rounded to
  * nearest, ties away from zero).  Per point and plane the distance in Q14 mm
- *     e = n_q14 . p_mm + d_mm * 2^14
+ *     e = n_q1_14 . p_mm + d_mm * 2^14
  * is exact in int32_t (|e| < 2.01e9, no guard bits needed; k_plane.h).  The
  * nearest plane is the one of smallest |e| (exact integer comparison; ties go
  * to the lowest plane index).  Its distance is stored as

@@ -20,7 +20,7 @@ lrv_status_t k_plane_inliers_s16(const k_plane_t *pl, int32_t thresh_mm, const i
     if (!pl || !acc || n_points < 0 || (n_points > 0 && !xyz_mm) || thresh_mm < 0 ||
         thresh_mm > K_PLANE_D_MM_MAX)
         return LRV_ERR_ARG;
-    st = k_plane_to_q14(pl, nq, &d_mm);
+    st = k_plane_to_fixed(pl, nq, &d_mm);
     if (st != LRV_OK)
         return st;
     nx = nq[0]; ny = nq[1]; nz = nq[2];

@@ -4,9 +4,9 @@
  * smallest eigenvalue and the plane passes through the inliers' mean.
  *
  * k_plane_inliers_s16 (per point, integer only).  The plane goes to its
- * fixed-point form (k_plane_to_q14: Q1.14 normal, whole-mm offset, rounded to
+ * fixed-point form (k_plane_to_fixed: Q1.14 normal, whole-mm offset, rounded to
  * nearest, ties away from zero).  A point is an inlier when
- *     |n_q14 . p_mm + d_mm * 2^14| <= thresh_mm * 2^14,
+ *     |n_q1_14 . p_mm + d_mm * 2^14| <= thresh_mm * 2^14,
  * compared exactly in int32_t (both sides < 2^31, see k_plane.h), i.e. its
  * distance to the quantised plane is at most thresh_mm with no rounding of
  * the distance itself.  Moments are exact int64_t sums: sums of coordinates

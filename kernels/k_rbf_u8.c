@@ -3,6 +3,7 @@
  * (k_rbf_u8_{avx2,neon}.c, k_rbf_u8_paths.h), the exp table step they
  * share, and the float twin. */
 #include "k_rbf_u8.h"
+#include "lrv_math.h"
 #include "k_rbf_u8_paths.h"
 
 #include <string.h>
@@ -10,22 +11,22 @@
 #include "k_gauss_q15.h"
 #include "lrv_simd.h"
 
-lrv_status_t k_rbf_u8_init(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM],
-                           const uint32_t beta_q32[K_RBF_CENTRES], k_rbf_model_t *model)
+lrv_status_t k_rbf_model_init(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM],
+                           const uint32_t beta_uq0_32[K_RBF_CENTRES], k_rbf_model_t *model)
 {
     int j;
-    if (!centres || !beta_q32 || !model)
+    if (!centres || !beta_uq0_32 || !model)
         return LRV_ERR_ARG;
     for (j = 0; j < K_RBF_CENTRES; j++) {
         memcpy(model->centre[j], centres[j], K_RBF_DIM);
         memset(model->centre[j] + K_RBF_DIM, 0, K_RBF_DIM_PAD - K_RBF_DIM);
-        model->beta_q32[j] = beta_q32[j];
+        model->beta_uq0_32[j] = beta_uq0_32[j];
     }
     for (j = 0; j <= K_RBF_EXP_N; j++) {
-        double e = k_gauss_exp_det(-(double)j / (double)(1 << K_RBF_EXP_STEP_LOG2));
+        double e = lrv_exp_det(-(double)j / (double)(1 << K_RBF_EXP_STEP_LOG2));
         /* e in (0, 1]: e * 2^30 is exact and positive, so truncating
          * e * 2^30 + 0.5 rounds half up (the tests use the same formula). */
-        model->exp_q30[j] = (uint32_t)(e * 1073741824.0 + 0.5);
+        model->exp_uq2_30[j] = (uint32_t)(e * 1073741824.0 + 0.5);
     }
     model->magic = K_RBF_MODEL_MAGIC;
     return LRV_OK;
@@ -59,7 +60,7 @@ static void gather(int stride, const uint8_t *y, const uint8_t *u, const uint8_t
 }
 
 /* exp(-z) in Q1.14 for z in Q32 (see the header). */
-static int16_t exp_q14(const uint32_t *e, uint64_t z)
+static int16_t exp_q1_14(const uint32_t *e, uint64_t z)
 {
     uint64_t i = z >> (32 - K_RBF_EXP_STEP_LOG2);
     uint32_t f, lo, hi, val;
@@ -107,9 +108,9 @@ int k_rbf_path_available(k_rbf_path_t path)
     case K_RBF_PATH_PORTABLE:
         return 1;
     case K_RBF_PATH_AVX2:
-        return lrv_simd_available(LRV_SIMD_AVX2);
+        return lrv_path_offered(LRV_PATH_AVX2);
     case K_RBF_PATH_NEON:
-        return lrv_simd_available(LRV_SIMD_NEON);
+        return lrv_path_offered(LRV_PATH_NEON);
     default:
         return 0;
     }
@@ -133,23 +134,27 @@ static void features(k_rbf_path_t path, const k_rbf_model_t *m, const uint8_t wi
     uint32_t d2[K_RBF_CENTRES];
     int j;
     switch (path) {
+#if LRV_BUILD_X86
     case K_RBF_PATH_AVX2: k_rbf_dist_avx2(m, win, d2); break;
+#endif
+#if LRV_BUILD_NEON
     case K_RBF_PATH_NEON: k_rbf_dist_neon(m, win, d2); break;
+#endif
     default:              k_rbf_dist_portable(m, win, d2); break;
     }
     for (j = 0; j < K_RBF_CENTRES; j++)
-        feat[j] = exp_q14(m->exp_q30, (uint64_t)m->beta_q32[j] * (uint64_t)d2[j]);
+        feat[j] = exp_q1_14(m->exp_uq2_30, (uint64_t)m->beta_uq0_32[j] * (uint64_t)d2[j]);
 }
 
 lrv_status_t k_rbf_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height, int stride,
                            const uint8_t *y, const uint8_t *u, const uint8_t *v, int x0, int y0,
-                           int16_t feat_q14[K_RBF_CENTRES])
+                           int16_t feat_q1_14[K_RBF_CENTRES])
 {
     uint8_t win[K_RBF_DIM_PAD];
     lrv_status_t st;
     if (!path_ok(path))
         return LRV_ERR_STATE;
-    st = check_image(model, width, height, stride, y, u, v, feat_q14);
+    st = check_image(model, width, height, stride, y, u, v, feat_q1_14);
     if (st != LRV_OK)
         return st;
     if (x0 < 0 || y0 < 0 || x0 > width - K_RBF_WIN || y0 > height - K_RBF_WIN)
@@ -157,27 +162,27 @@ lrv_status_t k_rbf_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int wi
     if (path == K_RBF_PATH_AUTO)
         path = k_rbf_path_auto();
     gather(stride, y, u, v, x0, y0, win);
-    features(path, model, win, feat_q14);
+    features(path, model, win, feat_q1_14);
     return LRV_OK;
 }
 
 lrv_status_t k_rbf_u8(const k_rbf_model_t *model, int width, int height, int stride,
                       const uint8_t *y, const uint8_t *u, const uint8_t *v, int x0, int y0,
-                      int16_t feat_q14[K_RBF_CENTRES])
+                      int16_t feat_q1_14[K_RBF_CENTRES])
 {
-    return k_rbf_u8_path(K_RBF_PATH_AUTO, model, width, height, stride, y, u, v, x0, y0, feat_q14);
+    return k_rbf_u8_path(K_RBF_PATH_AUTO, model, width, height, stride, y, u, v, x0, y0, feat_q1_14);
 }
 
 lrv_status_t k_rbf_row_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height,
                                int stride, const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0,
-                               int x_step, int max_windows, int16_t *feat_q14, int *n_windows)
+                               int x_step, int max_windows, int16_t *feat_q1_14, int *n_windows)
 {
     uint8_t win[K_RBF_DIM_PAD];
     int n, k;
     lrv_status_t st;
     if (!path_ok(path))
         return LRV_ERR_STATE;
-    st = check_image(model, width, height, stride, y, u, v, feat_q14);
+    st = check_image(model, width, height, stride, y, u, v, feat_q1_14);
     if (st != LRV_OK)
         return st;
     if (!n_windows || x_step < 1)
@@ -192,20 +197,20 @@ lrv_status_t k_rbf_row_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, in
         path = k_rbf_path_auto();
     for (k = 0; k < n; k++) {
         gather(stride, y, u, v, k * x_step, y0, win);
-        features(path, model, win, feat_q14 + (size_t)k * K_RBF_CENTRES);
+        features(path, model, win, feat_q1_14 + (size_t)k * K_RBF_CENTRES);
     }
     return LRV_OK;
 }
 
 lrv_status_t k_rbf_row_u8(const k_rbf_model_t *model, int width, int height, int stride,
                           const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0, int x_step,
-                          int max_windows, int16_t *feat_q14, int *n_windows)
+                          int max_windows, int16_t *feat_q1_14, int *n_windows)
 {
     return k_rbf_row_u8_path(K_RBF_PATH_AUTO, model, width, height, stride, y, u, v, y0, x_step, max_windows,
-                             feat_q14, n_windows);
+                             feat_q1_14, n_windows);
 }
 
-lrv_status_t k_rbf_ref(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM], const double beta[K_RBF_CENTRES],
+lrv_status_t k_rbf_u8_ref(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM], const double beta[K_RBF_CENTRES],
                        int width, int height, int stride, const uint8_t *y, const uint8_t *u,
                        const uint8_t *v, int x0, int y0, double feat[K_RBF_CENTRES])
 {
@@ -228,7 +233,7 @@ lrv_status_t k_rbf_ref(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM], const do
                                (double)centres[j][c * K_RBF_WIN * K_RBF_WIN + r * K_RBF_WIN + k];
                     d2 += d * d;
                 }
-        feat[j] = k_gauss_exp_det(-beta[j] * d2);
+        feat[j] = lrv_exp_det(-beta[j] * d2);
     }
     return LRV_OK;
 }

@@ -7,7 +7,10 @@
  * the portable C (never called: the path is reported unavailable). */
 #include "k_rbf_u8_paths.h"
 
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_rbf_u8_avx2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <immintrin.h>
 
 #define TGT __attribute__((target("avx2")))
@@ -56,11 +59,3 @@ TGT void k_rbf_dist_avx2(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD
     }
 }
 
-#else
-
-void k_rbf_dist_avx2(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], uint32_t d2[K_RBF_CENTRES])
-{
-    k_rbf_dist_portable(m, win, d2);
-}
-
-#endif

@@ -6,7 +6,10 @@
  * reported unavailable). */
 #include "k_rbf_u8_paths.h"
 
-#if defined(__aarch64__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_NEON
+#error "k_rbf_u8_neon.c is built for aarch64 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <arm_neon.h>
 
 #if K_RBF_DIM_PAD % 16 != 0 || K_RBF_CENTRES % 4 != 0
@@ -43,11 +46,3 @@ void k_rbf_dist_neon(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], u
     }
 }
 
-#else
-
-void k_rbf_dist_neon(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], uint32_t d2[K_RBF_CENTRES])
-{
-    k_rbf_dist_portable(m, win, d2);
-}
-
-#endif

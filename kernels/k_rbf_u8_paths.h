@@ -38,10 +38,10 @@ k_rbf_path_t k_rbf_path_auto(void);
  * available (checked first), else exactly as the public kernels. */
 lrv_status_t k_rbf_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height, int stride,
                            const uint8_t *y, const uint8_t *u, const uint8_t *v, int x0, int y0,
-                           int16_t feat_q14[K_RBF_CENTRES]);
+                           int16_t feat_q1_14[K_RBF_CENTRES]);
 lrv_status_t k_rbf_row_u8_path(k_rbf_path_t path, const k_rbf_model_t *model, int width, int height,
                                int stride, const uint8_t *y, const uint8_t *u, const uint8_t *v, int y0,
-                               int x_step, int max_windows, int16_t *feat_q14, int *n_windows);
+                               int x_step, int max_windows, int16_t *feat_q1_14, int *n_windows);
 
 /* d2[j] = sum_i (win[i] - centre[j][i])^2 over the K_RBF_DIM_PAD bytes. */
 void k_rbf_dist_portable(const k_rbf_model_t *m, const uint8_t win[K_RBF_DIM_PAD], uint32_t d2[K_RBF_CENTRES]);

@@ -87,7 +87,7 @@ lrv_status_t k_region_moments_s16(const k_region_moments_params_t *p, int width,
     return LRV_OK;
 }
 
-lrv_status_t k_region_moments_ref(const k_region_moments_params_t *p, int width, int height,
+lrv_status_t k_region_moments_s16_ref(const k_region_moments_params_t *p, int width, int height,
                                   const int16_t *dist_mm, const uint8_t *valid, k_region_stat_ref_t *out)
 {
     int rx, ry, nrx, nry;

@@ -58,7 +58,7 @@ lrv_status_t k_region_moments_s16(const k_region_moments_params_t *p, int width,
                                   const int16_t *dist_mm, const uint8_t *valid, k_region_stat_t *out);
 
 /* Float twin: two passes in double (mean, then the mean squared deviation). */
-lrv_status_t k_region_moments_ref(const k_region_moments_params_t *p, int width, int height,
+lrv_status_t k_region_moments_s16_ref(const k_region_moments_params_t *p, int width, int height,
                                   const int16_t *dist_mm, const uint8_t *valid, k_region_stat_ref_t *out);
 
 #endif

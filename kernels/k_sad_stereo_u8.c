@@ -17,7 +17,7 @@ static int ok_params(const k_sad_stereo_params_t *p)
            p->texture_threshold >= 0 && p->texture_threshold <= 65535 &&
            p->uniqueness_pct <= 1000 && p->lr_max_diff < p->num_disp &&
            p->speckle_size >= 0 && p->speckle_size <= K_SPECKLE_MAX_SIZE &&
-           p->speckle_diff_q4 >= 0 && p->speckle_diff_q4 <= 65535;
+           p->speckle_diff_q11_4 >= 0 && p->speckle_diff_q11_4 <= 65535;
 }
 
 /* Scratch the call needs: the matching's, or the larger of it and the
@@ -25,7 +25,7 @@ static int ok_params(const k_sad_stereo_params_t *p)
 static size_t need_bytes(const k_sad_stereo_params_t *p, int width, int height)
 {
     size_t m = K_SAD_STEREO__MATCH_BYTES(width, p->num_disp, p->block);
-    size_t s = p->speckle_size > 0 ? K_SPECKLE_SCRATCH_BYTES(width, height) : 0u;
+    size_t s = p->speckle_size > 0 ? K_SPECKLE_S16_BUFFER_SIZE(width, height) : 0u;
     return m > s ? m : s;
 }
 
@@ -35,7 +35,7 @@ static int ok_size(const k_sad_stereo_params_t *p, int width, int height)
            width <= K_SAD_STEREO_MAX_DIM && height <= K_SAD_STEREO_MAX_DIM;
 }
 
-size_t k_sad_stereo_get_buffer_size(const k_sad_stereo_params_t *p, int width, int height)
+size_t k_sad_stereo_u8_get_buffer_size(const k_sad_stereo_params_t *p, int width, int height)
 {
     if (!p || !ok_params(p) || !ok_size(p, width, height))
         return 0;
@@ -197,11 +197,11 @@ int k_sad_stereo_path_available(k_sad_stereo_path_t path)
     case K_SAD_STEREO_PATH_PORTABLE:
         return 1;
     case K_SAD_STEREO_PATH_SSE2:
-        return lrv_simd_available(LRV_SIMD_SSE2);
+        return lrv_path_offered(LRV_PATH_SSE2);
     case K_SAD_STEREO_PATH_AVX2:
-        return lrv_simd_available(LRV_SIMD_AVX2);
+        return lrv_path_offered(LRV_PATH_AVX2);
     case K_SAD_STEREO_PATH_NEON:
-        return lrv_simd_available(LRV_SIMD_NEON);
+        return lrv_path_offered(LRV_PATH_NEON);
     default:
         return 0;
     }
@@ -221,6 +221,7 @@ static void pick(k_sad_stereo_path_t path, path_fns_t *f)
     f->select = k_sad_stereo_select_portable;
     f->prefilter = k_sad_stereo_prefilter_portable;
     switch (path) {
+#if LRV_BUILD_X86
     case K_SAD_STEREO_PATH_SSE2:
         f->sweep = k_sad_stereo_sweep_sse2;
         f->select = k_sad_stereo_select_sse2;
@@ -231,11 +232,14 @@ static void pick(k_sad_stereo_path_t path, path_fns_t *f)
         f->select = k_sad_stereo_select_avx2;
         f->prefilter = k_sad_stereo_prefilter_avx2;
         break;
+#endif
+#if LRV_BUILD_NEON
     case K_SAD_STEREO_PATH_NEON:
         f->sweep = k_sad_stereo_sweep_neon;
         f->select = k_sad_stereo_select_neon;
         f->prefilter = k_sad_stereo_prefilter_neon;
         break;
+#endif
     default:
         break;
     }
@@ -314,7 +318,7 @@ static lrv_status_t speckle(const k_sad_stereo_params_t *p, int w, int h, int16_
     if (p->speckle_size <= 0)
         return LRV_OK;
     sp.max_size = p->speckle_size;
-    sp.max_diff_q4 = p->speckle_diff_q4;
+    sp.max_diff_q11_4 = p->speckle_diff_q11_4;
     return k_speckle_s16(&sp, w, h, disp, scratch, scratch_bytes);
 }
 
@@ -342,7 +346,7 @@ static void prefilter(const path_fns_t *f, const uint8_t *img, int w, int h, int
 
 lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_params_t *p,
                                   int width, int height, const uint8_t *left, const uint8_t *right,
-                                  void *scratch, size_t scratch_bytes, int16_t *disp_q12_4)
+                                  void *scratch, size_t scratch_bytes, int16_t *disp_q11_4)
 {
     const int w = width, h = height;
     layout_t L;
@@ -350,7 +354,7 @@ lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_p
     k_sad_stereo_sweep_t sw;
     k_sad_stereo_select_t se;
     int nd, r, blk, cap, x0, x1, y, x, j;
-    lrv_status_t st = check_args(p, width, height, left, right, scratch, scratch_bytes, disp_q12_4);
+    lrv_status_t st = check_args(p, width, height, left, right, scratch, scratch_bytes, disp_q11_4);
     if (st != LRV_OK)
         return st;
     if (path == K_SAD_STEREO_PATH_AUTO)
@@ -379,7 +383,7 @@ lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_p
     se.sad = L.sad; se.tex = L.tex; se.dsel = L.dsel;
 
     for (y = 0; y < r; y++)
-        fill_invalid(disp_q12_4 + (size_t)y * (size_t)w, w);
+        fill_invalid(disp_q11_4 + (size_t)y * (size_t)w, w);
     /* rows 0 .. 2r-1 into the column sums; row 2r enters with the first output row */
     for (j = 0; j < blk - 1; j++) {
         uint8_t *pl = L.ring_l + (size_t)(j % (blk + 1)) * L.pitch;
@@ -393,7 +397,7 @@ lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_p
         int yin = y + r, yout = y - r - 1;
         uint8_t *pl = L.ring_l + (size_t)(yin % (blk + 1)) * L.pitch;
         uint8_t *pr = L.ring_r + (size_t)(yin % (blk + 1)) * L.pitch;
-        int16_t *out = disp_q12_4 + (size_t)y * (size_t)w;
+        int16_t *out = disp_q11_4 + (size_t)y * (size_t)w;
         prefilter(&f, left, w, h, yin, cap, 0, pl);
         prefilter(&f, right, w, h, yin, cap, 1, pr);
         sw.l_in = pl; sw.r_in = pr; sw.sad = L.sad;
@@ -409,16 +413,16 @@ lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_p
             out[x] = K_DISP_INVALID;
     }
     for (y = h - r; y < h; y++)
-        fill_invalid(disp_q12_4 + (size_t)y * (size_t)w, w);
-    return speckle(p, w, h, disp_q12_4, scratch, scratch_bytes);
+        fill_invalid(disp_q11_4 + (size_t)y * (size_t)w, w);
+    return speckle(p, w, h, disp_q11_4, scratch, scratch_bytes);
 }
 
 lrv_status_t k_sad_stereo_u8(const k_sad_stereo_params_t *p, int width, int height,
                              const uint8_t *left, const uint8_t *right,
-                             void *scratch, size_t scratch_bytes, int16_t *disp_q12_4)
+                             void *scratch, size_t scratch_bytes, int16_t *disp_q11_4)
 {
     return k_sad_stereo_u8_path(K_SAD_STEREO_PATH_AUTO, p, width, height, left, right, scratch,
-                                scratch_bytes, disp_q12_4);
+                                scratch_bytes, disp_q11_4);
 }
 
 /* ---- the float twin ---------------------------------------------------------- */
@@ -451,12 +455,12 @@ static float ref_sad(const uint8_t *l, const uint8_t *rt, int w, int h, int r, i
 
 lrv_status_t k_sad_stereo_u8_ref(const k_sad_stereo_params_t *p, int width, int height,
                                  const uint8_t *left, const uint8_t *right,
-                                 void *scratch, size_t scratch_bytes, int16_t *disp_q12_4)
+                                 void *scratch, size_t scratch_bytes, int16_t *disp_q11_4)
 {
     const int w = width, h = height;
     int nd, r, cap, x0, x1, x, y, d, i, j;
     float cost[128];
-    lrv_status_t st = check_args(p, width, height, left, right, scratch, scratch_bytes, disp_q12_4);
+    lrv_status_t st = check_args(p, width, height, left, right, scratch, scratch_bytes, disp_q11_4);
     if (st != LRV_OK)
         return st;
     nd = p->num_disp;
@@ -465,7 +469,7 @@ lrv_status_t k_sad_stereo_u8_ref(const k_sad_stereo_params_t *p, int width, int 
     x0 = nd - 1 + r;
     x1 = w - 1 - r;
     for (i = 0; i < w * h; i++)
-        disp_q12_4[i] = K_DISP_INVALID;
+        disp_q11_4[i] = K_DISP_INVALID;
     for (y = r; y < h - r; y++)
         for (x = x0; x <= x1; x++) {
             float tex = 0.0f, best;
@@ -518,8 +522,8 @@ lrv_status_t k_sad_stereo_u8_ref(const k_sad_stereo_params_t *p, int width, int 
                         q = q < 0.0 ? -(double)(int)(-q + 0.5) : (double)(int)(q + 0.5);
                     }
                 }
-                disp_q12_4[y * w + x] = (int16_t)(16 * bd + (int)q);
+                disp_q11_4[y * w + x] = (int16_t)(16 * bd + (int)q);
             }
         }
-    return speckle(p, w, h, disp_q12_4, scratch, scratch_bytes);
+    return speckle(p, w, h, disp_q11_4, scratch, scratch_bytes);
 }

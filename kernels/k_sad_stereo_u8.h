@@ -44,11 +44,11 @@
  *      d* = num_disp-1 there is no refinement.
  *
  *   8. Speckle filter (speckle_size > 0): k_speckle_s16 with max_size =
- *      speckle_size, max_diff_q4 = speckle_diff_q4 on the finished map
+ *      speckle_size, max_diff_q11_4 = speckle_diff_q11_4 on the finished map
  *      (cv::filterSpeckles' definition, 4-connected blobs), run once by the
  *      driver after any path, so every path stays bit-identical.
  *
- * Output: disp_q12_4[y*W + x] = 16 d* + q (disparity x 16, 0 .. 16 num_disp
+ * Output: disp_q11_4[y*W + x] = 16 d* + q (disparity x 16, 0 .. 16 num_disp
  * - 8), or K_DISP_INVALID.  Invalid where any check fails and on the
  * borders: rows y < block/2 and y >= H - block/2 (the window does not fit),
  * columns x < num_disp - 1 + block/2 (not the full search range: the right
@@ -56,15 +56,15 @@
  * These are exactly cv::StereoBM's (OpenCV 4) valid-disparity borders.
  * The "computed range" of the left-right check is the same rectangle.
  *
- * Scratch: caller-owned, K_SAD_STEREO_SCRATCH_BYTES(w, h, nd, blk) bytes (what
- * k_sad_stereo_get_buffer_size returns when the speckle filter is on; with
+ * Scratch: caller-owned, K_SAD_STEREO_U8_BUFFER_SIZE(w, h, nd, blk) bytes (what
+ * k_sad_stereo_u8_get_buffer_size returns when the speckle filter is on; with
  * speckle_size 0 it returns, and the kernel needs, only the matching part);
  * no alignment needed.  Matching: block + 1 prefiltered rows of each image
  * (a ring: the images are never prefiltered whole), the column sums
  * ((W - nd + 2) x nd u16), one row of window sums (W x nd u16) and a few
  * rows of W: for 512x384, 64 disparities, block 9: 139584 bytes; 160x120,
  * 32, 9: 25408 bytes.  The speckle filter then reuses the same bytes
- * (K_SPECKLE_SCRATCH_BYTES(w, h): 212996 for 512x384, 35588 for 160x120),
+ * (K_SPECKLE_S16_BUFFER_SIZE(w, h): 212996 for 512x384, 35588 for 160x120),
  * so the total is the larger of the two: 212996 and 35588 bytes.
  *
  * Speed: on x86 (x86-64, and i686 built with SSE2) the prefilter, the cost
@@ -72,15 +72,15 @@
  * (runtime check), SSE2 otherwise; aarch64 with NEON; elsewhere portable C.
  * Every path is bit-identical to the portable C one (tests/test_sad_stereo.c).
  *
- * Errors (disp_q12_4 is not written): LRV_ERR_ARG for a NULL pointer;
+ * Errors (disp_q11_4 is not written): LRV_ERR_ARG for a NULL pointer;
  * LRV_ERR_RANGE for num_disp outside 16..128 or not a multiple of 16, block
  * even or outside 5..21, prefilter_cap outside 1..63, texture_threshold
  * outside 0..65535, uniqueness_pct > 1000, lr_max_diff >= num_disp,
- * speckle_size outside 0..K_SPECKLE_MAX_SIZE or speckle_diff_q4 outside
+ * speckle_size outside 0..K_SPECKLE_MAX_SIZE or speckle_diff_q11_4 outside
  * 0..65535;
  * LRV_ERR_SIZE when width <= num_disp + block, height <= block, either is
  * above K_SAD_STEREO_MAX_DIM, or scratch_bytes is too small.  left, right,
- * scratch and disp_q12_4 must not overlap.  Pure: no state, no I/O, no heap.
+ * scratch and disp_q11_4 must not overlap.  Pure: no state, no I/O, no heap.
  */
 #ifndef K_SAD_STEREO_U8_H
 #define K_SAD_STEREO_U8_H
@@ -91,7 +91,7 @@
 #include "k_speckle_s16.h"
 #include "lrv_status.h"
 
-#define K_DISP_FRAC_BITS 4                 /* disp_q12_4: disparity * 16 */
+#define K_DISP_FRAC_BITS 4                 /* disp_q11_4: disparity * 16 */
 #define K_DISP_INVALID   ((int16_t)-16)    /* any negative value means invalid */
 
 #define K_SAD_STEREO_MAX_DIM 4096          /* width and height limit */
@@ -104,7 +104,7 @@ typedef struct {
     int uniqueness_pct;    /* best SAD * (100 + pct) must be < second best outside d-1..d+1; <0 off */
     int lr_max_diff;       /* left-right check tolerance, pixels; < 0 disables */
     int speckle_size;      /* step 8: blobs of at most this many pixels invalidated; 0 off, 0..K_SPECKLE_MAX_SIZE */
-    int speckle_diff_q4;   /* step 8: neighbours within this (Q12.4, 0..65535) are one blob */
+    int speckle_diff_q11_4;   /* step 8: neighbours within this (Q12.4, 0..65535) are one blob */
 } k_sad_stereo_params_t;
 
 /* Defaults chosen on simulator frames with ground truth, never on the
@@ -160,15 +160,15 @@ typedef struct {
      + 4u * K_SAD_STEREO__AL((size_t)(w) * 2u))
 /* The speckle filter runs after the matching and reuses the same scratch. */
 #define K_SAD_STEREO__MAX(a, b) ((a) > (b) ? (a) : (b))
-#define K_SAD_STEREO_SCRATCH_BYTES(w, h, nd, blk) \
-    K_SAD_STEREO__MAX(K_SAD_STEREO__MATCH_BYTES(w, nd, blk), K_SPECKLE_SCRATCH_BYTES(w, h))
+#define K_SAD_STEREO_U8_BUFFER_SIZE(w, h, nd, blk) \
+    K_SAD_STEREO__MAX(K_SAD_STEREO__MATCH_BYTES(w, nd, blk), K_SPECKLE_S16_BUFFER_SIZE(w, h))
 
-size_t k_sad_stereo_get_buffer_size(const k_sad_stereo_params_t *p, int width, int height);
+size_t k_sad_stereo_u8_get_buffer_size(const k_sad_stereo_params_t *p, int width, int height);
 
 lrv_status_t k_sad_stereo_u8(const k_sad_stereo_params_t *p, int width, int height,
                              const uint8_t *left, const uint8_t *right,
                              void *scratch, size_t scratch_bytes,
-                             int16_t *disp_q12_4);
+                             int16_t *disp_q11_4);
 
 /* Float twin: the same definition computed directly (every window summed
  * in float, no running sums, no SIMD); slow, for tests.  Its output equals
@@ -179,7 +179,7 @@ lrv_status_t k_sad_stereo_u8(const k_sad_stereo_params_t *p, int width, int heig
 lrv_status_t k_sad_stereo_u8_ref(const k_sad_stereo_params_t *p, int width, int height,
                                  const uint8_t *left, const uint8_t *right,
                                  void *scratch, size_t scratch_bytes,
-                                 int16_t *disp_q12_4);
+                                 int16_t *disp_q11_4);
 
 /* ---- internal: the SIMD paths, for k_sad_stereo_u8*.c and the tests ------ */
 
@@ -199,7 +199,7 @@ k_sad_stereo_path_t k_sad_stereo_path_auto(void);
 /* k_sad_stereo_u8 on a chosen path; LRV_ERR_STATE if it is not available. */
 lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_params_t *p,
                                   int width, int height, const uint8_t *left, const uint8_t *right,
-                                  void *scratch, size_t scratch_bytes, int16_t *disp_q12_4);
+                                  void *scratch, size_t scratch_bytes, int16_t *disp_q11_4);
 
 /* One row of the cost sweep.  Column sums of x live at
  * col + (x - (nd - 2)) * nd for x in nd-2 .. w-1 (column nd-2 is all zero);

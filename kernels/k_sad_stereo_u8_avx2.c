@@ -8,7 +8,10 @@
  * to the portable C (never called: the path is reported unavailable). */
 #include "k_sad_stereo_u8.h"
 
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_sad_stereo_u8_avx2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <immintrin.h>
 
 #define TGT __attribute__((target("avx2")))
@@ -225,21 +228,3 @@ TGT void k_sad_stereo_select_avx2(const k_sad_stereo_select_t *a)
     }
 }
 
-#else
-
-void k_sad_stereo_prefilter_avx2(const k_sad_stereo_prefilter_t *a)
-{
-    k_sad_stereo_prefilter_portable(a);
-}
-
-void k_sad_stereo_sweep_avx2(const k_sad_stereo_sweep_t *a)
-{
-    k_sad_stereo_sweep_portable(a);
-}
-
-void k_sad_stereo_select_avx2(const k_sad_stereo_select_t *a)
-{
-    k_sad_stereo_select_portable(a);
-}
-
-#endif

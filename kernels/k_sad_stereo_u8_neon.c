@@ -5,7 +5,10 @@
  * Elsewhere the entry points fall back to the portable C (never called). */
 #include "k_sad_stereo_u8.h"
 
-#if defined(__aarch64__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_NEON
+#error "k_sad_stereo_u8_neon.c is built for aarch64 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <arm_neon.h>
 
 static inline int tex_of(int v, int cap)
@@ -178,21 +181,3 @@ void k_sad_stereo_select_neon(const k_sad_stereo_select_t *a)
     }
 }
 
-#else
-
-void k_sad_stereo_prefilter_neon(const k_sad_stereo_prefilter_t *a)
-{
-    k_sad_stereo_prefilter_portable(a);
-}
-
-void k_sad_stereo_sweep_neon(const k_sad_stereo_sweep_t *a)
-{
-    k_sad_stereo_sweep_portable(a);
-}
-
-void k_sad_stereo_select_neon(const k_sad_stereo_select_t *a)
-{
-    k_sad_stereo_select_portable(a);
-}
-
-#endif

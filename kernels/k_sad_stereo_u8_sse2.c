@@ -6,7 +6,10 @@
  * points fall back to the portable C (never called). */
 #include "k_sad_stereo_u8.h"
 
-#if defined(__SSE2__)
+#include "lrv_simd.h"
+#if !LRV_BUILD_X86
+#error "k_sad_stereo_u8_sse2.c is built for x86 with SSE2 only (Makefile: FLIGHT_SRC)"
+#endif
 #include <emmintrin.h>
 
 #define INL static inline __attribute__((always_inline))
@@ -237,21 +240,3 @@ void k_sad_stereo_select_sse2(const k_sad_stereo_select_t *a)
     }
 }
 
-#else
-
-void k_sad_stereo_prefilter_sse2(const k_sad_stereo_prefilter_t *a)
-{
-    k_sad_stereo_prefilter_portable(a);
-}
-
-void k_sad_stereo_sweep_sse2(const k_sad_stereo_sweep_t *a)
-{
-    k_sad_stereo_sweep_portable(a);
-}
-
-void k_sad_stereo_select_sse2(const k_sad_stereo_select_t *a)
-{
-    k_sad_stereo_select_portable(a);
-}
-
-#endif

@@ -11,7 +11,7 @@ static lrv_status_t check(const k_speckle_params_t *p, int width, int height, co
 {
     if (!p || !disp || !scratch)
         return LRV_ERR_ARG;
-    if (p->max_size < 0 || p->max_size > K_SPECKLE_MAX_SIZE || p->max_diff_q4 < 0 || p->max_diff_q4 > 65535)
+    if (p->max_size < 0 || p->max_size > K_SPECKLE_MAX_SIZE || p->max_diff_q11_4 < 0 || p->max_diff_q11_4 > 65535)
         return LRV_ERR_RANGE;
     if (width < 1 || height < 1 || width > K_SPECKLE_MAX_DIM || height > K_SPECKLE_MAX_DIM)
         return LRV_ERR_SIZE;
@@ -25,12 +25,12 @@ static int dims_ok(int width, int height)
     return width >= 1 && height >= 1 && width <= K_SPECKLE_MAX_DIM && height <= K_SPECKLE_MAX_DIM;
 }
 
-size_t k_speckle_get_buffer_size(const k_speckle_params_t *p, int width, int height)
+size_t k_speckle_s16_get_buffer_size(const k_speckle_params_t *p, int width, int height)
 {
-    if (!p || p->max_size < 0 || p->max_size > K_SPECKLE_MAX_SIZE || p->max_diff_q4 < 0 ||
-        p->max_diff_q4 > 65535 || !dims_ok(width, height))
+    if (!p || p->max_size < 0 || p->max_size > K_SPECKLE_MAX_SIZE || p->max_diff_q11_4 < 0 ||
+        p->max_diff_q11_4 > 65535 || !dims_ok(width, height))
         return 0;
-    return K_SPECKLE_SCRATCH_BYTES(width, height);
+    return K_SPECKLE_S16_BUFFER_SIZE(width, height);
 }
 
 static uint32_t *align4(void *scratch)
@@ -47,7 +47,7 @@ static int joins(int a, int b, int max_diff)
     return (dd < 0 ? -dd : dd) <= max_diff;
 }
 
-lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, int16_t *disp_q12_4,
+lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, int16_t *disp_q11_4,
                            void *scratch, size_t scratch_bytes)
 {
     const int w = width, h = height;
@@ -55,19 +55,19 @@ lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, i
     uint8_t *st;
     size_t n, i;
     int x, y, maxd;
-    lrv_status_t s = check(p, width, height, disp_q12_4, scratch, scratch_bytes,
-                           dims_ok(width, height) ? K_SPECKLE_SCRATCH_BYTES(width, height) : 0);
+    lrv_status_t s = check(p, width, height, disp_q11_4, scratch, scratch_bytes,
+                           dims_ok(width, height) ? K_SPECKLE_S16_BUFFER_SIZE(width, height) : 0);
     if (s != LRV_OK)
         return s;
     if (p->max_size == 0)
         return LRV_OK;
     n = (size_t)w * (size_t)h;
-    maxd = p->max_diff_q4;
+    maxd = p->max_diff_q11_4;
     q = align4(scratch);
     st = (uint8_t *)(q + K_SPECKLE__QLEN(w, h));
     memset(st, ST_FREE, n);
     for (y = 0; y < h; y++) {
-        const int16_t *row = disp_q12_4 + (size_t)y * (size_t)w;
+        const int16_t *row = disp_q11_4 + (size_t)y * (size_t)w;
         for (x = 0; x < w; x++) {
             const size_t seed = (size_t)y * (size_t)w + (size_t)x;
             const int v0 = row[x];
@@ -90,10 +90,10 @@ lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, i
                 const uint32_t c = q[head++];
                 const int cx = (int)(c & 0xffffu), cy = (int)(c >> 16);
                 const size_t ci = (size_t)cy * (size_t)w + (size_t)cx;
-                const int v = disp_q12_4[ci];
+                const int v = disp_q11_4[ci];
                 /* the order does not matter; OpenCV's: down, up, right, left */
 #define K_SPECKLE__VISIT(cond, ni, packed)                                              \
-                if (!large && (cond) && disp_q12_4[ni] >= 0 && joins(v, disp_q12_4[ni], maxd)) { \
+                if (!large && (cond) && disp_q11_4[ni] >= 0 && joins(v, disp_q11_4[ni], maxd)) { \
                     if (st[ni] == ST_LARGE) {                                           \
                         large = 1;                                                      \
                     } else if (st[ni] == ST_FREE) {                                     \
@@ -113,7 +113,7 @@ lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, i
                 if (large)
                     st[pi] = ST_LARGE;
                 else
-                    disp_q12_4[pi] = K_DISP_INVALID;
+                    disp_q11_4[pi] = K_DISP_INVALID;
             }
         }
     }
@@ -122,15 +122,15 @@ lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, i
 
 /* ---- the simple twin ------------------------------------------------------- */
 
-lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int height, int16_t *disp_q12_4,
+lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int height, int16_t *disp_q11_4,
                                void *scratch, size_t scratch_bytes)
 {
     const int w = width, h = height;
     uint32_t *q;
     uint8_t *done;
     size_t n, i, seed;
-    lrv_status_t s = check(p, width, height, disp_q12_4, scratch, scratch_bytes,
-                           dims_ok(width, height) ? K_SPECKLE_REF_SCRATCH_BYTES(width, height) : 0);
+    lrv_status_t s = check(p, width, height, disp_q11_4, scratch, scratch_bytes,
+                           dims_ok(width, height) ? K_SPECKLE_S16_REF_BUFFER_SIZE(width, height) : 0);
     if (s != LRV_OK)
         return s;
     n = (size_t)w * (size_t)h;
@@ -139,7 +139,7 @@ lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int heigh
     memset(done, 0, n);
     for (seed = 0; seed < n; seed++) {
         size_t head = 0, len = 0;
-        if (disp_q12_4[seed] < 0 || done[seed])
+        if (disp_q11_4[seed] < 0 || done[seed])
             continue;
         /* the whole blob: queue of pixel indices */
         q[len++] = (uint32_t)seed;
@@ -156,8 +156,8 @@ lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int heigh
                 if (nbx[k] < 0 || nbx[k] >= w || nby[k] < 0 || nby[k] >= h)
                     continue;
                 ni = (size_t)nby[k] * (size_t)w + (size_t)nbx[k];
-                dd = (int)disp_q12_4[ni] - (int)disp_q12_4[c];
-                if (done[ni] || disp_q12_4[ni] < 0 || dd > p->max_diff_q4 || -dd > p->max_diff_q4)
+                dd = (int)disp_q11_4[ni] - (int)disp_q11_4[c];
+                if (done[ni] || disp_q11_4[ni] < 0 || dd > p->max_diff_q11_4 || -dd > p->max_diff_q11_4)
                     continue;
                 done[ni] = 1;
                 q[len++] = (uint32_t)ni;
@@ -166,7 +166,7 @@ lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int heigh
         /* invalidating now is safe: an invalidated pixel's whole blob is done */
         if (len <= (size_t)p->max_size)
             for (i = 0; i < len; i++)
-                disp_q12_4[q[i]] = K_DISP_INVALID;
+                disp_q11_4[q[i]] = K_DISP_INVALID;
     }
     return LRV_OK;
 }

@@ -4,11 +4,11 @@
  * Definition.  Two pixels are neighbours when they share an edge
  * (4-connectivity: diagonals are not neighbours), both are valid (>= 0;
  * any negative value is invalid and never part of a blob) and their values
- * differ by at most max_diff_q4 (|a - b| <= max_diff_q4, in int: exact).
+ * differ by at most max_diff_q11_4 (|a - b| <= max_diff_q11_4, in int: exact).
  * A blob is a connected component of that graph.  Every pixel of a blob of
  * at most max_size pixels becomes K_DISP_INVALID; everything else is left
  * as it is.  This is cv::filterSpeckles(img, newVal = -16, max_size,
- * max_diff_q4) on CV_16S when the map's only invalid value is -16 (OpenCV
+ * max_diff_q11_4) on CV_16S when the map's only invalid value is -16 (OpenCV
  * skips exactly the pixels equal to newVal; here every negative pixel is
  * skipped).  The result does not depend on the traversal order: blobs are
  * defined on the input and are disjoint.  max_size 0 changes nothing (a
@@ -34,14 +34,14 @@
  *
  * Scratch: caller-owned, no alignment needed: one state byte per pixel and
  * the queue (uint32 (y << 16 | x), min(w h, K_SPECKLE_MAX_SIZE + 1)
- * entries).  K_SPECKLE_SCRATCH_BYTES(w, h) bytes (what
- * k_speckle_get_buffer_size returns); for 512x384: 212996 bytes, 160x120:
+ * entries).  K_SPECKLE_S16_BUFFER_SIZE(w, h) bytes (what
+ * k_speckle_s16_get_buffer_size returns); for 512x384: 212996 bytes, 160x120:
  * 35588 bytes.
  *
- * Errors (disp_q12_4 not written): LRV_ERR_ARG for a NULL pointer;
- * LRV_ERR_RANGE for max_size outside 0..K_SPECKLE_MAX_SIZE or max_diff_q4
+ * Errors (disp_q11_4 not written): LRV_ERR_ARG for a NULL pointer;
+ * LRV_ERR_RANGE for max_size outside 0..K_SPECKLE_MAX_SIZE or max_diff_q11_4
  * outside 0..65535; LRV_ERR_SIZE for width or height outside
- * 1..K_SPECKLE_MAX_DIM or scratch_bytes too small.  scratch and disp_q12_4
+ * 1..K_SPECKLE_MAX_DIM or scratch_bytes too small.  scratch and disp_q11_4
  * must not overlap.  Pure: no state, no I/O, no heap.
  */
 #ifndef K_SPECKLE_S16_H
@@ -61,28 +61,28 @@
 
 typedef struct {
     int max_size;     /* blobs of at most this many pixels are invalidated; 0..K_SPECKLE_MAX_SIZE */
-    int max_diff_q4;  /* neighbours whose disparities differ by at most this (Q12.4) are one blob */
+    int max_diff_q11_4;  /* neighbours whose disparities differ by at most this (Q12.4) are one blob */
 } k_speckle_params_t;
 
 /* Scratch bytes for a w x h map (valid sizes only); a constant expression. */
 #define K_SPECKLE__QLEN(w, h)                                                           \
     ((size_t)(w) * (size_t)(h) < (size_t)K_SPECKLE_MAX_SIZE + 1u ? (size_t)(w) * (size_t)(h) \
                                                                 : (size_t)K_SPECKLE_MAX_SIZE + 1u)
-#define K_SPECKLE_SCRATCH_BYTES(w, h) \
+#define K_SPECKLE_S16_BUFFER_SIZE(w, h) \
     ((size_t)(w) * (size_t)(h) + 4u + 4u * K_SPECKLE__QLEN(w, h))
 
-/* K_SPECKLE_SCRATCH_BYTES(width, height), or 0 for bad arguments. */
-size_t k_speckle_get_buffer_size(const k_speckle_params_t *p, int width, int height);
+/* K_SPECKLE_S16_BUFFER_SIZE(width, height), or 0 for bad arguments. */
+size_t k_speckle_s16_get_buffer_size(const k_speckle_params_t *p, int width, int height);
 
-lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, int16_t *disp_q12_4,
+lrv_status_t k_speckle_s16(const k_speckle_params_t *p, int width, int height, int16_t *disp_q11_4,
                            void *scratch, size_t scratch_bytes);
 
 /* Simple twin, for tests: for every valid pixel not yet labelled, a full
  * breadth-first labelling of its whole blob (no early stop), then the
- * blob's size decides.  Needs more scratch: K_SPECKLE_REF_SCRATCH_BYTES(w, h)
+ * blob's size decides.  Needs more scratch: K_SPECKLE_S16_REF_BUFFER_SIZE(w, h)
  * (a w h entry queue and a w h byte map).  Same errors. */
-#define K_SPECKLE_REF_SCRATCH_BYTES(w, h) ((size_t)(w) * (size_t)(h) * 5u + 4u)
-lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int height, int16_t *disp_q12_4,
+#define K_SPECKLE_S16_REF_BUFFER_SIZE(w, h) ((size_t)(w) * (size_t)(h) * 5u + 4u)
+lrv_status_t k_speckle_s16_ref(const k_speckle_params_t *p, int width, int height, int16_t *disp_q11_4,
                                void *scratch, size_t scratch_bytes);
 
 #endif

@@ -2,7 +2,7 @@
  * interpolation: one horizon-levelled pyramid row (seed 4.3) cut out of the
  * camera image.  Bit-identical to OpenCV 4's cv::warpAffine(src, dst, M,
  * size, INTER_LINEAR | WARP_INVERSE_MAP, BORDER_CONSTANT (0) or
- * BORDER_REPLICATE) for the M of k_warp_params_from_corners()
+ * BORDER_REPLICATE) for the M of k_warp_affine_params_from_corners()
  * (tests/test_host_warp.c checks it on Middlebury images).
  *
  * Coordinates.  Pixel centres are at integer coordinates, as in OpenCV:
@@ -11,8 +11,8 @@
  * where source pixel (i, j) has its centre at (i, j) (so the image covers
  * [-0.5, w - 0.5] x [-0.5, h - 0.5]).  The map is the inverse one, dst ->
  * src (OpenCV's WARP_INVERSE_MAP).  m_i are int64_t in Q31.32 (value *
- * 2^32), bounded: |m0|, |m1|, |m3|, |m4| <= K_WARP_MAX_GAIN (source pixels
- * per destination pixel) and |m2|, |m5| <= K_WARP_MAX_OFFSET pixels, so every
+ * 2^32), bounded: |m0|, |m1|, |m3|, |m4| <= K_WARP_AFFINE_MAX_GAIN (source pixels
+ * per destination pixel) and |m2|, |m5| <= K_WARP_AFFINE_MAX_OFFSET pixels, so every
  * sample position has |sx|, |sy| < 2^20 and every product below is exact in
  * int64 and in double (below 2^53).
  *
@@ -24,7 +24,7 @@
  * rounding of the Q10 coordinate to the nearest 1/32 pixel.  The two
  * roundings are lrv's (to nearest, ties away from zero); OpenCV rounds the
  * same exact values (double, exact here) with cvRound, ties to even.  The
- * two agree because k_warp_params_from_corners() makes ties impossible:
+ * two agree because k_warp_affine_params_from_corners() makes ties impossible:
  * m0 and m3 odd (an odd m0 times dx < 2^13 has at most 12 trailing zero bits,
  * a tie needs exactly 21), m1 and m4 even and m2 and m5 odd (m1 * dy + m2 is
  * odd).  (Params built otherwise still work; they may then differ from
@@ -40,13 +40,13 @@
  * which for this non-negative sum is ties away from zero; the result is
  * <= 255, no saturation needed.
  *
- * Border.  K_WARP_BORDER_ZERO: a sample outside the source reads 0 (so a
+ * Border.  K_WARP_AFFINE_BORDER_ZERO: a sample outside the source reads 0 (so a
  * destination pixel whose 2x2 support straddles the edge fades to black
- * there; cv::BORDER_CONSTANT with 0).  K_WARP_BORDER_REPLICATE: each sample
+ * there; cv::BORDER_CONSTANT with 0).  K_WARP_AFFINE_BORDER_REPLICATE: each sample
  * coordinate is clamped to the image (cv::BORDER_REPLICATE).  Pyramid rows
  * reaching past the camera image are better replicated (no artificial dark
  * edge for the contrast normalisation to amplify); zero is the default of
- * k_warp_params_from_corners only because it is OpenCV's.
+ * k_warp_affine_params_from_corners only because it is OpenCV's.
  *
  * Cost: one pass over the destination, two int64 adds per pixel plus the
  * row terms; no scratch.  Pure, no allocation, loops bounded by the
@@ -59,21 +59,21 @@
 
 #include "lrv_status.h"
 
-#define K_WARP_FRAC_BITS   32                 /* m_i are Q31.32 */
-#define K_WARP_MAX_DIM     4096               /* bound on every width and height */
-#define K_WARP_MAX_GAIN    64                 /* |m0|, |m1|, |m3|, |m4| in px/px */
-#define K_WARP_MAX_OFFSET  262144             /* |m2|, |m5| in px (2^18) */
-#define K_WARP_COORD_BITS  5                  /* bilinear fractions in 1/32 px */
+#define K_WARP_AFFINE_FRAC_BITS   32                 /* m_i are Q31.32 */
+#define K_WARP_AFFINE_MAX_DIM     4096               /* bound on every width and height */
+#define K_WARP_AFFINE_MAX_GAIN    64                 /* |m0|, |m1|, |m3|, |m4| in px/px */
+#define K_WARP_AFFINE_MAX_OFFSET  262144             /* |m2|, |m5| in px (2^18) */
+#define K_WARP_AFFINE_COORD_BITS  5                  /* bilinear fractions in 1/32 px */
 
 typedef enum {
-    K_WARP_BORDER_ZERO = 0,                   /* outside samples read 0 */
-    K_WARP_BORDER_REPLICATE = 1               /* sample coordinates clamped to the image */
-} k_warp_border_t;
+    K_WARP_AFFINE_BORDER_ZERO = 0,                   /* outside samples read 0 */
+    K_WARP_AFFINE_BORDER_REPLICATE = 1               /* sample coordinates clamped to the image */
+} k_warp_affine_border_t;
 
 typedef struct {
     int64_t m[6];                             /* inverse map dst -> src, Q31.32 (see above) */
-    k_warp_border_t border;
-} k_warp_params_t;
+    k_warp_affine_border_t border;
+} k_warp_affine_params_t;
 
 /* The map that sends the destination rectangle's corners, in pixel-edge
  * coordinates (the image covers [0, dst_w] x [0, dst_h]), to three source
@@ -88,26 +88,26 @@ typedef struct {
  *     m2 = Ax - 0.5 + 0.5 (m0 + m1),   and the same for y,
  * computed in double (+ - * / only) and rounded to Q31.32, then the parity
  * fix above (m0, m2, m3, m5 odd, m1, m4 even: a change of at most 2^-32).
- * border is set to K_WARP_BORDER_ZERO.  LRV_ERR_ARG on NULL or a non-finite
- * corner, LRV_ERR_SIZE on dst dimensions outside 1..K_WARP_MAX_DIM,
+ * border is set to K_WARP_AFFINE_BORDER_ZERO.  LRV_ERR_ARG on NULL or a non-finite
+ * corner, LRV_ERR_SIZE on dst dimensions outside 1..K_WARP_AFFINE_MAX_DIM,
  * LRV_ERR_RANGE when a coefficient exceeds its bound (p is then unchanged). */
-lrv_status_t k_warp_params_from_corners(k_warp_params_t *p, const float src_corners[3][2], int dst_w,
+lrv_status_t k_warp_affine_params_from_corners(k_warp_affine_params_t *p, const float src_corners[3][2], int dst_w,
                                         int dst_h);
 
 /* Warps: src_rgb is src_w x src_h pixels of R, G, B bytes, row-major, no
  * padding; dst_rgb gets dst_w x dst_h such pixels.  Every destination pixel
  * is written.  src and dst may not overlap.  LRV_ERR_ARG on NULL pointers or
- * an unknown border, LRV_ERR_SIZE on dimensions outside 1..K_WARP_MAX_DIM,
+ * an unknown border, LRV_ERR_SIZE on dimensions outside 1..K_WARP_AFFINE_MAX_DIM,
  * LRV_ERR_RANGE on coefficients outside their bounds (dst is then not
  * written). */
-lrv_status_t k_warp_affine_u8(const k_warp_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
+lrv_status_t k_warp_affine_u8(const k_warp_affine_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
                               int dst_w, int dst_h, uint8_t *dst_rgb);
 
 /* Float twin: the same map with m_i / 2^32 as exact doubles, no coordinate
  * quantization (sx = exact value, weights from sx - floor(sx)), the same
  * borders, the bilinear value in double rounded to nearest (half up) u8.
  * Same checks and errors. */
-lrv_status_t k_warp_affine_ref(const k_warp_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
+lrv_status_t k_warp_affine_u8_ref(const k_warp_affine_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
                                int dst_w, int dst_h, uint8_t *dst_rgb);
 
 #endif

@@ -35,10 +35,10 @@ lrv_status_t k_yuv_u8(int width, int height, const uint8_t *rgb, uint8_t *y, uin
     for (i = 0; i < n; i++) {
         const uint8_t *p = rgb + 3u * i;
         int32_t r = p[0], g = p[1], b = p[2];
-        int32_t yy = (r * K_YUV_R2Y_Q14 + g * K_YUV_G2Y_Q14 + b * K_YUV_B2Y_Q14 + HALF_Q14) >> 14;   /* >= 0 */
+        int32_t yy = (r * K_YUV_R2Y_Q1_14 + g * K_YUV_G2Y_Q1_14 + b * K_YUV_B2Y_Q1_14 + HALF_Q14) >> 14;   /* >= 0 */
         y[i] = (uint8_t)yy;
-        u[i] = chroma(b - yy, K_YUV_B2U_Q14);
-        v[i] = chroma(r - yy, K_YUV_R2V_Q14);
+        u[i] = chroma(b - yy, K_YUV_B2U_Q1_14);
+        v[i] = chroma(r - yy, K_YUV_R2V_Q1_14);
     }
     return LRV_OK;
 }
@@ -52,7 +52,7 @@ static inline uint8_t round_clamp(double x)
     return (uint8_t)(x + 0.5);
 }
 
-lrv_status_t k_yuv_ref(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v)
+lrv_status_t k_yuv_u8_ref(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v)
 {
     size_t i, n;
     lrv_status_t st = check_args(width, height, rgb, y, u, v);

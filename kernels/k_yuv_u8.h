@@ -26,11 +26,11 @@
 
 #include "lrv_status.h"
 
-#define K_YUV_R2Y_Q14 4899
-#define K_YUV_G2Y_Q14 9617
-#define K_YUV_B2Y_Q14 1868
-#define K_YUV_B2U_Q14 8061     /* 0.492 */
-#define K_YUV_R2V_Q14 14369    /* 0.877 */
+#define K_YUV_R2Y_Q1_14 4899
+#define K_YUV_G2Y_Q1_14 9617
+#define K_YUV_B2Y_Q1_14 1868
+#define K_YUV_B2U_Q1_14 8061     /* 0.492 */
+#define K_YUV_R2V_Q1_14 14369    /* 0.877 */
 #define K_YUV_MAX_DIM 16384
 
 lrv_status_t k_yuv_u8(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
@@ -39,6 +39,6 @@ lrv_status_t k_yuv_u8(int width, int height, const uint8_t *rgb, uint8_t *y, uin
  * V = 0.877283 (R - Y) + 128 in double with the unrounded Y, each rounded
  * to nearest and clamped to 0..255.  Within 1 DN of k_yuv_u8 (measured on
  * all 2^24 colours in tests/test_yuv.c).  Same errors. */
-lrv_status_t k_yuv_ref(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
+lrv_status_t k_yuv_u8_ref(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
 
 #endif

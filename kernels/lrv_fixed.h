@@ -1,7 +1,7 @@
 /* lrv_fixed.h - fixed-point formats and the helpers every kernel uses.
  *
  * Formats.  A value's C type gives its storage; its name gives its format,
- * Qm.n with n fractional bits: disp_q12_4 is an int16_t holding disparity * 16,
+ * Qm.n with n fractional bits: disp_q11_4 is an int16_t holding disparity * 16,
  * w_q1_14 an int16_t holding a weight * 16384.  The typedefs below name the
  * common pure-fraction formats.
  *
@@ -25,9 +25,9 @@
 #include <math.h>
 #include <stdint.h>
 
-typedef int8_t  lrv_q7_t;    /* Q0.7,  [-1, 1 - 2^-7]  */
-typedef int16_t lrv_q15_t;   /* Q0.15, [-1, 1 - 2^-15] */
-typedef int32_t lrv_q31_t;   /* Q0.31, [-1, 1 - 2^-31] */
+typedef int8_t  lrv_q0_7_t;    /* Q0.7,  [-1, 1 - 2^-7]  */
+typedef int16_t lrv_q0_15_t;   /* Q0.15, [-1, 1 - 2^-15] */
+typedef int32_t lrv_q0_31_t;   /* Q0.31, [-1, 1 - 2^-31] */
 
 /* ---- saturating narrowing ------------------------------------------------ */
 
@@ -164,6 +164,37 @@ static inline int32_t lrv_rshift_round_s32(int32_t x, int n)
     return lrv_sat_s64_to_s32(lrv_rshift_round_s64((int64_t)x, n));
 }
 
+/* Branch-free twins of the two above for the inner loops, with a bounded
+ * domain (the caller's accumulator bound guarantees it; state it there):
+ *   lrv_rshift_round_s32_bounded(v, n), 1 <= n <= 30, v <= INT32_MAX - 2^(n-1):
+ *     offset binary u = v + 2^31 (never negative) in uint32_t, then
+ *     floor((v + 2^(n-1) - [v < 0]) / 2^n) = ((u + 2^(n-1) - 1 + [v >= 0]) >> n)
+ *     - 2^(31-n): half up, with exact negative ties moved one step down,
+ *     i.e. away from zero.  The same value as lrv_rshift_round_s32(v, n).
+ *   lrv_rshift_round_s64_bounded(v, n), 1 <= n <= 61, |v| < 2^62: the same in
+ *     uint64_t; the same value as lrv_rshift_round_s64(v, n).
+ * No intermediate wraps inside those domains; the final unsigned to signed
+ * conversion of an in-range value is the modulo one of every lrv target. */
+static inline int32_t lrv_rshift_round_s32_bounded(int32_t v, int n)
+{
+    uint32_t u = (uint32_t)v + 0x80000000u + (((uint32_t)1 << (n - 1)) - 1u) + (uint32_t)(v >= 0);
+    return (int32_t)((u >> n) - ((uint32_t)1 << (31 - n)));
+}
+
+static inline int64_t lrv_rshift_round_s64_bounded(int64_t v, int n)
+{
+    uint64_t u = (uint64_t)v + ((uint64_t)1 << 63);
+    u = u + ((uint64_t)1 << (n - 1)) - (uint64_t)(v < 0);
+    return (int64_t)((u >> n) - ((uint64_t)1 << (63 - n)));
+}
+
+/* num / den rounded to nearest, ties away from zero (half up: both are
+ * non-negative), for den > 0 and num <= UINT64_MAX - den / 2. */
+static inline uint64_t lrv_udiv_round_u64(uint64_t num, uint64_t den)
+{
+    return (num + den / 2u) / den;
+}
+
 /* ---- Q multiply ---------------------------------------------------------- */
 
 /* (a * b) / 2^frac with the product exact in 64 bits, rounded ties away from
@@ -175,19 +206,19 @@ static inline int32_t lrv_qmul_s32(int32_t a, int32_t b, int frac)
 }
 
 /* Q15 x Q15 -> Q15, rounded and saturated: -1.0 * -1.0 = 0x7fff. */
-static inline lrv_q15_t lrv_qmul_q15(lrv_q15_t a, lrv_q15_t b)
+static inline lrv_q0_15_t lrv_qmul_q0_15(lrv_q0_15_t a, lrv_q0_15_t b)
 {
     return lrv_sat_s32_to_s16(lrv_rshift_round_s32((int32_t)a * (int32_t)b, 15));
 }
 
 /* Q7 x Q7 -> Q7, rounded and saturated. */
-static inline lrv_q7_t lrv_qmul_q7(lrv_q7_t a, lrv_q7_t b)
+static inline lrv_q0_7_t lrv_qmul_q0_7(lrv_q0_7_t a, lrv_q0_7_t b)
 {
     return lrv_sat_s32_to_s8(lrv_rshift_round_s32((int32_t)a * (int32_t)b, 7));
 }
 
 /* Q31 x Q31 -> Q31, rounded and saturated. */
-static inline lrv_q31_t lrv_qmul_q31(lrv_q31_t a, lrv_q31_t b)
+static inline lrv_q0_31_t lrv_qmul_q0_31(lrv_q0_31_t a, lrv_q0_31_t b)
 {
     return lrv_qmul_s32(a, b, 31);
 }
@@ -195,6 +226,29 @@ static inline lrv_q31_t lrv_qmul_q31(lrv_q31_t a, lrv_q31_t b)
 /* ---- conversions for references, tests and weight generators --------------
  * Float is allowed here because these run on the host or at init, never in a
  * per-pixel loop. */
+
+/* round(x) to nearest, ties away from zero, saturated to int32_t; NaN
+ * gives 0.  Comparisons and + - only (no libm, no cast of an out-of-range
+ * double, which C leaves undefined): for |x| < 2^31 the truncating cast is
+ * exact in its fraction, which then decides the rounding. */
+static inline int32_t lrv_round_f64_s32(double x)
+{
+    int32_t r;
+    double frac;
+    if (x != x)
+        return 0;
+    if (x >= 2147483647.0)
+        return INT32_MAX;
+    if (x <= -2147483648.0)
+        return INT32_MIN;
+    r = (int32_t)x;                 /* truncation toward zero, in range */
+    frac = x - (double)r;           /* exact */
+    if (frac >= 0.5)
+        r = r == INT32_MAX ? r : r + 1;
+    else if (frac <= -0.5)
+        r = r == INT32_MIN ? r : r - 1;
+    return r;
+}
 
 /* round(x * 2^frac) with ties away from zero (C's round()), saturated to
  * int32_t; NaN gives 0.  Needs -lm. */

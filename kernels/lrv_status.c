@@ -19,6 +19,7 @@ const char *lrv_status_str(lrv_status_t s)
     case LRV_ERR_CODEC:        return "codec error";
     case LRV_ERR_TIMEOUT:      return "timeout";
     case LRV_ERR_NOT_FOUND:    return "not found";
+    case LRV_ERR_UNSUPPORTED:  return "not supported by this build or cpu";
     }
     return "unknown status";
 }

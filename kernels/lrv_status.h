@@ -5,6 +5,17 @@
  * caller must still look at (end of a stream).  Platform code translates OS,
  * file, zstd and DDS errors into these at the boundary; their own error types
  * never reach src/ or kernels/.
+ *
+ * One status per kind of error, in every kernel and module:
+ *   LRV_ERR_ARG    a NULL pointer, overlapping or misaligned buffers
+ *   LRV_ERR_SIZE   a dimension, count or length out of its bounds, or a
+ *                  buffer (scratch, output capacity) too small
+ *   LRV_ERR_RANGE  a parameter or input value outside its domain (a params
+ *                  field, a shift, a probability above 1, a non-finite float)
+ *   LRV_ERR_STATE  an object used before its successful init
+ *   LRV_ERR_UNSUPPORTED  a path or feature this build or CPU does not offer
+ * A check for each kind comes in that order (ARG, SIZE, RANGE), so an
+ * argument list with several faults gives the same status everywhere.
  */
 #ifndef LRV_STATUS_H
 #define LRV_STATUS_H
@@ -24,7 +35,8 @@ typedef enum {
     LRV_ERR_UNKNOWN_TYPE = -10,  /* a well-formed item of a type this code does not know */
     LRV_ERR_CODEC        = -11,  /* compression or decompression failed */
     LRV_ERR_TIMEOUT      = -12,  /* a bounded wait ran out */
-    LRV_ERR_NOT_FOUND    = -13   /* a named thing does not exist */
+    LRV_ERR_NOT_FOUND    = -13,  /* a named thing does not exist */
+    LRV_ERR_UNSUPPORTED  = -14   /* this build or CPU cannot do it (a SIMD path it does not offer) */
 } lrv_status_t;
 
 /* Short, static, human-readable name of a status ("crc mismatch").  Never NULL. */

@@ -62,7 +62,7 @@ void pyr_cfg_default(pyr_cfg_t *cfg)
     cfg->cam.height = 384;
     cfg->far_m = 200.0f;
     cfg->min_support = 0.5f;
-    cfg->cnorm_sigma = K_CNORM_SIGMA;
+    cfg->cnorm_sigma = K_CONTRAST_NORM_SIGMA;
 }
 
 const char *pyr_cfg_check(const pyr_cfg_t *c)
@@ -345,7 +345,7 @@ static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const 
     const int W = s->cfg.cam.width, H = s->cfg.cam.height;
     float corners[3][2];
     double p[2];
-    k_warp_params_t wp;
+    k_warp_affine_params_t wp;
     lrv_status_t st;
     int16_t *out = s->yuv[k];
     int r, x;
@@ -358,9 +358,9 @@ static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const 
     map_pt(rm, 0.0, PYR_ROW_H + PYR_CN_MARGIN, p);
     corners[2][0] = (float)p[0];
     corners[2][1] = (float)p[1];
-    st = k_warp_params_from_corners(&wp, (const float(*)[2])corners, w, PYR_WARP_H);
+    st = k_warp_affine_params_from_corners(&wp, (const float(*)[2])corners, w, PYR_WARP_H);
     if (st != LRV_OK) return st;
-    wp.border = K_WARP_BORDER_REPLICATE;
+    wp.border = K_WARP_AFFINE_BORDER_REPLICATE;
     st = k_warp_affine_u8(&wp, W, H, rgb, w, PYR_WARP_H, s->rgb);
     if (st != LRV_OK) return st;
     st = k_yuv_u8(w, PYR_WARP_H, s->rgb, s->y, s->u, s->v);

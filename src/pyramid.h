@@ -7,7 +7,7 @@
  *
  * Coordinates.  Image points here are in pixel-edge coordinates (the image
  * covers [0, width] x [0, height]; pixel (i, j) covers [i, i+1] x [j, j+1]),
- * the convention of k_warp_params_from_corners; the rig's cx, cy are in
+ * the convention of k_warp_affine_params_from_corners; the rig's cx, cy are in
  * pixel-centre coordinates (pixel (i, j) centred on (i, j)), as everywhere in
  * lrv, so a pixel-edge point (u, v) is the ray ((u - 0.5 - cx) / fx,
  * (v - 0.5 - cy) / fy, 1) in the camera frame (x right, y down, z forward).
@@ -55,7 +55,7 @@
  * image, is reported, and below cfg.min_support the row is flagged
  * PYR_ROW_OFF_IMAGE.  Windows get the same flag from their own support.
  *
- * Per row, pixels: k_warp_affine_u8 (bilinear, K_WARP_BORDER_REPLICATE) of
+ * Per row, pixels: k_warp_affine_u8 (bilinear, K_WARP_AFFINE_BORDER_REPLICATE) of
  * the row plus a margin of PYR_CN_MARGIN = 8 pyramid rows above and below
  * (28 x W_k, the same map extended), k_yuv_u8, k_contrast_norm_u8 of the
  * 28-row Y (so the 16x16 neighbourhood of the row's edge pixels is real
@@ -153,7 +153,7 @@ typedef struct {
     sup_cam_t cam;        /* the rig (baseline unused); width x height is the image size */
     float far_m;          /* range cap of ground points, 10..10000 (default 200) */
     float min_support;    /* rows and windows with less image support are flagged, 0..1 (default 0.5) */
-    float cnorm_sigma;    /* contrast-normalisation kernel sigma, px (default K_CNORM_SIGMA) */
+    float cnorm_sigma;    /* contrast-normalisation kernel sigma, px (default K_CONTRAST_NORM_SIGMA) */
 } pyr_cfg_t;
 
 /* Defaults: 512x384, far_m 200, min_support 0.5, cnorm_sigma 3; cam's
@@ -199,7 +199,7 @@ typedef struct {
     pyr_cfg_t cfg;
     int ready;                  /* pyr_init succeeded */
     int valid;                  /* the last pyr_step succeeded */
-    k_cnorm_params_t cn;
+    k_contrast_norm_params_t cn;
     pyr_out_t last;
     int16_t yuv[PYR_ROWS][PYR_ROW_YUV_MAX];
     pyr_window_t win[PYR_MAX_WINDOWS];

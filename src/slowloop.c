@@ -14,8 +14,8 @@ void sl_cfg_default(sl_cfg_t *cfg)
     sup_cfg_default(&cfg->sup);
     pyr_cfg_default(&cfg->pyr);
     cfg->features = SL_FEATURES_CONV;
-    cfg->sgd.lr_q31 = INT32_C(1) << 27;       /* 2^-4 (tuned on training worlds, slowloop.h) */
-    cfg->sgd.decay_q31 = INT32_C(1) << 15;    /* 2^-16 */
+    cfg->sgd.lr_q0_31 = INT32_C(1) << 27;       /* 2^-4 (tuned on training worlds, slowloop.h) */
+    cfg->sgd.decay_q0_31 = INT32_C(1) << 15;    /* 2^-16 */
     cfg->fixed_w0 = 0;
     cfg->ring_cap = SL_RING_CAP;
     cfg->expire_frames = SL_EXPIRE_FRAMES;
@@ -32,8 +32,8 @@ const char *sl_cfg_check(const sl_cfg_t *cfg)
     if (cfg->features == SL_FEATURES_CONV && !cfg->conv) return "conv";
     if (cfg->features == SL_FEATURES_RBF && !cfg->rbf) return "rbf";
     if (!cfg->w0) return "w0";
-    if (cfg->sgd.lr_q31 < 0) return "sgd.lr_q31";
-    if (cfg->sgd.decay_q31 < 0) return "sgd.decay_q31";
+    if (cfg->sgd.lr_q0_31 < 0) return "sgd.lr_q0_31";
+    if (cfg->sgd.decay_q0_31 < 0) return "sgd.decay_q0_31";
     if (cfg->fixed_w0 != 0 && cfg->fixed_w0 != 1) return "fixed_w0";
     if (cfg->ring_cap < 1 || cfg->ring_cap > SL_RING_CAP) return "ring_cap";
     if (cfg->expire_frames < 1 || cfg->expire_frames > SL_MAX_EXPIRE) return "expire_frames";
@@ -72,7 +72,7 @@ lrv_status_t sl_init(sl_state_t *s, const sl_cfg_t *cfg)
         s->ring[c].head = 0;
         s->ring[c].count = 0;
     }
-    s->conf_q16 = 0;
+    s->conf_uq0_16 = 0;
     s->conf_frame = -1;
     s->conf_samples = 0;
     s->ready = 1;
@@ -119,8 +119,8 @@ static void ring_push(sl_state_t *s, int cls, const int16_t *x, const sup_label_
         r->count++;
     }
     memcpy(d->x, x, sizeof d->x);
-    memcpy(d->p_q15, lb->p_q15, sizeof d->p_q15);
-    d->t_q16 = cls == SUP_GROUND ? 2u * lb->g_q15 : cls == SUP_OBSTACLE ? 2u * lb->o_q15 : K_LOGREG_ONE_Q16;
+    memcpy(d->p_uq1_15, lb->p_uq1_15, sizeof d->p_uq1_15);
+    d->t_uq1_16 = cls == SUP_GROUND ? 2u * lb->g_uq1_15 : cls == SUP_OBSTACLE ? 2u * lb->o_uq1_15 : K_LOGREG_ONE_UQ1_16;
     d->frame = s->frame;
     d->label = (uint8_t)cls;
 }
@@ -179,7 +179,7 @@ lrv_status_t sl_features(sl_state_t *s)
             return LRV_ERR_STATE;
         if (s->cfg.features == SL_FEATURES_CONV) {
             int n_out = 0;
-            const size_t need = k_convfeat_get_buffer_size(w);
+            const size_t need = k_convfeat_s16_get_buffer_size(w);
             if (need == 0 || need > sizeof s->conv_scratch) return LRV_ERR_SIZE;
             const lrv_status_t st = k_convfeat_s16(s->cfg.conv, w, yuv, s->conv_scratch, sizeof s->conv_scratch,
                                                    &s->feat[row->first_window][0], &n_out);
@@ -240,14 +240,14 @@ lrv_status_t sl_train(sl_state_t *s, int32_t *n_samples)
         } else {
             uint32_t t[K_LOGREG_CLASSES];
             uint8_t mask = 0;
-            st = k_logreg_target(lab, sm->t_q16, t, &mask);
+            st = k_logreg_target(lab, sm->t_uq1_16, t, &mask);
             if (st == LRV_OK) st = k_logreg_sgd_s16(&s->cfg.sgd, &s->w0, sm->x, t, mask, &s->w, p);
         }
         if (st != LRV_OK) return st;
         correct += argmax5(p) == lab;
     }
     if (total > 0) {
-        s->conf_q16 = (uint16_t)(((int64_t)correct * 65535 + total / 2) / total);
+        s->conf_uq0_16 = (uint16_t)(((int64_t)correct * 65535 + total / 2) / total);
         s->conf_frame = s->frame;
     }
     s->conf_samples = total;
@@ -274,7 +274,7 @@ lrv_status_t sl_classify(sl_state_t *s, sl_out_t *out)
         o->xyz[0] = g[0];
         o->xyz[1] = g[1];
         o->xyz[2] = g[2];
-        memcpy(o->p_q16, s->p[i], sizeof o->p_q16);
+        memcpy(o->p_uq0_16, s->p[i], sizeof o->p_uq0_16);
         o->cls = (uint8_t)cls;
         o->label = s->lab[i].cls;
         o->used_ground = (uint8_t)lethal;
@@ -398,7 +398,7 @@ lrv_status_t sl_step(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
     }
     for (int c = 0; c < SUP_CLASSES; c++) out->n_live[c] = s->ring[c].count;
     out->conf_samples = s->conf_samples;
-    out->conf_q16 = s->conf_q16;
+    out->conf_uq0_16 = s->conf_uq0_16;
     out->conf_frame = s->conf_frame;
     s->frame++;
     return st;

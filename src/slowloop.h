@@ -68,7 +68,7 @@
  * `centre` (the ground patch the window shows).  Both lie on the pyramid's
  * plane; far/no-ground windows carry the pyramid's flags.
  *
- * Learning confidence (out->conf_q16, Q0.16, 0..65535): the share of the
+ * Learning confidence (out->conf_uq0_16, Q0.16, 0..65535): the share of the
  * last epoch's samples whose forward pass (taken by k_logreg_sgd_s16 just
  * before its update) has its argmax on the sample's label, 65535 for all;
  * seed 4.6's loss needs a log, which flight code must not take.  With
@@ -112,7 +112,7 @@
 #define SL_MAX_EXPIRE      1000               /* bound on cfg.expire_frames */
 #define SL_MAX_POINTS      PYR_MAX_WINDOWS    /* 854 */
 #define SL_FEATURES        K_LOGREG_FEATURES  /* 100 */
-#define SL_CONV_SCRATCH    K_CONVFEAT_SCRATCH_BYTES(PYR_MAX_W)
+#define SL_CONV_SCRATCH    K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W)
 
 typedef enum { SL_FEATURES_CONV = 0, SL_FEATURES_RBF = 1 } sl_features_t;
 
@@ -121,7 +121,7 @@ typedef struct {
     pyr_cfg_t pyr;                   /* pyramid; its cam is replaced by sup.cam */
     int features;                    /* sl_features_t */
     const k_convfeat_weights_t *conv;   /* required for SL_FEATURES_CONV */
-    const k_rbf_model_t *rbf;           /* required for SL_FEATURES_RBF (built by k_rbf_u8_init) */
+    const k_rbf_model_t *rbf;           /* required for SL_FEATURES_RBF (built by k_rbf_model_init) */
     const k_logreg_weights_t *w0;       /* default weights, required; copied */
     k_logreg_sgd_t sgd;              /* learning rate and decay toward W0 per sample */
     int fixed_w0;                    /* 1: weights stay W0, no training */
@@ -154,8 +154,8 @@ const char *sl_cfg_check(const sl_cfg_t *cfg);
 
 typedef struct {
     int16_t x[SL_FEATURES];          /* Q1.14 */
-    uint16_t p_q15[SUP_CLASSES];     /* supervisor's p vector */
-    uint32_t t_q16;                  /* positive target: the rule output of the label, Q0.16 */
+    uint16_t p_uq1_15[SUP_CLASSES];     /* supervisor's p vector */
+    uint32_t t_uq1_16;                  /* positive target: the rule output of the label, Q0.16 */
     int32_t frame;                   /* frame it was added */
     uint8_t label;                   /* sup_class_t, 1..5 */
 } sl_sample_t;
@@ -168,7 +168,7 @@ typedef struct {
 
 typedef struct {
     float xyz[3];                    /* body m: ground or centre, see above */
-    uint16_t p_q16[K_LOGREG_CLASSES];/* likelihoods, Q0.16 */
+    uint16_t p_uq0_16[K_LOGREG_CLASSES];/* likelihoods, Q0.16 */
     uint8_t cls;                     /* classified, sup_class_t 1..5 */
     uint8_t label;                   /* supervisor's label this frame, SUP_NONE if none */
     uint8_t used_ground;             /* 1: xyz is the footline point, 0: the centre point */
@@ -195,7 +195,7 @@ typedef struct {
     int32_t n_expired;               /* samples expired at the start of this frame */
     int32_t n_live[SUP_CLASSES];     /* live samples per class after adding */
     int32_t conf_samples;            /* samples of this frame's epoch (0: none ran) */
-    uint16_t conf_q16;               /* learning confidence, Q0.16 */
+    uint16_t conf_uq0_16;               /* learning confidence, Q0.16 */
     int32_t conf_frame;              /* frame the confidence is from, -1 none yet */
     int n_points;                    /* = the pyramid's window count */
     sl_point_t pts[SL_MAX_POINTS];
@@ -220,7 +220,7 @@ typedef struct {
     sup_label_t lab[SL_MAX_POINTS];
     uint16_t p[SL_MAX_POINTS][K_LOGREG_CLASSES];
     sl_ring_t ring[SUP_CLASSES];
-    uint16_t conf_q16;
+    uint16_t conf_uq0_16;
     int32_t conf_frame, conf_samples;
     uint32_t conv_scratch[(SL_CONV_SCRATCH + 3) / 4];
     uint8_t y8[PYR_ROW_H * PYR_MAX_W], u8[PYR_ROW_H * PYR_MAX_W], v8[PYR_ROW_H * PYR_MAX_W];

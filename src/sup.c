@@ -50,7 +50,7 @@ void sup_cfg_default(sup_cfg_t *cfg)
     cfg->region_min_points = 25;
     cfg->foot_cell = 4;
     cfg->foot_min_per_px = 2 * 16;     /* 2 projected points per pixel of the cell */
-    cfg->min_cover_q15 = 13107;        /* 0.4 */
+    cfg->min_cover_uq1_15 = 13107;        /* 0.4 */
 }
 
 const char *sup_cfg_check(const sup_cfg_t *c)
@@ -84,7 +84,7 @@ const char *sup_cfg_check(const sup_cfg_t *c)
         return "moments thresholds: need low_mean <= high_mean and 0 <= low_var <= high_var";
     if (c->foot_cell < 2 || c->foot_cell > SUP_FOOT_CELL_MAX) return "foot_cell outside 2..8";
     if (c->foot_min_per_px < 1) return "foot_min_per_px below 1";
-    if (c->min_cover_q15 < 0 || c->min_cover_q15 > 32768) return "min_cover_q15 outside 0..32768";
+    if (c->min_cover_uq1_15 < 0 || c->min_cover_uq1_15 > 32768) return "min_cover_uq1_15 outside 0..32768";
     return NULL;
 }
 
@@ -100,10 +100,10 @@ lrv_status_t sup_init(sup_state_t *s, const sup_cfg_t *cfg)
     if (sup_cfg_check(cfg)) return LRV_ERR_RANGE;
     s->ready = 0;
     s->cfg = *cfg;
-    if (k_sad_stereo_get_buffer_size(&cfg->stereo, cfg->cam.width, cfg->cam.height) > sizeof s->stereo_scratch)
+    if (k_sad_stereo_u8_get_buffer_size(&cfg->stereo, cfg->cam.width, cfg->cam.height) > sizeof s->stereo_scratch)
         return LRV_ERR_SIZE;
     const sup_cam_t *c = &cfg->cam;
-    lrv_status_t st = k_points_params_init(&s->pts_params, c->width, c->height, c->fx, c->fy, c->cx, c->cy,
+    lrv_status_t st = k_disp_to_points_params_init(&s->pts_params, c->width, c->height, c->fx, c->fy, c->cx, c->cy,
                                            c->baseline_m, c->R_body_cam, c->t_body_cam, cfg->max_range_m);
     if (st != LRV_OK) return st;
     st = gp_init(&s->gp, &cfg->planes);
@@ -111,12 +111,12 @@ lrv_status_t sup_init(sup_state_t *s, const sup_cfg_t *cfg)
     /* body -> camera for the footline projection: transpose of R, Q14 */
     for (int r = 0; r < 3; r++)
         for (int k = 0; k < 3; k++)
-            s->Rt_q14[r * 3 + k] = (int16_t)round_q(c->R_body_cam[k * 3 + r], 16384.0);
+            s->Rt_q1_14[r * 3 + k] = (int16_t)round_q(c->R_body_cam[k * 3 + r], 16384.0);
     for (int k = 0; k < 3; k++) s->t_mm[k] = round_q(c->t_body_cam[k], 1000.0);
-    s->fx_q8 = round_q(c->fx, 256.0);
-    s->fy_q8 = round_q(c->fy, 256.0);
-    s->cx_q8 = round_q(c->cx, 256.0);
-    s->cy_q8 = round_q(c->cy, 256.0);
+    s->fx_q15_8 = round_q(c->fx, 256.0);
+    s->fy_q15_8 = round_q(c->fy, 256.0);
+    s->cx_q15_8 = round_q(c->cx, 256.0);
+    s->cy_q15_8 = round_q(c->cy, 256.0);
     s->foot_cw = (c->width + cfg->foot_cell - 1) / cfg->foot_cell;
     s->foot_ch = (c->height + cfg->foot_cell - 1) / cfg->foot_cell;
     s->taps.n = 0;
@@ -130,7 +130,7 @@ static void planes_to_fixed(sup_state_t *s)
 {
     for (int k = 0; k < s->planes.n_planes; k++) {
         const k_plane_t *p = &s->planes.planes[k].plane;
-        for (int i = 0; i < 3; i++) s->plane_n_q14[k][i] = round_q(p->n[i], 16384.0);
+        for (int i = 0; i < 3; i++) s->plane_n_q1_14[k][i] = round_q(p->n[i], 16384.0);
         s->plane_d_mm[k] = round_q(p->d, 1000.0);
     }
 }
@@ -223,19 +223,19 @@ static void footlines(sup_state_t *s, sup_out_t *out)
         int32_t foot[3];
         for (int a = 0; a < 3; a++) {
             const int32_t p = s->xyz[3 * i + a];
-            foot[a] = p - (int32_t)lrv_rshift_round_s64((int64_t)d * s->plane_n_q14[k][a], 14) - s->t_mm[a];
+            foot[a] = p - (int32_t)lrv_rshift_round_s64((int64_t)d * s->plane_n_q1_14[k][a], 14) - s->t_mm[a];
         }
         int64_t cam[3];
         for (int r = 0; r < 3; r++) {
             int64_t acc = 0;
-            for (int a = 0; a < 3; a++) acc += (int64_t)s->Rt_q14[r * 3 + a] * foot[a];
+            for (int a = 0; a < 3; a++) acc += (int64_t)s->Rt_q1_14[r * 3 + a] * foot[a];
             cam[r] = lrv_rshift_round_s64(acc, 14);
         }
         if (cam[2] < 300) continue;            /* foot behind or at the camera */
-        const int64_t u_q8 = s->cx_q8 + (s->fx_q8 * cam[0]) / cam[2];
-        const int64_t v_q8 = s->cy_q8 + (s->fy_q8 * cam[1]) / cam[2];
-        if (u_q8 < 0 || v_q8 < 0) continue;
-        const int64_t u = u_q8 >> 8, v = v_q8 >> 8;
+        const int64_t u_q15_8 = s->cx_q15_8 + (s->fx_q15_8 * cam[0]) / cam[2];
+        const int64_t v_q15_8 = s->cy_q15_8 + (s->fy_q15_8 * cam[1]) / cam[2];
+        if (u_q15_8 < 0 || v_q15_8 < 0) continue;
+        const int64_t u = u_q15_8 >> 8, v = v_q15_8 >> 8;
         if (u >= w || v >= h) continue;
         uint16_t *cnt = &s->foot_count[(v / cell) * cw + u / cell];
         if (*cnt < UINT16_MAX) (*cnt)++;
@@ -261,7 +261,7 @@ static void footlines(sup_state_t *s, sup_out_t *out)
 static int32_t dist_to(const sup_state_t *s, int32_t i, int k)
 {
     int64_t acc = 0;
-    for (int a = 0; a < 3; a++) acc += (int64_t)s->plane_n_q14[k][a] * s->xyz[3 * i + a];
+    for (int a = 0; a < 3; a++) acc += (int64_t)s->plane_n_q1_14[k][a] * s->xyz[3 * i + a];
     return (int32_t)lrv_rshift_round_s64(acc, 14) + s->plane_d_mm[k];
 }
 
@@ -300,7 +300,7 @@ static int keep_facets(sup_state_t *s)
     for (int k = 0; k < s->planes.n_planes; k++) {
         if (!kept[k]) continue;
         s->planes.planes[n] = s->planes.planes[k];
-        for (int a = 0; a < 3; a++) s->plane_n_q14[n][a] = s->plane_n_q14[k][a];
+        for (int a = 0; a < 3; a++) s->plane_n_q1_14[n][a] = s->plane_n_q1_14[k][a];
         s->plane_d_mm[n] = s->plane_d_mm[k];
         n++;
     }

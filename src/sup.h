@@ -19,7 +19,7 @@
  *  - G and O are fractions of the window's point weight (sum over pixels with
  *    a stereo point), so sparse stereo does not turn ground into "nothing";
  *    cover is the share of the window's weight that has points, and a window
- *    with cover < min_cover_q15 gets no label.
+ *    with cover < min_cover_uq1_15 gets no label.
  *  - F is the Gaussian-weighted share of the window's columns that have a
  *    footline cell within the central half of its height ("footline points
  *    centred in the window").
@@ -113,7 +113,7 @@ typedef struct {
     int32_t region_min_points;  /* a region with fewer points is left alone */
     int foot_cell;              /* footline cell side, px */
     int32_t foot_min_per_px;    /* projected obstacle points per cell pixel to be a footline cell, Q4 */
-    int32_t min_cover_q15;      /* a window needs this share of its weight with points */
+    int32_t min_cover_uq1_15;      /* a window needs this share of its weight with points */
 } sup_cfg_t;
 
 /* Defaults for the 512x384 long-range eye; cam must be filled in. */
@@ -126,9 +126,9 @@ typedef struct {
 typedef struct {
     sup_rect_t rect;
     uint8_t cls;                /* sup_class_t */
-    uint16_t p_q15[SUP_CLASSES];/* probability vector, sums to 32768 when cls != SUP_NONE */
-    uint16_t g_q15, f_q15, o_q15;   /* the window's G, F, O (Q15 fractions) */
-    uint16_t cover_q15;         /* share of the window's weight that has stereo points */
+    uint16_t p_uq1_15[SUP_CLASSES];/* probability vector, sums to 32768 when cls != SUP_NONE */
+    uint16_t g_uq1_15, f_uq1_15, o_uq1_15;   /* the window's G, F, O (Q15 fractions) */
+    uint16_t cover_uq1_15;         /* share of the window's weight that has stereo points */
 } sup_label_t;
 
 /* A window of the default grid: its rectangle, the pyramid band whose size it
@@ -168,17 +168,17 @@ typedef struct {
 typedef struct {
     sup_cfg_t cfg;
     int ready;
-    k_points_params_t pts_params;
+    k_disp_to_points_params_t pts_params;
     gp_state_t gp;
     /* per-frame results, valid until the next sup_step */
     int supervised;
     gp_result_t planes;
-    int32_t plane_n_q14[GP_MAX_PLANES][3];
+    int32_t plane_n_q1_14[GP_MAX_PLANES][3];
     int32_t plane_d_mm[GP_MAX_PLANES];
     int32_t plane_rmin_mm[GP_MAX_PLANES], plane_rmax_mm[GP_MAX_PLANES];   /* where each plane applies */
     int32_t n_points;
     uint8_t gray_l[SUP_MAX_PIX], gray_r[SUP_MAX_PIX];
-    int16_t disp[SUP_MAX_PIX];              /* disp_q12_4 */
+    int16_t disp[SUP_MAX_PIX];              /* disp_q11_4 */
     int16_t xyz[SUP_MAX_PIX * 3];           /* body mm */
     int32_t pix_of[SUP_MAX_PIX];            /* point -> pixel */
     int32_t pt_of_px[SUP_MAX_PIX];          /* pixel -> point, -1 none */
@@ -191,11 +191,11 @@ typedef struct {
     uint16_t foot_count[(SUP_MAX_W / 2) * (SUP_MAX_H / 2)];
     uint8_t foot_cell[(SUP_MAX_W / 2) * (SUP_MAX_H / 2)];
     int foot_cw, foot_ch;                   /* footline cell grid size */
-    int16_t Rt_q14[9];                      /* body -> camera */
+    int16_t Rt_q1_14[9];                      /* body -> camera */
     int32_t t_mm[3];
-    int64_t fx_q8, fy_q8, cx_q8, cy_q8;
+    int64_t fx_q15_8, fy_q15_8, cx_q15_8, cy_q15_8;
     sup_taps_cache_t taps;
-    uint8_t stereo_scratch[K_SAD_STEREO_SCRATCH_BYTES(SUP_MAX_W, SUP_MAX_H, SUP_MAX_DISP, SUP_MAX_BLOCK)];
+    uint8_t stereo_scratch[K_SAD_STEREO_U8_BUFFER_SIZE(SUP_MAX_W, SUP_MAX_H, SUP_MAX_DISP, SUP_MAX_BLOCK)];
 } sup_state_t;
 
 /* Validates cfg (LRV_ERR_ARG / LRV_ERR_RANGE naming nothing but the status;

@@ -52,14 +52,14 @@ static const uint16_t *taps_for(sup_state_t *s, int len, int spare)
     for (int i = 0; i < c->n; i++)
         if (c->len[i] == len) return c->taps[i];
     uint16_t *t = c->n < SUP_TAPS_CACHE ? c->taps[c->n] : c->spare[spare];
-    if (k_gauss_taps_q15(len, (float)len * 0.25f, t) != LRV_OK) return NULL;
+    if (k_gauss_taps_u16(len, (float)len * 0.25f, t) != LRV_OK) return NULL;
     if (c->n < SUP_TAPS_CACHE) c->len[c->n++] = (int16_t)len;
     return t;
 }
 
-/* x_q15 > num/den, exactly */
-static int gt(int32_t x_q15, int num, int den) { return (int64_t)x_q15 * den > (int64_t)num * 32768; }
-static int lt(int32_t x_q15, int num, int den) { return (int64_t)x_q15 * den < (int64_t)num * 32768; }
+/* x_uq1_15 > num/den, exactly */
+static int gt(int32_t x_uq1_15, int num, int den) { return (int64_t)x_uq1_15 * den > (int64_t)num * 32768; }
+static int lt(int32_t x_uq1_15, int num, int den) { return (int64_t)x_uq1_15 * den < (int64_t)num * 32768; }
 
 /* F of a window: Gaussian weight of its columns that have a footline cell in
  * the central half of its rows. */
@@ -88,20 +88,20 @@ static int32_t footline_share(const sup_state_t *s, const sup_rect_t *r, const u
 
 static void apply_rules(const sup_cfg_t *cfg, int32_t g_raw, int32_t f, int32_t o_raw, sup_label_t *lb)
 {
-    memset(lb->p_q15, 0, sizeof lb->p_q15);
+    memset(lb->p_uq1_15, 0, sizeof lb->p_uq1_15);
     lb->cls = SUP_NONE;
     const int32_t cover = g_raw + o_raw;
-    lb->cover_q15 = (uint16_t)(cover > 32768 ? 32768 : cover);
-    lb->f_q15 = (uint16_t)f;
-    if (cover <= 0 || cover < cfg->min_cover_q15) {
-        lb->g_q15 = lb->o_q15 = 0;
+    lb->cover_uq1_15 = (uint16_t)(cover > 32768 ? 32768 : cover);
+    lb->f_uq1_15 = (uint16_t)f;
+    if (cover <= 0 || cover < cfg->min_cover_uq1_15) {
+        lb->g_uq1_15 = lb->o_uq1_15 = 0;
         return;
     }
     /* G and O as shares of the window's point weight, rounded */
     const int32_t g = (int32_t)(((int64_t)g_raw * 32768 + cover / 2) / cover);
     const int32_t o = 32768 - g;
-    lb->g_q15 = (uint16_t)g;
-    lb->o_q15 = (uint16_t)o;
+    lb->g_uq1_15 = (uint16_t)g;
+    lb->o_uq1_15 = (uint16_t)o;
     int32_t y[SUP_CLASSES + 1] = { 0 };
     if (gt(g, 8, 10) && lt(o, 1, 10) && lt(f, 1, 100)) y[SUP_SUPER_GROUND] = 32768;
     if (gt(g, 4, 10) && lt(f, 1, 10)) y[SUP_GROUND] = g;
@@ -122,10 +122,10 @@ static void apply_rules(const sup_cfg_t *cfg, int32_t g_raw, int32_t f, int32_t 
     lb->cls = (uint8_t)best;
     int32_t total = 0;
     for (int c = 1; c <= SUP_CLASSES; c++) {
-        lb->p_q15[c - 1] = (uint16_t)(((int64_t)y[c] * 32768 + sum / 2) / sum);
-        total += lb->p_q15[c - 1];
+        lb->p_uq1_15[c - 1] = (uint16_t)(((int64_t)y[c] * 32768 + sum / 2) / sum);
+        total += lb->p_uq1_15[c - 1];
     }
-    lb->p_q15[best - 1] = (uint16_t)(lb->p_q15[best - 1] + (32768 - total));   /* exact sum */
+    lb->p_uq1_15[best - 1] = (uint16_t)(lb->p_uq1_15[best - 1] + (32768 - total));   /* exact sum */
 }
 
 lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, sup_label_t *labels)

@@ -6,7 +6,7 @@
  * two best W0 logits are within 0.001 is passed over), as int16 Q5.10
  * [3][12][25]; their features by k_convfeat_s16 with lrv_conv_sup (this
  * script's integer model, equal to lrv-dataset --features-conv), Q1.14; their
- * features by the float model (k_convfeat_ref with golden_conv_ref_weights, in
+ * features by the float model (k_convfeat_s16_ref with golden_conv_ref_weights, in
  * float64, rounded to float); the float weights themselves; the W0 logits
  * (sum w x + b with lrv_w0_conv's Q8.23 values, float64) and their arg-max.
  *

@@ -10,13 +10,13 @@
  *   give exactly the features the script computed (its integer model of
  *   the kernel, which it checked against lrv-dataset --features-conv on
  *   every labelled window), alone (row_w 25) and inside a wider row;
- * - k_convfeat_ref with the trained float weights gives the script's float
+ * - k_convfeat_s16_ref with the trained float weights gives the script's float
  *   model features (to float rounding), and the fixed-point features are
  *   within GOLDEN_CONV_REF_MAX_ERR of them (the largest error the script
  *   measured over the whole validation split, rounded up), that bound
  *   within CW_MAX_ERR_BOUND, their mean error within CW_MEAN_ERR_BOUND, and
  *   W0's decision changes on at most CW_CHANGED_BOUND of the windows;
- * - k_convfeat_ref with the stored weights as reals (int / 2^frac) is
+ * - k_convfeat_s16_ref with the stored weights as reals (int / 2^frac) is
  *   within the kernel's own rounding bound, derived from the weights;
  * - the weights are sane: scales in range and used (the largest tap fills
  *   int8), biases within K_CONVFEAT_BIAS_MAX, every kernel alive, and the
@@ -66,7 +66,7 @@
 #define NF K_CONVFEAT_FEATURES
 #define WIN_LEN (K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W)
 
-static int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
+static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
 
 /* round(x), ties away from zero, exact for |x| < 2^52 */
 static double round_away(double x)
@@ -167,7 +167,7 @@ static void test_conv_weights_in_row(void **state)
 {
     enum { RW = 57 };   /* N_OUT = 9 */
     static int16_t row[K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * RW];
-    static int16_t rscratch[K_CONVFEAT_SCRATCH_BYTES(RW) / sizeof(int16_t)];
+    static int16_t rscratch[K_CONVFEAT_S16_BUFFER_SIZE(RW) / sizeof(int16_t)];
     static int16_t f[K_CONVFEAT_N_OUT(RW) * NF];
     int k, c, r, x, n;
     (void)state;
@@ -198,7 +198,7 @@ static void test_conv_weights_vs_ref(void **state)
         float f[NF];
         for (i = 0; i < WIN_LEN; i++)
             xf[i] = (float)golden_conv_windows[k][i] / 1024.0f;   /* Q5.10, exact */
-        assert_int_equal(k_convfeat_ref(&golden_conv_ref_weights, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16_ref(&golden_conv_ref_weights, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
         assert_int_equal(n, 1);
         for (i = 0; i < NF; i++) {
             const double dm = fabs((double)f[i] - (double)golden_conv_ref_features[k][i]);
@@ -206,7 +206,7 @@ static void test_conv_weights_vs_ref(void **state)
             assert_true(isfinite(f[i]) && f[i] >= -1.0f && f[i] <= 1.0f);
             /* the script's float64 PyTorch model and the C twin: the same sums in another order */
             if (dm > 1e-6)
-                fail_msg("window %d feature %d: k_convfeat_ref %.9g, script %.9g", k, i, (double)f[i],
+                fail_msg("window %d feature %d: k_convfeat_s16_ref %.9g, script %.9g", k, i, (double)f[i],
                          (double)golden_conv_ref_features[k][i]);
             if (dq > GOLDEN_CONV_REF_MAX_ERR)
                 fail_msg("window %d feature %d: fixed %.6f, float %.6f, error %.6f > %.6f", k, i,
@@ -215,12 +215,12 @@ static void test_conv_weights_vs_ref(void **state)
             worst_model = dm > worst_model ? dm : worst_model;
         }
     }
-    print_message("fixed vs float: max %.6f (bound %.6f); k_convfeat_ref vs the script's model: max %.3g\n", worst,
+    print_message("fixed vs float: max %.6f (bound %.6f); k_convfeat_s16_ref vs the script's model: max %.3g\n", worst,
                   GOLDEN_CONV_REF_MAX_ERR, worst_model);
     assert_true(worst > 0.0);   /* the quantised weights are not the float ones: a zero would mean no test */
 }
 
-/* k_convfeat_ref with the stored weights themselves as reals (int / 2^frac,
+/* k_convfeat_s16_ref with the stored weights themselves as reals (int / 2^frac,
  * exact in float: the script checks the biases fit 24 bits): the kernel then
  * differs only by its own rounding.  Each pooled value is rounded once
  * (<= 2^-15; hardtanh and max are 1-Lipschitz), and that error reaches
@@ -259,7 +259,7 @@ static void test_conv_weights_vs_ref_stored(void **state)
         float f[NF];
         for (i = 0; i < WIN_LEN; i++)
             xf[i] = (float)golden_conv_windows[k][i] / 1024.0f;
-        assert_int_equal(k_convfeat_ref(&dq, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16_ref(&dq, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
         for (o = 0; o < NF; o++) {
             const double d = fabs((double)golden_conv_features[k][o] / 16384.0 - (double)f[o]);
             if (d > bound[o])
@@ -275,7 +275,7 @@ static void test_conv_weights_vs_ref_stored(void **state)
 
 static void test_w0_conv_on_golden(void **state)
 {
-    static k_logreg_ref_weights_t rw;
+    static k_logreg_weights_ref_t rw;
     int k, c, j;
     (void)state;
     for (c = 0; c < K_LOGREG_CLASSES; c++) {
@@ -306,7 +306,7 @@ static void test_w0_conv_on_golden(void **state)
          * so summation order cannot swap them */
         assert_int_equal(best, golden_w0_argmax[k]);
         assert_int_equal(k_logreg_forward_s16(&CW_W0, golden_conv_features[k], p), LRV_OK);
-        assert_int_equal(k_logreg_forward_ref(&rw, x, pr), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, x, pr), LRV_OK);
         for (c = 0; c < K_LOGREG_CLASSES; c++) {
             assert_true(isfinite(pr[c]) && pr[c] > 0.0 && pr[c] < 1.0);
             /* k_logreg_s16.h: <= 0.56 LSB where not clamped, +1 LSB at the clamp */
@@ -322,7 +322,7 @@ static void test_w0_conv_on_golden(void **state)
  * feature error, over the golden windows (CW_*_BOUND above). */
 static void test_conv_weights_decisions(void **state)
 {
-    static k_logreg_ref_weights_t rw;
+    static k_logreg_weights_ref_t rw;
     double sum = 0.0;
     int k, c, j, changed = 0;
     (void)state;
@@ -340,8 +340,8 @@ static void test_conv_weights_decisions(void **state)
             xf[j] = (double)golden_conv_ref_features[k][j];
             sum += fabs(xq[j] - xf[j]);
         }
-        assert_int_equal(k_logreg_forward_ref(&rw, xq, pq), LRV_OK);
-        assert_int_equal(k_logreg_forward_ref(&rw, xf, pf), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, xq, pq), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, xf, pf), LRV_OK);
         for (c = 1; c < K_LOGREG_CLASSES; c++) {
             bq = pq[c] > pq[bq] ? c : bq;
             bf = pf[c] > pf[bf] ? c : bf;

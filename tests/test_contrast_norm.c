@@ -57,7 +57,7 @@ static int clampi(int v, int n)
 }
 
 /* The integer model: the header's formulas, pixel by pixel. */
-static void model(const k_cnorm_params_t *p, int w, int h, const uint8_t *y, int16_t *o)
+static void model(const k_contrast_norm_params_t *p, int w, int h, const uint8_t *y, int16_t *o)
 {
     static uint16_t hb[MPX];
     int x, r, i;
@@ -79,7 +79,7 @@ static void model(const k_cnorm_params_t *p, int w, int h, const uint8_t *y, int
         }
 }
 
-static lrv_status_t run(const k_cnorm_params_t *p, int w, int h, const uint8_t *y, int16_t *o)
+static lrv_status_t run(const k_contrast_norm_params_t *p, int w, int h, const uint8_t *y, int16_t *o)
 {
     lrv_status_t st;
     lrv_heap_guard_arm();
@@ -90,11 +90,11 @@ static lrv_status_t run(const k_cnorm_params_t *p, int w, int h, const uint8_t *
 
 static void test_cnorm_taps(void **state)
 {
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     uint32_t sum = 0;
     int i;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     for (i = 0; i < 16; i++) {
         sum += p.taps[i];
         assert_int_equal(p.taps[i], p.taps[15 - i]);
@@ -114,11 +114,11 @@ static void test_cnorm_flat(void **state)
     /* c -> round(1024 c / (c + 1)): 0, 512, 930.9, 1013.9, 1018.9, 1020 */
     static const int level[] = { 0, 1, 10, 100, 200, 255 };
     static const int16_t expect[] = { 0, 512, 931, 1014, 1019, 1020 };
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     size_t k;
     int i;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     for (k = 0; k < sizeof level / sizeof level[0]; k++) {
         memset(img, level[k], MPX);
         assert_int_equal(run(&p, 37, 21, img, out), LRV_OK);
@@ -132,12 +132,12 @@ static void test_cnorm_vs_model(void **state)
 {
     static const int dims[][2] = { { 1, 1 }, { 3, 2 }, { 1, 40 }, { 40, 1 }, { 17, 9 }, { 16, 16 }, { 40, 33 },
                                    { MW, MH } };
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     size_t k;
     (void)state;
     for (k = 0; k < sizeof dims / sizeof dims[0]; k++) {
         int w = dims[k][0], h = dims[k][1];
-        float sigma = k & 1 ? 2.0f : K_CNORM_SIGMA;
+        float sigma = k & 1 ? 2.0f : K_CONTRAST_NORM_SIGMA;
         assert_int_equal(k_contrast_norm_params_init(&p, sigma), LRV_OK);
         make_image(img, w, h, (uint32_t)k + 11u, 40 + 25 * (int)k);
         assert_int_equal(run(&p, w, h, img, out), LRV_OK);
@@ -157,15 +157,15 @@ static void test_cnorm_vs_model(void **state)
  * bound on the denominator's error, D the exact denominator. */
 static void test_cnorm_vs_ref(void **state)
 {
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     int i, s;
     double worst = 0.0, worst_share = 0.0;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     for (s = 0; s < 4; s++) {
         make_image(img, MW, MH, 100u + (uint32_t)s, 20 + 60 * s);
         assert_int_equal(run(&p, MW, MH, img, out), LRV_OK);
-        assert_int_equal(k_contrast_norm_ref(&p, MW, MH, img, ref), LRV_OK);
+        assert_int_equal(k_contrast_norm_u8_ref(&p, MW, MH, img, ref), LRV_OK);
         for (i = 0; i < MPX; i++) {
             const double e = 1.0 / 512 + 1.0 / 8192;
             double d = fabs(out[i] / 1024.0 - ref[i]);
@@ -187,11 +187,11 @@ static void test_cnorm_vs_ref(void **state)
  * within 3% of each other (the raw means differ by 3x). */
 static void test_cnorm_shadow_step(void **state)
 {
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     int x, r;
     double sl = 0, sr = 0, ql = 0, qr = 0, rl = 0, rr = 0, n = 0;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     make_image(img, MW, MH, 7u, 160);
     for (r = 0; r < MH; r++)
         for (x = MW / 2; x < MW; x++)
@@ -219,11 +219,11 @@ static void test_cnorm_shadow_step(void **state)
 #define GOLDEN_CNORM_FNV 0x7d4b5728u
 static void test_cnorm_golden_hash(void **state)
 {
-    k_cnorm_params_t p;
+    k_contrast_norm_params_t p;
     uint32_t h = 2166136261u;
     int i;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     make_image(img, MW, MH, 2024u, 120);
     assert_int_equal(run(&p, MW, MH, img, out), LRV_OK);
     for (i = 0; i < MPX; i++) {
@@ -237,13 +237,13 @@ static void test_cnorm_golden_hash(void **state)
 
 static void test_cnorm_bad_input(void **state)
 {
-    k_cnorm_params_t p, q;
+    k_contrast_norm_params_t p, q;
     int i;
     (void)state;
-    assert_int_equal(k_contrast_norm_params_init(&p, K_CNORM_SIGMA), LRV_OK);
+    assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
     assert_int_equal(k_contrast_norm_u8_get_buffer_size(MW, MH), K_CONTRAST_NORM_U8_BUFFER_SIZE(MW, MH));
     assert_int_equal(k_contrast_norm_u8_get_buffer_size(0, 5), 0);
-    assert_int_equal(k_contrast_norm_u8_get_buffer_size(5, K_CNORM_MAX_DIM + 1), 0);
+    assert_int_equal(k_contrast_norm_u8_get_buffer_size(5, K_CONTRAST_NORM_MAX_DIM + 1), 0);
     for (i = 0; i < 64; i++)
         out[i] = 0x5a5a;
     memset(img, 100, 64);
@@ -254,7 +254,7 @@ static void test_cnorm_bad_input(void **state)
     assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, (uint8_t *)scratch + 2, sizeof scratch - 2, out),
                      LRV_ERR_ARG);
     assert_int_equal(k_contrast_norm_u8(&p, 0, 8, img, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, K_CNORM_MAX_DIM + 1, img, scratch, sizeof scratch, out),
+    assert_int_equal(k_contrast_norm_u8(&p, 8, K_CONTRAST_NORM_MAX_DIM + 1, img, scratch, sizeof scratch, out),
                      LRV_ERR_SIZE);
     assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, scratch, K_CONTRAST_NORM_U8_BUFFER_SIZE(8, 8) - 1, out),
                      LRV_ERR_SIZE);
@@ -263,8 +263,8 @@ static void test_cnorm_bad_input(void **state)
     assert_int_equal(k_contrast_norm_u8(&q, 8, 8, img, scratch, sizeof scratch, out), LRV_ERR_RANGE);
     q.taps[15]++;                                       /* symmetric, sum 32770 */
     assert_int_equal(k_contrast_norm_u8(&q, 8, 8, img, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_contrast_norm_ref(&q, 8, 8, img, ref), LRV_ERR_RANGE);
-    assert_int_equal(k_contrast_norm_ref(&p, 8, 8, img, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8_ref(&q, 8, 8, img, ref), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_u8_ref(&p, 8, 8, img, NULL), LRV_ERR_ARG);
     for (i = 0; i < 64; i++)
         assert_int_equal(out[i], 0x5a5a);
     /* exactly the buffer size is enough */

@@ -45,7 +45,7 @@ static float yuv_f[PLANE_LEN(MAXW)];
 static int16_t feat[MAX_NOUT * NF];
 static int16_t feat1[NF];
 static float feat_f[MAX_NOUT * NF];
-static int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(MAXW) / 2 + 8];
+static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(MAXW) / 2 + 8];
 
 /* ---- random numbers (xorshift32) -------------------------------------------- */
 
@@ -96,7 +96,7 @@ static int64_t model_round(int64_t a, int s)
 }
 
 /* Q1.14 with hardtanh: clamp to [-1, 1] = [-16384, 16384]. */
-static int64_t model_q14(int64_t a, int s)
+static int64_t model_q1_14(int64_t a, int s)
 {
     int64_t v = model_round(a, s);
     return v > 16384 ? 16384 : v < -16384 ? -16384 : v;
@@ -121,7 +121,7 @@ static void model_window(const k_convfeat_weights_t *w, const int16_t *in, int r
                 for (i = 0; i < 7; i++)
                     for (j = 0; j < 6; j++)
                         a += (int64_t)w->w1[m][i][j] * plane[(r + i) * row_w + x0 + x + j];
-                l1[r][x] = model_q14(a, w->w1_frac - 4);
+                l1[r][x] = model_q1_14(a, w->w1_frac - 4);
             }
         for (r = 0; r < 6; r++)
             for (p = 0; p < 5; p++) {
@@ -141,7 +141,7 @@ static void model_window(const k_convfeat_weights_t *w, const int16_t *in, int r
                 for (j = 0; j < 5; j++)
                     a += (int64_t)w->w2[t][i][j] * pooled[k_convfeat_table[t][0]][i][j];
         }
-        out[o] = (int16_t)model_q14(a, w->w2_frac);
+        out[o] = (int16_t)model_q1_14(a, w->w2_frac);
     }
 }
 
@@ -272,14 +272,14 @@ static void test_convfeat_sizes(void **state)
     assert_int_equal(K_CONVFEAT_N_OUT(29), 2);
     assert_int_equal(K_CONVFEAT_N_OUT(512), 122);
     assert_int_equal(K_CONVFEAT_POOLED_W(512), 126);
-    assert_int_equal(k_convfeat_get_buffer_size(25), 20u * 6u * 5u * 2u);
-    assert_int_equal(k_convfeat_get_buffer_size(512), 20u * 6u * 126u * 2u);
-    assert_int_equal(k_convfeat_get_buffer_size(512), K_CONVFEAT_SCRATCH_BYTES(512));
-    assert_int_equal(k_convfeat_get_buffer_size(24), 0u);
-    assert_int_equal(k_convfeat_get_buffer_size(0), 0u);
-    assert_int_equal(k_convfeat_get_buffer_size(-5), 0u);
-    assert_int_equal(k_convfeat_get_buffer_size(K_CONVFEAT_MAX_W + 1), 0u);
-    assert_true(k_convfeat_get_buffer_size(K_CONVFEAT_MAX_W) > 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(25), 20u * 6u * 5u * 2u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(512), 20u * 6u * 126u * 2u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(512), K_CONVFEAT_S16_BUFFER_SIZE(512));
+    assert_int_equal(k_convfeat_s16_get_buffer_size(24), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(0), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(-5), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(K_CONVFEAT_MAX_W + 1), 0u);
+    assert_true(k_convfeat_s16_get_buffer_size(K_CONVFEAT_MAX_W) > 0u);
 }
 
 /* ---- a hand-computed case ------------------------------------------------------ */
@@ -435,7 +435,7 @@ static void check_vs_ref(int row_w, double ein, double global_bound, const char 
     int n, nr, k, o, sat = 0, lin = 0;
     ref_bounds(ein, bound);
     assert_int_equal(k_convfeat_s16(&qw, row_w, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
-    assert_int_equal(k_convfeat_ref(&fw, row_w, yuv_f, feat_f, &nr), LRV_OK);
+    assert_int_equal(k_convfeat_s16_ref(&fw, row_w, yuv_f, feat_f, &nr), LRV_OK);
     assert_int_equal(n, nr);
     for (o = 0; o < NF; o++)
         if (bound[o] > worst_bound)
@@ -570,7 +570,7 @@ static void test_convfeat_saturation(void **state)
 static void test_convfeat_bad_input(void **state)
 {
     int n = 99;
-    const size_t need = k_convfeat_get_buffer_size(64);
+    const size_t need = k_convfeat_s16_get_buffer_size(64);
     (void)state;
     rng = 77u;
     random_weights(&qw, -10, 10, 100, 8, 8);
@@ -621,13 +621,13 @@ static void test_convfeat_bad_input(void **state)
     assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_OK);
     assert_int_equal(n, K_CONVFEAT_N_OUT(64));
     /* the twin */
-    assert_int_equal(k_convfeat_ref(NULL, 64, yuv_f, feat_f, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(NULL, 64, yuv_f, feat_f, &n), LRV_ERR_ARG);
     assert_int_equal(n, 0);
-    assert_int_equal(k_convfeat_ref(&fw, 64, NULL, feat_f, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_ref(&fw, 64, yuv_f, NULL, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_ref(&fw, 64, yuv_f, feat_f, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_ref(&fw, 24, yuv_f, feat_f, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_ref(&fw, K_CONVFEAT_MAX_W + 1, yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16_ref(&fw, 64, NULL, feat_f, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, NULL, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, feat_f, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&fw, 24, yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16_ref(&fw, K_CONVFEAT_MAX_W + 1, yuv_f, feat_f, &n), LRV_ERR_SIZE);
 }
 
 /* The kernel writes exactly n_out x 100 features and nothing past them. */
@@ -640,7 +640,7 @@ static void test_convfeat_output_extent(void **state)
     random_input(yuv, 93, -4000, 4000);
     for (i = 0; i < MAX_NOUT * NF; i++)
         feat[i] = 0x1234;
-    assert_int_equal(k_convfeat_s16(&qw, 93, yuv, scratch, k_convfeat_get_buffer_size(93), feat, &n),
+    assert_int_equal(k_convfeat_s16(&qw, 93, yuv, scratch, k_convfeat_s16_get_buffer_size(93), feat, &n),
                      LRV_OK);
     assert_int_equal(n, 18);
     for (i = n * NF; i < MAX_NOUT * NF; i++)
@@ -659,7 +659,7 @@ static void test_convfeat_no_heap(void **state)
     trained_like();
     lrv_heap_guard_arm();
     assert_int_equal(k_convfeat_s16(&qw, MAXW, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
-    assert_int_equal(k_convfeat_ref(&fw, 64, yuv_f, feat_f, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, feat_f, &n), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 

@@ -28,7 +28,7 @@
 static k_convfeat_weights_t qw;
 static int16_t yuv[PLANE_LEN(MAXW)];
 static int16_t feat0[MAX_NOUT * NF], feat1[MAX_NOUT * NF];
-static int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(MAXW) / 2];
+static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(MAXW) / 2];
 
 static uint32_t rng;
 static uint32_t rnd32(void)

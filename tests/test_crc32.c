@@ -176,7 +176,7 @@ static void test_crc32_random_vs_bitwise(void **state)
 static const lrv_status_t all_status[] = {
     LRV_END, LRV_OK, LRV_ERR_ARG, LRV_ERR_SIZE, LRV_ERR_RANGE, LRV_ERR_STATE,
     LRV_ERR_IO, LRV_ERR_FORMAT, LRV_ERR_VERSION, LRV_ERR_CRC, LRV_ERR_TRUNCATED,
-    LRV_ERR_UNKNOWN_TYPE, LRV_ERR_CODEC, LRV_ERR_TIMEOUT, LRV_ERR_NOT_FOUND,
+    LRV_ERR_UNKNOWN_TYPE, LRV_ERR_CODEC, LRV_ERR_TIMEOUT, LRV_ERR_NOT_FOUND, LRV_ERR_UNSUPPORTED,
 };
 #define N_STATUS (sizeof all_status / sizeof all_status[0])
 
@@ -218,7 +218,7 @@ static void test_status_values(void **state)
 
 static void test_status_str_unknown(void **state)
 {
-    static const int bad[] = { 2, 3, 42, 1000, -14, -15, -100, -1000, INT32_MIN + 1 };
+    static const int bad[] = { 2, 3, 42, 1000, -15, -16, -100, -1000, INT32_MIN + 1 };
     size_t i;
     int v;
     (void)state;

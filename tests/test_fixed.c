@@ -530,7 +530,7 @@ static void test_fixed_qmul_q15_golden(void **state)
     size_t i;
     (void)state;
     for (i = 0; i < ROWS(t); i++)
-        EXPECT_ROW(lrv_qmul_q15((lrv_q15_t)t[i].a, (lrv_q15_t)t[i].b), t[i].want, i);
+        EXPECT_ROW(lrv_qmul_q0_15((lrv_q0_15_t)t[i].a, (lrv_q0_15_t)t[i].b), t[i].want, i);
 }
 
 static void test_fixed_qmul_q7_golden(void **state)
@@ -544,7 +544,7 @@ static void test_fixed_qmul_q7_golden(void **state)
     size_t i;
     (void)state;
     for (i = 0; i < ROWS(t); i++)
-        EXPECT_ROW(lrv_qmul_q7((lrv_q7_t)t[i].a, (lrv_q7_t)t[i].b), t[i].want, i);
+        EXPECT_ROW(lrv_qmul_q0_7((lrv_q0_7_t)t[i].a, (lrv_q0_7_t)t[i].b), t[i].want, i);
 }
 
 static void test_fixed_qmul_q31_golden(void **state)
@@ -564,7 +564,7 @@ static void test_fixed_qmul_q31_golden(void **state)
     size_t i;
     (void)state;
     for (i = 0; i < ROWS(t); i++)
-        EXPECT_ROW(lrv_qmul_q31((lrv_q31_t)t[i].a, (lrv_q31_t)t[i].b), t[i].want, i);
+        EXPECT_ROW(lrv_qmul_q0_31((lrv_q0_31_t)t[i].a, (lrv_q0_31_t)t[i].b), t[i].want, i);
 }
 
 static void test_fixed_qmul_s32_golden(void **state)
@@ -689,8 +689,8 @@ static void test_fixed_8bit_exhaustive(void **state)
             if (lrv_sat_sub_u8((uint8_t)ua, (uint8_t)ub) != w)
                 fail_msg("lrv_sat_sub_u8(%d, %d) != %" PRId64, ua, ub, w);
             w = ref_qmul_small(a, b, 7, -128, 127);
-            if (lrv_qmul_q7((lrv_q7_t)a, (lrv_q7_t)b) != w)
-                fail_msg("lrv_qmul_q7(%d, %d) != %" PRId64, a, b, w);
+            if (lrv_qmul_q0_7((lrv_q0_7_t)a, (lrv_q0_7_t)b) != w)
+                fail_msg("lrv_qmul_q0_7(%d, %d) != %" PRId64, a, b, w);
         }
     }
 }
@@ -801,8 +801,8 @@ static void test_fixed_qmul_q15_random(void **state)
     for (i = 0; i < 40000; i++) {
         int16_t a = rand_s16(&s), b = rand_s16(&s);
         int64_t w = ref_qmul_small(a, b, 15, INT16_MIN, INT16_MAX);
-        if (lrv_qmul_q15(a, b) != w)
-            fail_msg("lrv_qmul_q15(%d, %d) = %d, want %" PRId64, a, b, lrv_qmul_q15(a, b), w);
+        if (lrv_qmul_q0_15(a, b) != w)
+            fail_msg("lrv_qmul_q0_15(%d, %d) = %d, want %" PRId64, a, b, lrv_qmul_q0_15(a, b), w);
     }
 }
 
@@ -819,9 +819,9 @@ static void test_fixed_qmul_s32_random(void **state)
             fail_msg("lrv_qmul_s32(%" PRId32 ", %" PRId32 ", %d) = %" PRId32 ", want %" PRId64,
                      a, b, frac, lrv_qmul_s32(a, b, frac), w);
         w = ref_qmul_s32(a, b, 31);
-        if (lrv_qmul_q31(a, b) != w)
-            fail_msg("lrv_qmul_q31(%" PRId32 ", %" PRId32 ") = %" PRId32 ", want %" PRId64,
-                     a, b, lrv_qmul_q31(a, b), w);
+        if (lrv_qmul_q0_31(a, b) != w)
+            fail_msg("lrv_qmul_q0_31(%" PRId32 ", %" PRId32 ") = %" PRId32 ", want %" PRId64,
+                     a, b, lrv_qmul_q0_31(a, b), w);
     }
 }
 
@@ -919,9 +919,9 @@ static uint32_t fixed_sweep_crc(void)
         SER(&w, lrv_rshift_round_s64(a64, n64), 8);
         SER(&w, lrv_rshift_round_s32(a, n32), 4);
         SER(&w, lrv_qmul_s32(a, b, frac), 4);
-        SER(&w, lrv_qmul_q15(c, d), 2);
-        SER(&w, lrv_qmul_q7(e, f), 1);
-        SER(&w, lrv_qmul_q31(a, b), 4);
+        SER(&w, lrv_qmul_q0_15(c, d), 2);
+        SER(&w, lrv_qmul_q0_7(e, f), 1);
+        SER(&w, lrv_qmul_q0_31(a, b), 4);
         SER(&w, lrv_q_from_double(x, qf), 4);
         ser_u64(&w, bits_of_double(lrv_q_to_double(a, qf)), 8);
         crc = k_crc32_u8(crc, w.b, w.n);
@@ -936,6 +936,57 @@ static void test_fixed_bit_identity_crc(void **state)
     if (crc != FIXED_SWEEP_CRC)
         fail_msg("helper sweep CRC-32 = 0x%08" PRIx32 ", golden 0x%08" PRIx32,
                  crc, (uint32_t)FIXED_SWEEP_CRC);
+}
+
+/* The branch-free bounded shifts equal the general ones on their whole
+ * stated domain (every shift, random values and both ends), and the
+ * saturating double rounding matches round() with its own saturation. */
+static void test_fixed_bounded_and_double_round(void **state)
+{
+    uint64_t s = 0x9e3779b97f4a7c15ull;
+    (void)state;
+    for (int n = 1; n <= 30; n++) {
+        const int32_t hi = INT32_MAX - (int32_t)(1u << (n - 1));
+        const int32_t ends[] = { INT32_MIN, INT32_MIN + 1, -1, 0, 1, hi, hi - 1,
+                                 -(int32_t)(3u << (n - 1)), (int32_t)(3u << (n - 1)) };
+        for (size_t k = 0; k < sizeof ends / sizeof ends[0]; k++)
+            if (ends[k] <= hi)
+                assert_int_equal(lrv_rshift_round_s32_bounded(ends[k], n), lrv_rshift_round_s32(ends[k], n));
+        for (int k = 0; k < 20000; k++) {
+            int32_t v = (int32_t)(uint32_t)rng_next(&s);
+            if (v > hi) v = hi;
+            assert_int_equal(lrv_rshift_round_s32_bounded(v, n), lrv_rshift_round_s32(v, n));
+        }
+    }
+    for (int n = 1; n <= 61; n++) {
+        const int64_t lim = ((int64_t)1 << 62) - 1;
+        const int64_t ends[] = { -lim, lim, -1, 0, 1, -((int64_t)3 << (n - 1)), (int64_t)3 << (n - 1) };
+        for (size_t k = 0; k < sizeof ends / sizeof ends[0]; k++)
+            assert_true(lrv_rshift_round_s64_bounded(ends[k], n) == lrv_rshift_round_s64(ends[k], n));
+        for (int k = 0; k < 20000; k++) {
+            int64_t v = (int64_t)(rng_next(&s) >> 2) - ((int64_t)1 << 61);
+            v = (int64_t)((uint64_t)v << (k & 1));          /* both halves of the domain */
+            if (v > lim) v = lim;
+            if (v < -lim) v = -lim;
+            assert_true(lrv_rshift_round_s64_bounded(v, n) == lrv_rshift_round_s64(v, n));
+        }
+    }
+    assert_true(lrv_udiv_round_u64(5, 2) == 3 && lrv_udiv_round_u64(4, 2) == 2 && lrv_udiv_round_u64(7, 3) == 2);
+    assert_true(lrv_udiv_round_u64(0, 9) == 0 && lrv_udiv_round_u64(25, 10) == 3 && lrv_udiv_round_u64(24, 10) == 2);
+    assert_true(lrv_udiv_round_u64(UINT64_MAX - 5, 10) == (UINT64_MAX - 5) / 10);
+    {
+        static const double xs[] = { 0.0, 0.49999999999999994, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 1e300, -1e300,
+                                     2147483646.5, 2147483647.0, -2147483648.0, -2147483647.5, 123456.75 };
+        static const int32_t want[] = { 0, 0, 1, -1, 2, -2, 3, -3, INT32_MAX, INT32_MIN,
+                                        INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN, 123457 };
+        for (size_t k = 0; k < sizeof xs / sizeof xs[0]; k++)
+            assert_int_equal(lrv_round_f64_s32(xs[k]), want[k]);
+        assert_int_equal(lrv_round_f64_s32(NAN), 0);
+        for (int k = 0; k < 100000; k++) {
+            double x = ((double)(int64_t)rng_next(&s)) / 4294967296.0;   /* |x| < 2^31 */
+            assert_int_equal(lrv_round_f64_s32(x), (int32_t)round(x));
+        }
+    }
 }
 
 int main(void)
@@ -969,6 +1020,7 @@ int main(void)
         cmocka_unit_test(test_fixed_qmul_s32_random),
         cmocka_unit_test(test_fixed_q_double_random),
         cmocka_unit_test(test_fixed_bit_identity_crc),
+        cmocka_unit_test(test_fixed_bounded_and_double_round),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

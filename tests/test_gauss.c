@@ -25,6 +25,7 @@
 #include <string.h>
 
 #include "k_gauss_q15.h"
+#include "lrv_math.h"
 #include "lrv_heap_guard.h"
 
 #define ROWS(t) (sizeof(t) / sizeof((t)[0]))
@@ -107,19 +108,19 @@ static void test_gauss_exp_det_vs_libm(void **state)
     double x, worst = 0.0;
     int i;
     (void)state;
-    assert_true(k_gauss_exp_det(0.0) == 1.0);
-    assert_true(k_gauss_exp_det(1.5) == 1.0);             /* x > 0 clamps to 0 */
-    assert_true(k_gauss_exp_det(-746.0) == 0.0);
-    assert_true(k_gauss_exp_det(-1e300) == 0.0);
-    assert_true(k_gauss_exp_det(-700.0) > 0.0);
+    assert_true(lrv_exp_det(0.0) == 1.0);
+    assert_true(lrv_exp_det(1.5) == 1.0);             /* x > 0 clamps to 0 */
+    assert_true(lrv_exp_det(-746.0) == 0.0);
+    assert_true(lrv_exp_det(-1e300) == 0.0);
+    assert_true(lrv_exp_det(-700.0) > 0.0);
     /* exp(-0.5) to within 1e-16 */
-    assert_true(k_gauss_exp_det(-0.5) > 0.6065306597126334 - 1e-16
-                && k_gauss_exp_det(-0.5) < 0.6065306597126334 + 1e-16);
+    assert_true(lrv_exp_det(-0.5) > 0.6065306597126334 - 1e-16
+                && lrv_exp_det(-0.5) < 0.6065306597126334 + 1e-16);
     for (i = 0; i <= 200000; i++) {
         double e, g, r;
         x = -(double)i * 0.0035;                          /* 0 .. -700 */
         e = exp(x);
-        g = k_gauss_exp_det(x);
+        g = lrv_exp_det(x);
         r = fabs(g - e) / e;
         if (r > worst)
             worst = r;
@@ -129,7 +130,7 @@ static void test_gauss_exp_det_vs_libm(void **state)
     print_message("exp: worst relative error %.3g vs libm over [-700, 0]\n", worst);
     /* monotone on a fine grid around a reduction boundary (k changes at ln2/2) */
     for (x = -0.3, i = 0; i < 1000; i++, x -= 1e-4)
-        assert_true(k_gauss_exp_det(x - 1e-4) < k_gauss_exp_det(x));
+        assert_true(lrv_exp_det(x - 1e-4) < lrv_exp_det(x));
 }
 
 /* ---- taps ----------------------------------------------------------------- */
@@ -153,18 +154,18 @@ static void test_gauss_taps_golden(void **state)
     int i;
     (void)state;
     for (r = 0; r < ROWS(g); r++) {
-        assert_int_equal(k_gauss_taps_q15(g[r].n, g[r].sigma, t), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(g[r].n, g[r].sigma, t), LRV_OK);
         for (i = 0; i < g[r].n; i++)
             if (t[i] != g[r].t[i])
                 fail_msg("n %d sigma %g tap %d: %u, want %u", g[r].n, (double)g[r].sigma, i,
                          (unsigned)t[i], (unsigned)g[r].t[i]);
     }
     /* n = 255 ends: the flattest kernel puts the 2-LSB centre fix to work */
-    assert_int_equal(k_gauss_taps_q15(255, 1e6f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(255, 1e6f, t), LRV_OK);
     assert_int_equal(t[0], 128);
     assert_int_equal(t[126], 129);
     assert_int_equal(t[127], 130);
-    assert_int_equal(k_gauss_taps_q15(255, 0.0f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(255, 0.0f, t), LRV_OK);
     assert_int_equal(t[0], 1);
     assert_int_equal(t[127], 340);
 }
@@ -184,8 +185,8 @@ static void test_gauss_taps_properties(void **state)
         for (s = 0; s < ROWS(sigmas); s++) {
             uint32_t sum = 0;
             int c = (n - 1) / 2;
-            assert_int_equal(k_gauss_taps_q15(n, sigmas[s], t), LRV_OK);
-            assert_int_equal(k_gauss_taps_ref(n, sigmas[s], w), LRV_OK);
+            assert_int_equal(k_gauss_taps_u16(n, sigmas[s], t), LRV_OK);
+            assert_int_equal(k_gauss_taps_u16_ref(n, sigmas[s], w), LRV_OK);
             for (i = 0; i < n; i++) {
                 double e = fabs((double)t[i] - 32768.0 * w[i]);
                 int centre = (n & 1) && i == c;
@@ -211,14 +212,14 @@ static void test_gauss_taps_bad_input(void **state)
     uint16_t t[K_GAUSS_MAX_TAPS + 1];
     double w[K_GAUSS_MAX_TAPS + 1];
     (void)state;
-    assert_int_equal(k_gauss_taps_q15(5, 1.0f, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_gauss_taps_q15(5, NAN, t), LRV_ERR_ARG);
-    assert_int_equal(k_gauss_taps_q15(5, INFINITY, t), LRV_ERR_ARG);
-    assert_int_equal(k_gauss_taps_q15(0, 1.0f, t), LRV_ERR_SIZE);
-    assert_int_equal(k_gauss_taps_q15(-3, 1.0f, t), LRV_ERR_SIZE);
-    assert_int_equal(k_gauss_taps_q15(256, 1.0f, t), LRV_ERR_SIZE);
-    assert_int_equal(k_gauss_taps_ref(256, 1.0f, w), LRV_ERR_SIZE);
-    assert_int_equal(k_gauss_taps_ref(5, 1.0f, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_taps_u16(5, 1.0f, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_taps_u16(5, NAN, t), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_taps_u16(5, INFINITY, t), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_taps_u16(0, 1.0f, t), LRV_ERR_SIZE);
+    assert_int_equal(k_gauss_taps_u16(-3, 1.0f, t), LRV_ERR_SIZE);
+    assert_int_equal(k_gauss_taps_u16(256, 1.0f, t), LRV_ERR_SIZE);
+    assert_int_equal(k_gauss_taps_u16_ref(256, 1.0f, w), LRV_ERR_SIZE);
+    assert_int_equal(k_gauss_taps_u16_ref(5, 1.0f, NULL), LRV_ERR_ARG);
 }
 
 /* ---- window fractions ----------------------------------------------------- */
@@ -232,8 +233,8 @@ static void test_gauss_window_full_and_half(void **state)
     int i, x, y;
     uint32_t left = 0;
     (void)state;
-    assert_int_equal(k_gauss_taps_q15(25, 0.0f, tx), LRV_OK);
-    assert_int_equal(k_gauss_taps_q15(12, 0.0f, ty), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(25, 0.0f, tx), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(12, 0.0f, ty), LRV_OK);
     /* all ground: exactly one */
     memset(map, K_GAUSS_FLAG_GROUND, sizeof map);
     assert_int_equal(k_gauss_window3_u8(tx, 25, ty, 12, 64, 48, map, 10, 20, o), LRV_OK);
@@ -308,8 +309,8 @@ static void test_gauss_window_outside(void **state)
     uint32_t sx = 0, sy = 0;
     int i;
     (void)state;
-    assert_int_equal(k_gauss_taps_q15(25, 0.0f, tx), LRV_OK);
-    assert_int_equal(k_gauss_taps_q15(12, 0.0f, ty), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(25, 0.0f, tx), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(12, 0.0f, ty), LRV_OK);
     memset(map, K_GAUSS_FLAG_GROUND, sizeof map);
     /* 5 columns hang off the left edge: G = sum of the 20 taps inside */
     for (i = 5; i < 25; i++)
@@ -341,7 +342,7 @@ static void test_gauss_window_outside(void **state)
     {
         uint16_t big[255];
         uint8_t one = K_GAUSS_FLAG_OBSTACLE;
-        assert_int_equal(k_gauss_taps_q15(255, 0.0f, big), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(255, 0.0f, big), LRV_OK);
         assert_int_equal(k_gauss_window3_u8(big, 255, big, 255, 1, 1, &one, -127, -127, o), LRV_OK);
         assert_int_equal(o[2], (int32_t)(((uint64_t)big[127] * big[127] + 16384u) / 32768u));
     }
@@ -361,10 +362,10 @@ static void test_gauss_window_random_vs_model_and_ref(void **state)
         float sg = (float)(xs() % 100u) * 0.1f;
         for (i = 0; i < 64 * 48; i++)
             map[i] = (uint8_t)(xs() >> 24);               /* upper bits set too: ignored */
-        assert_int_equal(k_gauss_taps_q15(nx, sg, tx), LRV_OK);
-        assert_int_equal(k_gauss_taps_q15(ny, sg, ty), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(nx, sg, tx), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(ny, sg, ty), LRV_OK);
         assert_int_equal(k_gauss_window3_u8(tx, nx, ty, ny, 64, 48, map, x0, y0, o), LRV_OK);
-        assert_int_equal(k_gauss_window3_ref(tx, nx, ty, ny, 64, 48, map, x0, y0, r), LRV_OK);
+        assert_int_equal(k_gauss_window3_u8_ref(tx, nx, ty, ny, 64, 48, map, x0, y0, r), LRV_OK);
         model_window3(tx, nx, ty, ny, 64, 48, map, x0, y0, want);
         for (c = 0; c < 3; c++) {
             double e = fabs((double)o[c] / 32768.0 - r[c]);
@@ -396,8 +397,8 @@ static void test_gauss_window_bad_input(void **state)
     assert_int_equal(k_gauss_window3_u8(t, 3, t, 3, 3, -1, m, 0, 0, o), LRV_ERR_SIZE);
     assert_int_equal(k_gauss_window3_u8(heavy, 2, t, 3, 3, 3, m, 0, 0, o), LRV_ERR_RANGE);
     assert_int_equal(k_gauss_window3_u8(t, 3, heavy, 2, 3, 3, m, 0, 0, o), LRV_ERR_RANGE);
-    assert_int_equal(k_gauss_window3_ref(heavy, 2, t, 3, 3, 3, m, 0, 0, r), LRV_ERR_RANGE);
-    assert_int_equal(k_gauss_window3_ref(t, 3, t, 3, 3, 3, m, 0, 0, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_window3_u8_ref(heavy, 2, t, 3, 3, 3, m, 0, 0, r), LRV_ERR_RANGE);
+    assert_int_equal(k_gauss_window3_u8_ref(t, 3, t, 3, 3, 3, m, 0, 0, NULL), LRV_ERR_ARG);
 }
 
 /* ---- dense blur ----------------------------------------------------------- */
@@ -433,9 +434,9 @@ static void test_gauss_sep_vs_model_and_ref(void **state)
         size_t need = k_gauss_sep_u8_get_buffer_size(w, h, n);
         assert_true(need > 0 && need <= sizeof scratch_words);
         fill_img(w, h);
-        assert_int_equal(k_gauss_taps_q15(n, c[k].sigma, t), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(n, c[k].sigma, t), LRV_OK);
         assert_int_equal(k_gauss_sep_u8(t, n, w, h, img, scratch_words, need, outk), LRV_OK);
-        assert_int_equal(k_gauss_sep_ref(t, n, w, h, img, outr), LRV_OK);
+        assert_int_equal(k_gauss_sep_u8_ref(t, n, w, h, img, outr), LRV_OK);
         for (y = 0; y < h; y++)
             for (x = 0; x < w; x++) {
                 uint8_t m = model_sep_pixel(t, n, w, h, img, x, y);
@@ -473,7 +474,7 @@ static void test_gauss_sep_asymmetric_taps(void **state)
     for (k = 0; k < ROWS(c); k++) {
         assert_int_equal(k_gauss_sep_u8(c[k].t, c[k].n, DW, DH, img, scratch_words, sizeof scratch_words, outk),
                          LRV_OK);
-        assert_int_equal(k_gauss_sep_ref(c[k].t, c[k].n, DW, DH, img, outr), LRV_OK);
+        assert_int_equal(k_gauss_sep_u8_ref(c[k].t, c[k].n, DW, DH, img, outr), LRV_OK);
         for (y = 0; y < DH; y++)
             for (x = 0; x < DW; x++) {
                 uint8_t m = model_sep_pixel(c[k].t, c[k].n, DW, DH, img, x, y);
@@ -492,7 +493,7 @@ static void test_gauss_sep_constant_and_impulse(void **state)
     uint16_t t[7];
     int i, x, y;
     (void)state;
-    assert_int_equal(k_gauss_taps_q15(7, 1.0f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(7, 1.0f, t), LRV_OK);
     /* a constant image is unchanged: taps sum to one exactly */
     for (i = 0; i < 256; i++) {
         memset(img, i, 20 * 10);
@@ -528,7 +529,7 @@ static void test_gauss_sep_bad_input(void **state)
     uint16_t t[5], heavy[2] = { 20000, 20000 };
     size_t need;
     (void)state;
-    assert_int_equal(k_gauss_taps_q15(5, 1.0f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(5, 1.0f, t), LRV_OK);
     need = k_gauss_sep_u8_get_buffer_size(20, 10, 5);
     assert_int_equal(need, 32u * 10u * 2u + 36u);      /* rows padded to 32, pad row 32 + 4 */
     assert_int_equal(need, K_GAUSS_SEP_U8_BUFFER_SIZE(20, 10, 5));
@@ -545,8 +546,8 @@ static void test_gauss_sep_bad_input(void **state)
     assert_int_equal(k_gauss_sep_u8(t, 5, 0, 10, img, scratch_words, need, outk), LRV_ERR_SIZE);
     assert_int_equal(k_gauss_sep_u8(t, 0, 20, 10, img, scratch_words, need, outk), LRV_ERR_SIZE);
     assert_int_equal(k_gauss_sep_u8(heavy, 2, 20, 10, img, scratch_words, need, outk), LRV_ERR_RANGE);
-    assert_int_equal(k_gauss_sep_ref(heavy, 2, 20, 10, img, outr), LRV_ERR_RANGE);
-    assert_int_equal(k_gauss_sep_ref(t, 5, 20, 10, NULL, outr), LRV_ERR_ARG);
+    assert_int_equal(k_gauss_sep_u8_ref(heavy, 2, 20, 10, img, outr), LRV_ERR_RANGE);
+    assert_int_equal(k_gauss_sep_u8_ref(t, 5, 20, 10, NULL, outr), LRV_ERR_ARG);
     assert_int_equal(k_gauss_sep_u8(t, 5, 20, 10, img, scratch_words, need, outk), LRV_OK);
 }
 
@@ -556,7 +557,7 @@ static void test_gauss_no_heap(void **state)
     int32_t o[3];
     (void)state;
     lrv_heap_guard_arm();
-    assert_int_equal(k_gauss_taps_q15(25, 0.0f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(25, 0.0f, t), LRV_OK);
     assert_int_equal(k_gauss_window3_u8(t, 25, t, 25, 64, 48, map, 3, 3, o), LRV_OK);
     assert_int_equal(k_gauss_sep_u8(t, 25, DW, DH, img, scratch_words, sizeof scratch_words, outk), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
@@ -579,7 +580,7 @@ static void test_gauss_golden_hashes(void **state)
     for (n = 1; n <= K_GAUSS_MAX_TAPS; n++)
         for (s = 0; s < 7; s++) {
             static const float sg[7] = { 0.0f, 0.37f, 1.1f, 2.9f, 6.6f, 17.0f, 333.0f };
-            assert_int_equal(k_gauss_taps_q15(n, sg[s], t), LRV_OK);
+            assert_int_equal(k_gauss_taps_u16(n, sg[s], t), LRV_OK);
             for (i = 0; i < n; i++) {
                 uint8_t b[2] = { (uint8_t)t[i], (uint8_t)(t[i] >> 8) };
                 ht = fnv1a(ht, b, 2);
@@ -589,8 +590,8 @@ static void test_gauss_golden_hashes(void **state)
     xs_state = 0x1234567u;
     for (i = 0; i < 64 * 48; i++)
         map[i] = (uint8_t)(xs() >> 29);
-    assert_int_equal(k_gauss_taps_q15(25, 0.0f, tx), LRV_OK);
-    assert_int_equal(k_gauss_taps_q15(12, 0.0f, ty), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(25, 0.0f, tx), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(12, 0.0f, ty), LRV_OK);
     for (y = -6; y < 48; y += 3)
         for (x = -12; x < 64; x += 3) {
             int32_t o[3];
@@ -603,7 +604,7 @@ static void test_gauss_golden_hashes(void **state)
     fill_img(DW, DH);
     for (s = 0; s < 2; s++) {
         int nn = s ? 25 : 7;
-        assert_int_equal(k_gauss_taps_q15(nn, s ? 4.0f : 1.3f, t), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16(nn, s ? 4.0f : 1.3f, t), LRV_OK);
         assert_int_equal(k_gauss_sep_u8(t, nn, DW, DH, img, scratch_words, sizeof scratch_words, outk), LRV_OK);
         hd = fnv1a(hd, outk, DW * DH);
     }

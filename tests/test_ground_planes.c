@@ -190,7 +190,7 @@ static void test_hough_table_golden(void **state)
     assert_true(init_table(0.25f, -2000, 2000));
     for (e = 0; e < sizeof g / sizeof g[0]; e++)
         for (c = 0; c < 3; c++)
-            assert_int_equal(g_table.n_q14[g[e].i * 64 + g[e].j][c], g[e].n025[c]);
+            assert_int_equal(g_table.n_q1_14[g[e].i * 64 + g[e].j][c], g[e].n025[c]);
     assert_int_equal(g_table.off_range_mm, 4000);
     assert_int_equal(g_table.off_bin[0], 0);
     assert_int_equal(g_table.off_bin[62], 0);
@@ -203,7 +203,7 @@ static void test_hough_table_golden(void **state)
     assert_true(init_table(TAN20, -2000, 2000));
     for (e = 0; e < sizeof g / sizeof g[0]; e++)
         for (c = 0; c < 3; c++)
-            assert_int_equal(g_table.n_q14[g[e].i * 64 + g[e].j][c], g[e].n20[c]);
+            assert_int_equal(g_table.n_q1_14[g[e].i * 64 + g[e].j][c], g[e].n20[c]);
 }
 
 /* Every normal: unit to Q14 rounding, antisymmetric in each slope, and equal
@@ -215,9 +215,9 @@ static void test_hough_table_all_normals(void **state)
     assert_true(init_table(TAN20, -1500, 2500));
     for (i = 0; i < 64; i++)
         for (j = 0; j < 64; j++) {
-            const int16_t *n = g_table.n_q14[i * 64 + j];
-            const int16_t *mi = g_table.n_q14[(63 - i) * 64 + j];
-            const int16_t *mj = g_table.n_q14[i * 64 + (63 - j)];
+            const int16_t *n = g_table.n_q1_14[i * 64 + j];
+            const int16_t *mi = g_table.n_q1_14[(63 - i) * 64 + j];
+            const int16_t *mj = g_table.n_q1_14[i * 64 + (63 - j)];
             long double a = (long double)TAN20 * (2 * i - 63) / 64.0L;
             long double b = (long double)TAN20 * (2 * j - 63) / 64.0L;
             long double s = sqrtl(1.0L + a * a + b * b);
@@ -229,7 +229,7 @@ static void test_hough_table_all_normals(void **state)
             for (c = 0; c < 3; c++)
                 if (fabsl((long double)n[c] - want[c]) > 0.5L + 1e-9L)
                     fail_msg("bin (%d,%d) comp %d: %d, want %.6Lf", i, j, c, n[c], want[c]);
-            /* |n_q14| = 16384 within the rounding of three components */
+            /* |n_q1_14| = 16384 within the rounding of three components */
             assert_true(llabs(norm2 - 16384LL * 16384LL) <= 3 * 16384 + 3);
             assert_int_equal(mi[0], -n[0]);
             assert_int_equal(mi[1], n[1]);
@@ -294,7 +294,7 @@ static int row_bins(const k_hough_votes_t *v, int i, int j, int *bins, int *coun
 /* One point at the origin lies on every plane through it: offset 0.  With
  * the range [-2080, 2016) (64 mm bins) that is u = 2080 -> bin 32 in every
  * row, the centre of the bin.  (1000, 0, 0) by hand: bin (31, 31) of the
- * slope-0.25 table is n_q14 = (64, 64, 16384): -64000 / 16384 = -3.906 ->
+ * slope-0.25 table is n_q1_14 = (64, 64, 16384): -64000 / 16384 = -3.906 ->
  * -4 mm -> u = 2076 -> 64 * 2076 / 4096 = 32.4 -> 32; bin (0, 0) is (3808,
  * 3808, 15474): -3808000 / 16384 = -232.4 -> -232 -> u = 1848 -> 28.9 -> 28;
  * bin (63, 63): +232 -> u = 2312 -> 36.1 -> 36.  With [-2000, 2000) the
@@ -388,8 +388,8 @@ static void model_vote(const k_hough_table_t *t, const int16_t *p, int n, uint32
     int c, q;
     for (c = 0; c < K_HOUGH_NORMALS; c++)
         for (q = 0; q < n; q++) {
-            int64_t dot = (int64_t)t->n_q14[c][0] * p[3 * q] + (int64_t)t->n_q14[c][1] * p[3 * q + 1] +
-                          (int64_t)t->n_q14[c][2] * p[3 * q + 2];
+            int64_t dot = (int64_t)t->n_q1_14[c][0] * p[3 * q] + (int64_t)t->n_q1_14[c][1] * p[3 * q + 1] +
+                          (int64_t)t->n_q1_14[c][2] * p[3 * q + 2];
             int64_t u = model_round14(-dot) - t->off_min_mm;
             if (u < 0 || u >= range)
                 continue;
@@ -444,7 +444,7 @@ static void test_hough_vote_integer_model(void **state)
 }
 
 /* Exact ties of the offset rounding: with normal row (31, 31) of the 0.25
- * table, n_q14 = (64, 64, 16384), the point (128, 0, 0) has n . p = 8192,
+ * table, n_q1_14 = (64, 64, 16384), the point (128, 0, 0) has n . p = 8192,
  * offset -0.5 mm -> -1 (away from zero); (-128, 0, 0) gives +1; the bins
  * of a range [-1, 63) put them in bins 0 and 2 (u = 0, 2: 64 u / 64 = u). */
 static void test_hough_vote_ties(void **state)
@@ -880,7 +880,7 @@ static void test_plane_inliers_model(void **state)
     {
         int16_t nq[3];
         int32_t dm;
-        assert_int_equal(k_plane_to_q14(&pl, nq, &dm), LRV_OK);
+        assert_int_equal(k_plane_to_fixed(&pl, nq, &dm), LRV_OK);
         assert_int_equal(nq[0], 9830); assert_int_equal(nq[1], 0); assert_int_equal(nq[2], 13107);
         assert_int_equal(dm, -250);
     }
@@ -1058,7 +1058,7 @@ static void test_plane_dist_model_and_ref(void **state)
             int16_t nq[3] = { 0, 0, 0 };
             int32_t dm = 0;
             int64_t e;
-            assert_int_equal(k_plane_to_q14(&pl[i], nq, &dm), LRV_OK);
+            assert_int_equal(k_plane_to_fixed(&pl[i], nq, &dm), LRV_OK);
             e = (int64_t)nq[0] * g_pts[3 * q] + (int64_t)nq[1] * g_pts[3 * q + 1] +
                 (int64_t)nq[2] * g_pts[3 * q + 2] + (int64_t)dm * 16384;
             if (bmag < 0 || (e < 0 ? -e : e) < bmag) {

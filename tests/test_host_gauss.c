@@ -42,7 +42,7 @@ static void test_host_gauss_weights_vs_opencv(void **state)
     int i;
     (void)state;
     for (k = 0; k < sizeof c / sizeof c[0]; k++) {
-        assert_int_equal(k_gauss_taps_ref(c[k].n, (float)c[k].sigma, w), LRV_OK);
+        assert_int_equal(k_gauss_taps_u16_ref(c[k].n, (float)c[k].sigma, w), LRV_OK);
         assert_int_equal(lrv_cv_gaussian_kernel(c[k].n, c[k].sigma, wc), LRV_OK);
         for (i = 0; i < c[k].n; i++) {
             double e = fabs(w[i] - wc[i]);
@@ -99,7 +99,7 @@ static void test_host_gauss_blur_vs_opencv(void **state)
             int n = c[k].n, max_lc = 0, max_lt_i = 0, max_ct_i = 0;
             double sum_lc = 0.0, sum_lt = 0.0, sum_ct = 0.0, max_lt = 0.0, max_ct = 0.0;
             long px_diff = 0;
-            assert_int_equal(k_gauss_taps_q15(n, c[k].sigma, t), LRV_OK);
+            assert_int_equal(k_gauss_taps_u16(n, c[k].sigma, t), LRV_OK);
             assert_int_equal(k_gauss_sep_u8(t, n, w, h, grey, scratch, sizeof scratch, out_lrv), LRV_OK);
             assert_int_equal(lrv_cv_gaussian_blur_u8(grey, w, h, n, (double)c[k].sigma, LRV_CV_BORDER_REPLICATE,
                                                      out_cv), LRV_OK);
@@ -144,7 +144,7 @@ static void test_host_gauss_border_is_replicate(void **state)
         skip();
     }
     assert_int_equal(load_grey("cones", &w, &h), LRV_OK);
-    assert_int_equal(k_gauss_taps_q15(13, 2.0f, t), LRV_OK);
+    assert_int_equal(k_gauss_taps_u16(13, 2.0f, t), LRV_OK);
     assert_int_equal(k_gauss_sep_u8(t, 13, w, h, grey, scratch, sizeof scratch, out_lrv), LRV_OK);
     assert_int_equal(lrv_cv_gaussian_blur_u8(grey, w, h, 13, 2.0, LRV_CV_BORDER_REFLECT_101, out_cv), LRV_OK);
     for (y = 0; y < h; y++)

@@ -21,7 +21,7 @@
 #define MAX_N (MAX_W * MAX_H)
 
 static int16_t orig[MAX_N], m[MAX_N], cvm[MAX_N];
-static uint8_t scratch[K_SPECKLE_SCRATCH_BYTES(MAX_W, MAX_H)];
+static uint8_t scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H)];
 
 #define SPECKLE_GOLDEN_REMOVED 7189
 #define SPECKLE_GOLDEN_HASH 0x802f7a1du
@@ -35,7 +35,7 @@ static int compare(int w, int h, int max_size, int max_diff)
     k_speckle_params_t p;
     int i, n = w * h, removed = 0;
     p.max_size = max_size;
-    p.max_diff_q4 = max_diff;
+    p.max_diff_q11_4 = max_diff;
     memcpy(m, orig, sizeof m[0] * (size_t)n);
     memcpy(cvm, orig, sizeof m[0] * (size_t)n);
     assert_int_equal(k_speckle_s16(&p, w, h, m, scratch, sizeof scratch), LRV_OK);

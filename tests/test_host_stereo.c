@@ -31,7 +31,7 @@ static lrv_mb_pair_t mb;
 static uint8_t gl[N], gr[N], cvg[N];
 static int16_t lrv_out[N], bm_out[N];
 static uint16_t disp16[N];
-static uint8_t scratch[K_SAD_STEREO_SCRATCH_BYTES(LRV_MB_MAX_W, LRV_MB_MAX_H, 64, 9)];
+static uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(LRV_MB_MAX_W, LRV_MB_MAX_H, 64, 9)];
 
 static int load(const char *name)
 {

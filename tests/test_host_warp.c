@@ -69,7 +69,7 @@ static void test_host_warp_vs_opencv(void **state)
                         float c[3][2], hw = reach[e] * (float)w, hh = reach[e] * (float)h * 0.5f;
                         static const double ux[3] = { -1.0, 1.0, -1.0 }, uy[3] = { -1.0, -1.0, 1.0 };
                         double m[6];
-                        k_warp_params_t p;
+                        k_warp_affine_params_t p;
                         int dw = (int)(2.0 * hw / sub[s]), dh = (int)(2.0 * hh / sub[s]), i, maxd = 0;
                         long diff = 0, sum_ref = 0;
                         for (i = 0; i < 3; i++) {
@@ -77,13 +77,13 @@ static void test_host_warp_vs_opencv(void **state)
                             c[i][0] = (float)(0.5 * w + ROT[r][0] * x - ROT[r][1] * y);
                             c[i][1] = (float)(0.55 * h + ROT[r][1] * x + ROT[r][0] * y);
                         }
-                        assert_int_equal(k_warp_params_from_corners(&p, c, dw, dh), LRV_OK);
-                        p.border = b ? K_WARP_BORDER_REPLICATE : K_WARP_BORDER_ZERO;
+                        assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+                        p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
                         for (i = 0; i < 6; i++)
                             m[i] = (double)p.m[i] / 4294967296.0;
                         assert_int_equal(k_warp_affine_u8(&p, w, h, rgb, dw, dh, out_lrv), LRV_OK);
                         assert_int_equal(lrv_cv_warp_affine_rgb8(rgb, w, h, m, b, dw, dh, out_cv), LRV_OK);
-                        assert_int_equal(k_warp_affine_ref(&p, w, h, rgb, dw, dh, out_ref), LRV_OK);
+                        assert_int_equal(k_warp_affine_u8_ref(&p, w, h, rgb, dw, dh, out_ref), LRV_OK);
                         for (i = 0; i < dw * dh * 3; i++) {
                             int d = abs((int)out_lrv[i] - (int)out_cv[i]);
                             diff += d != 0;

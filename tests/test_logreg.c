@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "k_gauss_q15.h"
+#include "lrv_math.h"
 #include "k_logreg_s16.h"
 #include "lrv_heap_guard.h"
 
@@ -90,7 +91,7 @@ static void rand_x(int16_t *x, int extreme)
 
 static uint32_t model_sig_table(int i)
 {
-    return (uint32_t)floor(1073741824.0 / (1.0 + k_gauss_exp_det(-(double)i / 128.0)) + 0.5);
+    return (uint32_t)floor(1073741824.0 / (1.0 + lrv_exp_det(-(double)i / 128.0)) + 0.5);
 }
 
 /* x / 2^n to nearest, ties away from zero, by division of the magnitude. */
@@ -267,7 +268,7 @@ static void test_logreg_forward_vs_model(void **state)
     assert_int_equal(k_logreg_forward_batch_s16(&wa, 0, x, pb), LRV_OK);
 }
 
-static void ref_from_fixed(const k_logreg_weights_t *w, k_logreg_ref_weights_t *r)
+static void ref_from_fixed(const k_logreg_weights_t *w, k_logreg_weights_ref_t *r)
 {
     int c, j;
     for (c = 0; c < NC; c++) {
@@ -277,7 +278,7 @@ static void ref_from_fixed(const k_logreg_weights_t *w, k_logreg_ref_weights_t *
     }
 }
 
-static k_logreg_ref_weights_t ra, r0;
+static k_logreg_weights_ref_t ra, r0;
 
 static void test_logreg_forward_vs_ref(void **state)
 {
@@ -294,7 +295,7 @@ static void test_logreg_forward_vs_ref(void **state)
             xd[j] = x[j] / 16384.0;
         ref_from_fixed(&wa, &ra);
         assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
-        assert_int_equal(k_logreg_forward_ref(&ra, xd, pr), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pr), LRV_OK);
         for (c = 0; c < NC; c++) {
             double e = fabs(p[c] - 65536.0 * pr[c]);
             if (e > worst)
@@ -305,13 +306,13 @@ static void test_logreg_forward_vs_ref(void **state)
     assert_true(worst <= 1.0);
 }
 
-static void test_logreg_x_from_q7(void **state)
+static void test_logreg_x_from_q0_7(void **state)
 {
     int v;
     (void)state;
     for (v = -128; v <= 127; v++)
-        assert_int_equal(k_logreg_x_from_q7((int8_t)v), v * 128);
-    assert_int_equal(k_logreg_x_from_q7(-128), -16384);     /* -1.0 in Q1.14 */
+        assert_int_equal(k_logreg_x_from_q0_7((int8_t)v), v * 128);
+    assert_int_equal(k_logreg_x_from_q0_7(-128), -16384);     /* -1.0 in Q1.14 */
 }
 
 /* ---- SGD ---------------------------------------------------------------------- */
@@ -351,8 +352,8 @@ static void test_logreg_sgd_hand_step(void **state)
     memset(&wa, 0, sizeof wa);
     wa.w[3][7] = 1 << 23;
     wa.b[3] = -(3 << 23);
-    cfg.lr_q31 = 0;
-    cfg.decay_q31 = 1 << 30;
+    cfg.lr_q0_31 = 0;
+    cfg.decay_q0_31 = 1 << 30;
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
     assert_int_equal(wa.w[3][7], 1 << 22);
     assert_int_equal(wa.b[3], -(3 << 22));
@@ -388,8 +389,8 @@ static void test_logreg_sgd_ties(void **state)
     memset(&wa, 0, sizeof wa);
     for (j = 0; j < 5; j++)
         wa.w[2][j] = w_in[j];
-    cfg.lr_q31 = 0;
-    cfg.decay_q31 = 1 << 30;
+    cfg.lr_q0_31 = 0;
+    cfg.decay_q0_31 = 1 << 30;
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x04u, &wa, NULL), LRV_OK);
     for (j = 0; j < 5; j++)
         if (wa.w[2][j] != want_d[j])
@@ -416,13 +417,13 @@ static void test_logreg_sgd_vs_model(void **state)
             rand_weights(&w0a, INT32_MAX);
             wb = wa;
         }
-        cfg.lr_q31 = extreme ? INT32_MAX : (int32_t)(rnd() % (1u << 26));  /* up to 1/32 */
-        cfg.decay_q31 = it % 3 == 0 ? 0 : extreme ? INT32_MAX : (int32_t)(rnd() % (1u << 20));
+        cfg.lr_q0_31 = extreme ? INT32_MAX : (int32_t)(rnd() % (1u << 26));  /* up to 1/32 */
+        cfg.decay_q0_31 = it % 3 == 0 ? 0 : extreme ? INT32_MAX : (int32_t)(rnd() % (1u << 20));
         rand_x(x, extreme);
         for (c = 0; c < NC; c++)
             t[c] = rnd() % 3u == 0 ? 65536u : (uint32_t)rnd_range(0, 65536);
         assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, (uint8_t)mask, &wa, p), LRV_OK);
-        model_sgd(cfg.lr_q31, cfg.decay_q31, &w0a, x, t, mask, &wb, pm);
+        model_sgd(cfg.lr_q0_31, cfg.decay_q0_31, &w0a, x, t, mask, &wb, pm);
         assert_memory_equal(p, pm, sizeof p);
         if (memcmp(&wa, &wb, sizeof wa) != 0)
             fail_msg("step %d: weights differ from the model", it);
@@ -454,7 +455,7 @@ static void test_logreg_sgd_vs_ref(void **state)
         for (c = 0; c < NC; c++)
             td[c] = t[c] / 65536.0;
         assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
-        assert_int_equal(k_logreg_sgd_ref(lr, decay, &r0, xd, td, mask, &ra, pr), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16_ref(lr, decay, &r0, xd, td, mask, &ra, pr), LRV_OK);
         for (c = 0; c < NC; c++)
             if (fabs(p[c] / 65536.0 - pr[c]) > worst_p)
                 worst_p = fabs(p[c] / 65536.0 - pr[c]);
@@ -512,7 +513,7 @@ static void test_logreg_decay_to_w0(void **state)
     assert_memory_equal(&wa, &wb, sizeof wa);
 
     /* decay 1 - 2^-31: onto W0 in one step for |d| < 2^30, two at most */
-    cfg.decay_q31 = INT32_MAX;
+    cfg.decay_q0_31 = INT32_MAX;
     rand_weights(&wa, WMAX);
     wa.w[0][0] = WMAX;
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
@@ -608,8 +609,8 @@ static void test_logreg_saturation_million(void **state)
     model_forward(&wa, x, p);
     for (it = 0; it < 1000000; it++) {
         if (it == 700000) {
-            cfg.decay_q31 = INT32_MAX;
-            cfg.lr_q31 = INT32_MAX / 3;
+            cfg.decay_q0_31 = INT32_MAX;
+            cfg.lr_q0_31 = INT32_MAX / 3;
             for (c = 0; c < NC; c++) {
                 for (j = 0; j < NF; j++)
                     w0a.w[c][j] = (j + c) & 1 ? INT32_MAX : INT32_MIN;
@@ -737,7 +738,7 @@ static void test_logreg_learning(void **state)
             xd[j] = xt[k][j] / 16384.0;
         assert_int_equal(k_logreg_target(lt[k], 65536u, t, &mask), LRV_OK);
         assert_int_equal(k_logreg_forward_s16(&wa, xt[k], pf), LRV_OK);
-        assert_int_equal(k_logreg_forward_ref(&ra, xd, pd), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pd), LRV_OK);
         score(pf, pd, t, mask, &af0, &ad0);
     }
     for (fr = 0; fr < LEARN_FRAMES; fr++) {
@@ -753,7 +754,7 @@ static void test_logreg_learning(void **state)
             for (c = 0; c < NC; c++)
                 td[c] = t[c] / 65536.0;
             assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, xs[s], t, mask, &wa, NULL), LRV_OK);
-            assert_int_equal(k_logreg_sgd_ref(lr, decay, &r0, xd, td, mask, &ra, NULL), LRV_OK);
+            assert_int_equal(k_logreg_sgd_s16_ref(lr, decay, &r0, xd, td, mask, &ra, NULL), LRV_OK);
         }
     }
     for (k = 0; k < LEARN_TEST; k++) {
@@ -761,7 +762,7 @@ static void test_logreg_learning(void **state)
             xd[j] = xt[k][j] / 16384.0;
         assert_int_equal(k_logreg_target(lt[k], 65536u, t, &mask), LRV_OK);
         assert_int_equal(k_logreg_forward_s16(&wa, xt[k], pf), LRV_OK);
-        assert_int_equal(k_logreg_forward_ref(&ra, xd, pd), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pd), LRV_OK);
         score(pf, pd, t, mask, &af, &ad);
     }
     {
@@ -833,9 +834,9 @@ static void test_logreg_bad_input(void **state)
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, NULL, 1, &wa, p), LRV_ERR_ARG);
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 1, NULL, p), LRV_ERR_ARG);
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x20u, &wa, p), LRV_ERR_ARG);
-    bad = cfg; bad.lr_q31 = -1;
+    bad = cfg; bad.lr_q0_31 = -1;
     assert_int_equal(k_logreg_sgd_s16(&bad, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
-    bad = cfg; bad.decay_q31 = INT32_MIN;
+    bad = cfg; bad.decay_q0_31 = INT32_MIN;
     assert_int_equal(k_logreg_sgd_s16(&bad, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
     t[4] = 65537u;
     assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
@@ -849,10 +850,10 @@ static void test_logreg_bad_input(void **state)
     assert_int_equal(k_logreg_target(0, 0u, t, NULL), LRV_ERR_ARG);
     {
         double xd[NF] = { 0 }, td[NC] = { 0 }, pd[NC];
-        assert_int_equal(k_logreg_forward_ref(NULL, xd, pd), LRV_ERR_ARG);
-        assert_int_equal(k_logreg_sgd_ref(-1.0, 0.0, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
-        assert_int_equal(k_logreg_sgd_ref(0.1, NAN, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
-        assert_int_equal(k_logreg_sgd_ref(0.1, 0.0, &r0, xd, td, 0x40u, &ra, pd), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_forward_s16_ref(NULL, xd, pd), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_sgd_s16_ref(-1.0, 0.0, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
+        assert_int_equal(k_logreg_sgd_s16_ref(0.1, NAN, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
+        assert_int_equal(k_logreg_sgd_s16_ref(0.1, 0.0, &r0, xd, td, 0x40u, &ra, pd), LRV_ERR_ARG);
     }
 }
 
@@ -882,7 +883,7 @@ int main(void)
         cmocka_unit_test(test_logreg_sigmoid_table_and_error),
         cmocka_unit_test(test_logreg_forward_vs_model),
         cmocka_unit_test(test_logreg_forward_vs_ref),
-        cmocka_unit_test(test_logreg_x_from_q7),
+        cmocka_unit_test(test_logreg_x_from_q0_7),
         cmocka_unit_test(test_logreg_sgd_hand_step),
         cmocka_unit_test(test_logreg_sgd_ties),
         cmocka_unit_test(test_logreg_sgd_vs_model),

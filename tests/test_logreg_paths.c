@@ -65,8 +65,8 @@ static uint32_t rnd_t(void)
 {
     switch (rnd() % 4u) {
     case 0: return 0;
-    case 1: return K_LOGREG_ONE_Q16;
-    default: return rnd() % (K_LOGREG_ONE_Q16 + 1u);
+    case 1: return K_LOGREG_ONE_UQ1_16;
+    default: return rnd() % (K_LOGREG_ONE_UQ1_16 + 1u);
     }
 }
 
@@ -107,7 +107,7 @@ static void test_logreg_paths_hand_step(void **state)
 {
     static k_logreg_weights_t w, w0;
     int16_t x[NF];
-    const uint32_t t[NC] = { K_LOGREG_ONE_Q16, 0, 0, 0, 0 };
+    const uint32_t t[NC] = { K_LOGREG_ONE_UQ1_16, 0, 0, 0, 0 };
     const k_logreg_sgd_t cfg = { INT32_C(1) << 25, 0 };
     (void)state;
     for (int j = 0; j < NF; j++) x[j] = 8192;
@@ -183,7 +183,7 @@ static void one_step_all_paths(const k_logreg_sgd_t *cfg, const k_logreg_weights
                         fail_msg("sgd: path %d, iteration %d, w[%d][%d] = %ld, portable %ld (w %ld w0 %ld x %d "
                                  "t %lu p %u lr %ld decay %ld)", pa, it, c, j, (long)w_p.w[c][j],
                                  (long)w_ref.w[c][j], (long)w_in->w[c][j], (long)w0_in->w[c][j], x[j],
-                                 (unsigned long)t[c], p_ref[c], (long)cfg->lr_q31, (long)cfg->decay_q31);
+                                 (unsigned long)t[c], p_ref[c], (long)cfg->lr_q0_31, (long)cfg->decay_q0_31);
             fail_msg("sgd: path %d differs in a bias (iteration %d)", pa, it);
         }
     }
@@ -203,8 +203,8 @@ static void test_logreg_paths_sgd_random(void **state)
         rnd_weights(&w0, full || it % 3 == 1);
         for (int j = 0; j < NF; j++) x[j] = rnd_x();
         for (int c = 0; c < NC; c++) t[c] = rnd_t();
-        cfg.lr_q31 = rnd_rate();
-        cfg.decay_q31 = rnd_rate();
+        cfg.lr_q0_31 = rnd_rate();
+        cfg.decay_q0_31 = rnd_rate();
         one_step_all_paths(&cfg, &w0, &w, x, t, (uint8_t)(rnd() & K_LOGREG_ALL_MASK), it % 7 == 0, it);
     }
 }
@@ -241,7 +241,7 @@ static void test_logreg_paths_sgd_overflow_lanes(void **state)
             }
             w.b[c] = WMAX;
             w0.b[c] = -WMAX;
-            t[c] = c == 2 ? K_LOGREG_ONE_Q16 : 0;
+            t[c] = c == 2 ? K_LOGREG_ONE_UQ1_16 : 0;
         }
         for (int k = 0; k < NF; k++) x[k] = k % 3 ? INT16_MIN : INT16_MAX;
         one_step_all_paths(&cfg, &w0, &w, x, t, K_LOGREG_ALL_MASK, 0, 1000 + j);

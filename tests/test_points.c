@@ -20,11 +20,11 @@
 #include "k_disp_to_points_s16.h"
 #include "lrv_heap_guard.h"
 
-#define W K_PTS_MAX_W
-#define H K_PTS_MAX_H
+#define W K_DISP_TO_POINTS_MAX_W
+#define H K_DISP_TO_POINTS_MAX_H
 #define NPIX (W * H)
 
-static k_points_params_t prm;
+static k_disp_to_points_params_t prm;
 static int16_t disp[NPIX];
 static int16_t xyz[3 * NPIX];
 static float xyzf[3 * NPIX];
@@ -75,21 +75,21 @@ static int16_t sat16(int64_t v)
 }
 
 /* Integer model of one point. */
-static void model_point(const k_points_params_t *p, int u, int v, int d, int16_t out[3])
+static void model_point(const k_disp_to_points_params_t *p, int u, int v, int d, int16_t out[3])
 {
     int64_t z = p->z_lut_mm[d];
-    int64_t c[3] = { z * p->kx_q16[u], z * p->ky_q16[v], z * 65536 };
+    int64_t c[3] = { z * p->kx_q15_16[u], z * p->ky_q15_16[v], z * 65536 };
     int k;
     for (k = 0; k < 3; k++) {
-        int64_t a = (int64_t)p->R_q14[3 * k] * c[0] + (int64_t)p->R_q14[3 * k + 1] * c[1]
-                    + (int64_t)p->R_q14[3 * k + 2] * c[2];
+        int64_t a = (int64_t)p->R_q1_14[3 * k] * c[0] + (int64_t)p->R_q1_14[3 * k + 1] * c[1]
+                    + (int64_t)p->R_q1_14[3 * k + 2] * c[2];
         out[k] = sat16(div_round(a, (int64_t)1 << 30) + p->t_mm[k]);
     }
 }
 
-static int model_takes(const k_points_params_t *p, int d)
+static int model_takes(const k_disp_to_points_params_t *p, int d)
 {
-    return d >= 1 && d >= p->min_disp_q4 && d < K_PTS_MAX_DISP_Q4 && p->z_lut_mm[d] <= p->max_range_mm;
+    return d >= 1 && d >= p->min_disp_q11_4 && d < K_DISP_TO_POINTS_MAX_DISP_Q11_4 && p->z_lut_mm[d] <= p->max_range_mm;
 }
 
 static void expect_point(int i, int x, int y, int z)
@@ -107,19 +107,19 @@ static void test_points_golden(void **state)
     int32_t n = -1;
     (void)state;
     /* fx = fy = 100, c = (4, 3), B = 0.1 m: Z = 160000 / d mm; 32 m -> d >= 5 */
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t, 32.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t, 32.0f),
                      LRV_OK);
     assert_int_equal(prm.z_lut_mm[160], 1000);
     assert_int_equal(prm.z_lut_mm[2000], 80);
     assert_int_equal(prm.z_lut_mm[3], 53333);
-    assert_int_equal(prm.kx_q16[6], 1311);                  /* 0.02 * 65536 = 1310.72 */
-    assert_int_equal(prm.kx_q16[0], -2621);                 /* -0.04 * 65536 = -2621.44 */
-    assert_int_equal(prm.ky_q16[1], -1311);
-    assert_int_equal(prm.R_q14[2], 16384);
-    assert_int_equal(prm.R_q14[3], -16384);
+    assert_int_equal(prm.kx_q15_16[6], 1311);                  /* 0.02 * 65536 = 1310.72 */
+    assert_int_equal(prm.kx_q15_16[0], -2621);                 /* -0.04 * 65536 = -2621.44 */
+    assert_int_equal(prm.ky_q15_16[1], -1311);
+    assert_int_equal(prm.R_q1_14[2], 16384);
+    assert_int_equal(prm.R_q1_14[3], -16384);
     assert_int_equal(prm.t_mm[1], 250);
     assert_int_equal(prm.max_range_mm, 32000);
-    assert_int_equal(prm.min_disp_q4, 5);                   /* Z(5) = 32000 is within range */
+    assert_int_equal(prm.min_disp_q11_4, 5);                   /* Z(5) = 32000 is within range */
     memset(disp, 0, sizeof disp);
     disp[1 * 8 + 6] = 160;     /* Z 1000, X 20.004, Y -20.004 -> (1500, 250 - 20, 1000 + 20) */
     disp[5 * 8 + 0] = 2000;    /* Z 80, X -3.1995, Y 1.6004 -> (580, 250 + 3, 1000 - 2) */
@@ -143,13 +143,13 @@ static void test_points_rounding_and_saturation(void **state)
     static const float t0[3] = { 0.0f, 0.0f, 0.0f }, t1[3] = { 1.0f, 0.0f, -0.5f };
     int32_t n;
     (void)state;
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t0, 32.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t0, 32.0f),
                      LRV_OK);
     /* hand-set tables: Z 16384, kx 2 -> cam X 0.5 -> body y -0.5 -> -1 (ties away);
      * ky -6 -> cam Y -1.5 -> body z 1.5 -> 2; kx 6 -> X 1.5 -> y -2; kx 1 -> 0.25 -> 0 */
     prm.z_lut_mm[100] = 16384;
-    prm.kx_q16[1] = 2; prm.kx_q16[2] = 6; prm.kx_q16[3] = 1;
-    prm.ky_q16[0] = -6;
+    prm.kx_q15_16[1] = 2; prm.kx_q15_16[2] = 6; prm.kx_q15_16[3] = 1;
+    prm.ky_q15_16[0] = -6;
     memset(disp, 0, sizeof disp);
     disp[1] = 100; disp[2] = 100; disp[3] = 100;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
@@ -158,10 +158,10 @@ static void test_points_rounding_and_saturation(void **state)
     expect_point(1, 16384, -2, 2);
     expect_point(2, 16384, 0, 2);
     /* saturation: Z 32000 + t 1 m forward = 33000 -> 32767; far off-axis to the left */
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 1.0f, 100.0f, 4.0f, 3.0f, 3.2f, level_R, t1, 32.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 1.0f, 100.0f, 4.0f, 3.0f, 3.2f, level_R, t1, 32.0f),
                      LRV_OK);
     /* fx 1, B 3.2: Z(d) = 51200 / d: d = 2 -> 25600, d = 1 -> 51200 (out of range) */
-    assert_int_equal(prm.min_disp_q4, 2);
+    assert_int_equal(prm.min_disp_q11_4, 2);
     memset(disp, 0, sizeof disp);
     disp[3 * 8 + 4] = 2;          /* on axis: (25600 + 1000, 0, -500) */
     disp[3 * 8 + 0] = 2;          /* kx = -4: cam X = -102400 -> body y = +102400 -> 32767 */
@@ -202,15 +202,15 @@ static void test_points_full_map_vs_model_and_ref(void **state)
     double worst = 0.0;
     int saturated = 0;
     (void)state;
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           30.0f), LRV_OK);
     /* Z(d) = 748800 / d mm, 30 m -> d >= 25 (748800 / 25 = 29952) */
-    assert_int_equal(prm.min_disp_q4, 25);
+    assert_int_equal(prm.min_disp_q11_4, 25);
     random_map(0x7ab1e5u);
     for (i = 0; i < NPIX; i++)
         expect += model_takes(&prm, disp[i]);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
-    assert_int_equal(k_disp_to_points_ref(&prm, disp, xyzf, idxf, NPIX, &nf), LRV_OK);
+    assert_int_equal(k_disp_to_points_s16_ref(&prm, disp, xyzf, idxf, NPIX, &nf), LRV_OK);
     assert_int_equal(n, expect);
     assert_int_equal(nf, n);
     assert_true(n > NPIX / 2);
@@ -274,7 +274,7 @@ static void test_points_flat_ground_exact_depth(void **state)
     double worst_z = 0.0, worst_xy = 0.0;
     (void)state;
     (void)flat_setup(R, t);
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
                      LRV_OK);
     for (v = 0; v < H; v++) {
         double ky = ((double)v - 191.5) / 390.0, z = ground_depth(R, ky);
@@ -324,7 +324,7 @@ static void test_points_flat_ground_quantized(void **state)
     double worst_near = 0.0, worst_ratio = 0.0;
     (void)state;
     (void)flat_setup(R, t);
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
                      LRV_OK);
     for (v = 0; v < H; v++) {
         double z = ground_depth(R, ((double)v - 191.5) / 390.0);
@@ -364,7 +364,7 @@ static void test_points_invalid_skipped(void **state)
     int32_t n, j = 0;
     size_t i;
     (void)state;
-    assert_int_equal(k_points_params_init(&prm, 11, 1, 390.0f, 390.0f, 5.0f, 0.0f, 0.12f, rig_R, rig_t, 30.0f),
+    assert_int_equal(k_disp_to_points_params_init(&prm, 11, 1, 390.0f, 390.0f, 5.0f, 0.0f, 0.12f, rig_R, rig_t, 30.0f),
                      LRV_OK);
     for (i = 0; i < sizeof codes / sizeof codes[0]; i++)
         disp[i] = codes[i];
@@ -373,8 +373,8 @@ static void test_points_invalid_skipped(void **state)
     for (i = 0; i < sizeof codes / sizeof codes[0]; i++)
         if (keep[i])
             assert_int_equal(idx[j++], (int32_t)i);
-    /* raising min_disp_q4 drops more */
-    prm.min_disp_q4 = 26;
+    /* raising min_disp_q11_4 drops more */
+    prm.min_disp_q11_4 = 26;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
     assert_int_equal(n, 1);
     assert_int_equal(idx[0], 9);
@@ -392,21 +392,21 @@ static void test_points_bad_input(void **state)
     int32_t n;
     int i;
     (void)state;
-    assert_int_equal(k_points_params_init(NULL, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_ARG);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, NULL, t, 32), LRV_ERR_ARG);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, NULL, 32), LRV_ERR_ARG);
-    assert_int_equal(k_points_params_init(&prm, 0, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_points_params_init(&prm, 8, 0, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_points_params_init(&prm, 513, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_points_params_init(&prm, 8, 385, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 0, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, NAN, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, -0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 33), LRV_ERR_RANGE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 0), LRV_ERR_RANGE);
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, badR, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(NULL, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_ARG);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, NULL, t, 32), LRV_ERR_ARG);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, NULL, 32), LRV_ERR_ARG);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 0, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 0, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 513, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 385, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 0, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, NAN, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, -0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 33), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 0), LRV_ERR_RANGE);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, badR, t, 32), LRV_ERR_RANGE);
 
-    assert_int_equal(k_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_OK);
+    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_OK);
     for (i = 0; i < 48; i++) disp[i] = 160;              /* 48 valid points */
     assert_int_equal(k_disp_to_points_s16(NULL, disp, xyz, idx, 48, &n), LRV_ERR_ARG);
     assert_int_equal(k_disp_to_points_s16(&prm, NULL, xyz, idx, 48, &n), LRV_ERR_ARG);
@@ -425,19 +425,19 @@ static void test_points_bad_input(void **state)
     assert_int_equal(n, 0);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_OK);
     assert_int_equal(n, 48);
-    assert_int_equal(k_disp_to_points_ref(&prm, disp, xyzf, idxf, 47, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_s16_ref(&prm, disp, xyzf, idxf, 47, &n), LRV_ERR_SIZE);
     assert_int_equal(n, 47);
     /* damaged parameters are refused, not trusted */
-    prm.R_q14[4] = 16385;
+    prm.R_q1_14[4] = 16385;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
-    prm.R_q14[4] = 0;
+    prm.R_q1_14[4] = 0;
     prm.max_range_mm = 32001;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
     prm.max_range_mm = 32000;
-    prm.min_disp_q4 = 0;
+    prm.min_disp_q11_4 = 0;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
-    prm.min_disp_q4 = 5;
-    prm.t_mm[2] = K_PTS_MAX_T_MM + 1;
+    prm.min_disp_q11_4 = 5;
+    prm.t_mm[2] = K_DISP_TO_POINTS_MAX_T_MM + 1;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
     prm.t_mm[2] = 1000;
     prm.width = 0;
@@ -453,7 +453,7 @@ static void test_points_golden_hash(void **state)
     uint32_t h = 2166136261u;
     int32_t n = 0, i;
     (void)state;
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     random_map(0x600dcafeu);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
@@ -468,7 +468,7 @@ static void test_points_golden_hash(void **state)
         h = fnv1a(h, b, 10);
     }
     /* and the tables init built from the float calibration */
-    for (i = 0; i < K_PTS_MAX_DISP_Q4; i++) {
+    for (i = 0; i < K_DISP_TO_POINTS_MAX_DISP_Q11_4; i++) {
         uint32_t z = (uint32_t)prm.z_lut_mm[i];
         uint8_t b[4] = { (uint8_t)z, (uint8_t)(z >> 8), (uint8_t)(z >> 16), (uint8_t)(z >> 24) };
         h = fnv1a(h, b, 4);
@@ -481,11 +481,11 @@ static void test_points_no_heap(void **state)
 {
     int32_t n;
     (void)state;
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     random_map(1u);
     lrv_heap_guard_arm();
-    assert_int_equal(k_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);

@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "k_gauss_q15.h"
+#include "lrv_math.h"
 #include "k_rbf_u8.h"
 #include "lrv_heap_guard.h"
 
@@ -105,14 +106,14 @@ static void build(uint32_t seed)
 {
     fill_planes(seed);
     fill_centres(seed);
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
 }
 
 /* ---- the integer model ------------------------------------------------------ */
 
 static uint32_t model_table(int i)
 {
-    return (uint32_t)(k_gauss_exp_det(-(double)i / 128.0) * 1073741824.0 + 0.5);
+    return (uint32_t)(lrv_exp_det(-(double)i / 128.0) * 1073741824.0 + 0.5);
 }
 
 static int16_t model_feature(const uint8_t *cen, uint32_t beta, int stride, const uint8_t *py,
@@ -145,18 +146,18 @@ static void test_rbf_exp_table(void **state)
     int i;
     (void)state;
     build(1u);
-    assert_int_equal(model.exp_q30[0], 1u << 30);
+    assert_int_equal(model.exp_uq2_30[0], 1u << 30);
     for (i = 0; i <= K_RBF_EXP_N; i++) {
         double want = 1073741824.0 * exp(-(double)i / 128.0);        /* libm */
-        if (model.exp_q30[i] != model_table(i))
-            fail_msg("E[%d] = %u, want %u", i, model.exp_q30[i], model_table(i));
-        if (fabs((double)model.exp_q30[i] - want) > 0.5 + 1e-6)
-            fail_msg("E[%d] = %u, libm %.3f", i, model.exp_q30[i], want);
-        if (i > 0 && model.exp_q30[i] >= model.exp_q30[i - 1])
+        if (model.exp_uq2_30[i] != model_table(i))
+            fail_msg("E[%d] = %u, want %u", i, model.exp_uq2_30[i], model_table(i));
+        if (fabs((double)model.exp_uq2_30[i] - want) > 0.5 + 1e-6)
+            fail_msg("E[%d] = %u, libm %.3f", i, model.exp_uq2_30[i], want);
+        if (i > 0 && model.exp_uq2_30[i] >= model.exp_uq2_30[i - 1])
             fail_msg("E not decreasing at %d", i);
     }
     for (i = 0; i < K_RBF_CENTRES; i++) {
-        assert_int_equal(model.beta_q32[i], betas[i]);
+        assert_int_equal(model.beta_uq0_32[i], betas[i]);
         assert_memory_equal(model.centre[i], centres[i], K_RBF_DIM);
         for (int k = K_RBF_DIM; k < K_RBF_DIM_PAD; k++)
             assert_int_equal(model.centre[i][k], 0);
@@ -181,20 +182,20 @@ static void test_rbf_identity_is_one(void **state)
         betas[j] = j == 0 ? 0u : 0xffffffffu - (uint32_t)j;
     }
     centres[99][299] ^= 1u;                         /* d2 = 1 with the sharpest beta */
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 37, 5, f),
                      LRV_OK);
     for (j = 0; j < 99; j++)
-        assert_int_equal(f[j], K_RBF_ONE_Q14);
+        assert_int_equal(f[j], K_RBF_ONE_Q1_14);
     /* z = (2^32 - 100) / 2^32 ~ 1: exp(-1) = 6027.3 LSB */
     assert_int_equal(f[99], 6027);
     /* beta 0: one anywhere */
     assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 300, 30, f),
                      LRV_OK);
-    assert_int_equal(f[0], K_RBF_ONE_Q14);
+    assert_int_equal(f[0], K_RBF_ONE_Q1_14);
 }
 
-/* d2 = 256 exactly (256 ones against a zero centre); beta_q32 = i 2^17
+/* d2 = 256 exactly (256 ones against a zero centre); beta_uq0_32 = i 2^17
  * puts z on table node i: golden values from Python's math.exp. */
 static void test_rbf_table_nodes_golden(void **state)
 {
@@ -218,7 +219,7 @@ static void test_rbf_table_nodes_golden(void **state)
     betas[20] = ((uint32_t)1 << 28) - 1u;           /* z = 256 (2^28 - 1) / 2^32 = 16 - 2^-24 */
     betas[21] = (uint32_t)1 << 28;                  /* z = 16: beyond the table */
     betas[22] = 0xffffffffu;
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     assert_int_equal(k_rbf_u8(&model, 10, 10, 10, py, pu, pv, 0, 0, f), LRV_OK);
     for (n = 0; n < sizeof node / sizeof node[0]; n++) {
         if (f[n] != want[n])
@@ -228,10 +229,10 @@ static void test_rbf_table_nodes_golden(void **state)
     assert_int_equal(f[20], 0);                     /* 16384 e^-16 = 0.0018 */
     assert_int_equal(f[21], 0);
     assert_int_equal(f[22], 0);
-    assert_int_equal(f[30], K_RBF_ONE_Q14);         /* beta 0 */
+    assert_int_equal(f[30], K_RBF_ONE_Q1_14);         /* beta 0 */
 }
 
-/* The largest distance, 300 * 255^2 = 19507500, with beta_q32 = 220:
+/* The largest distance, 300 * 255^2 = 19507500, with beta_uq0_32 = 220:
  * z = 220 * 19507500 / 2^32 = 0.999227, 16384 exp(-z) = 6031.99 (Python). */
 static void test_rbf_max_distance(void **state)
 {
@@ -246,10 +247,10 @@ static void test_rbf_max_distance(void **state)
     for (j = 0; j < K_RBF_CENTRES; j++)
         betas[j] = 220u + (uint32_t)j;
     memset(centres[50], 255, K_RBF_DIM);
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     assert_int_equal(k_rbf_u8(&model, 11, 11, 12, py, pu, pv, 1, 1, f), LRV_OK);
     assert_int_equal(f[0], 6032);
-    assert_int_equal(f[50], K_RBF_ONE_Q14);
+    assert_int_equal(f[50], K_RBF_ONE_Q1_14);
     for (j = 0; j < K_RBF_CENTRES; j++)
         assert_int_equal(f[j], model_feature(centres[j], betas[j], 12, py, pu, pv, 1, 1));
 }
@@ -277,7 +278,7 @@ static void test_rbf_vs_integer_model(void **state)
                 if (f[j] != m)
                     fail_msg("seed %u window (%d, %d) centre %d: %d, model %d", seed, x0, y0, j, f[j], m);
                 nonzero += f[j] != 0;
-                partial += f[j] > 0 && f[j] < K_RBF_ONE_Q14;
+                partial += f[j] > 0 && f[j] < K_RBF_ONE_Q1_14;
             }
         }
     }
@@ -304,7 +305,7 @@ static void test_rbf_vs_ref(void **state)
             int y0 = (int)(hash32(seed * 77u + (uint32_t)w + 9u) % (IMG_H - 9));
             assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                       x0, y0, f), LRV_OK);
-            assert_int_equal(k_rbf_ref((const uint8_t (*)[K_RBF_DIM])centres, beta_d, IMG_W, IMG_H,
+            assert_int_equal(k_rbf_u8_ref((const uint8_t (*)[K_RBF_DIM])centres, beta_d, IMG_W, IMG_H,
                                        IMG_STRIDE, plane_y, plane_u, plane_v, x0, y0, r), LRV_OK);
             for (j = 0; j < K_RBF_CENTRES; j++) {
                 double e = fabs((double)f[j] - 16384.0 * r[j]);
@@ -380,9 +381,9 @@ static void test_rbf_bad_input(void **state)
     const uint8_t (*cen)[K_RBF_DIM] = (const uint8_t (*)[K_RBF_DIM])centres;
     (void)state;
     build(50u);
-    assert_int_equal(k_rbf_u8_init(NULL, betas, &blank), LRV_ERR_ARG);
-    assert_int_equal(k_rbf_u8_init(cen, NULL, &blank), LRV_ERR_ARG);
-    assert_int_equal(k_rbf_u8_init(cen, betas, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_model_init(NULL, betas, &blank), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_model_init(cen, NULL, &blank), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_model_init(cen, betas, NULL), LRV_ERR_ARG);
 #define CALL(m, w, h, s, py, pu, pv, x, yy, out) k_rbf_u8(m, w, h, s, py, pu, pv, x, yy, out)
     assert_int_equal(CALL(NULL, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_ARG);
     assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, NULL, plane_u, plane_v, 0, 0, f), LRV_ERR_ARG);
@@ -430,7 +431,7 @@ static void test_rbf_no_heap(void **state)
     int n;
     (void)state;
     lrv_heap_guard_arm();
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 3, 4, f), LRV_OK);
     assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
                                   IMG_W, row_feat, &n), LRV_OK);

@@ -16,6 +16,7 @@
 
 #include "k_rbf_u8.h"
 #include "k_rbf_u8_paths.h"
+#include "lrv_simd.h"
 
 #define W 300
 #define H 16
@@ -63,7 +64,7 @@ static void test_rbf_paths_hand_distances(void **state)
         for (int i = 0; i < 3 * j && i < K_RBF_DIM; i++) centres[j][i] = (uint8_t)(255 - centres[j][i]);
         betas[j] = 0;
     }
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     memset(win, 0, sizeof win);
     memcpy(win, centres[0], K_RBF_DIM);
     for (int pa = K_RBF_PATH_PORTABLE; pa < K_RBF_PATH_COUNT; pa++) {
@@ -71,8 +72,12 @@ static void test_rbf_paths_hand_distances(void **state)
         if (!k_rbf_path_available((k_rbf_path_t)pa)) continue;
         memset(d2, 0xff, sizeof d2);
         switch (pa) {
+#if LRV_BUILD_X86
         case K_RBF_PATH_AVX2: k_rbf_dist_avx2(&model, win, d2); break;
+#endif
+#if LRV_BUILD_NEON
         case K_RBF_PATH_NEON: k_rbf_dist_neon(&model, win, d2); break;
+#endif
         default: k_rbf_dist_portable(&model, win, d2); break;
         }
         for (int j = 0; j < K_RBF_CENTRES; j++) {
@@ -97,7 +102,7 @@ static void random_model(int mode)
         default: betas[j] = rnd32() % 200000u; break;
         }
     }
-    assert_int_equal(k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
+    assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
 }
 
 static void test_rbf_paths_random(void **state)

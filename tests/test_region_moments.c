@@ -253,7 +253,7 @@ static void test_moments_random_vs_model_and_ref(void **state)
     (void)state;
     fill_random(0xc0ffee11u);
     assert_int_equal(k_region_moments_s16(&p, W, H, dist, valid, st), LRV_OK);
-    assert_int_equal(k_region_moments_ref(&p, W, H, dist, valid, rf), LRV_OK);
+    assert_int_equal(k_region_moments_s16_ref(&p, W, H, dist, valid, rf), LRV_OK);
     for (r = 0; r < NR; r++) {
         int rx = r % 52, ry = r / 52;
         k_region_stat_t m;
@@ -325,10 +325,10 @@ static void test_moments_bad_input(void **state)
     assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
     p.region_w = 1 << 16; p.region_h = 1 << 16;             /* product overflows int */
     assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
-    assert_int_equal(k_region_moments_ref(&p, 10, 10, dist, valid, &r1), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16_ref(&p, 10, 10, dist, valid, &r1), LRV_ERR_SIZE);
     p.region_w = 65535; p.region_h = 1;
     assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_OK);
-    assert_int_equal(k_region_moments_ref(NULL, 10, 10, dist, valid, &r1), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16_ref(NULL, 10, 10, dist, valid, &r1), LRV_ERR_ARG);
 }
 
 static void test_moments_no_heap(void **state)

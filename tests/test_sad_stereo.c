@@ -36,7 +36,7 @@
 
 static uint8_t L[MAX_N], R[MAX_N];
 static int16_t out[MAX_N], out2[MAX_N];
-static uint8_t scratch[K_SAD_STEREO_SCRATCH_BYTES(MAX_W, MAX_H, 128, 21)];
+static uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(MAX_W, MAX_H, 128, 21)];
 
 static uint32_t hash32(uint32_t x)
 {
@@ -361,7 +361,7 @@ static void random_params(k_sad_stereo_params_t *p, uint32_t s)
     p->uniqueness_pct = (int)(hash32(s + 4u) % 40u) - 5;
     p->lr_max_diff = (int)(hash32(s + 5u) % 4u) - 1;
     p->speckle_size = hash32(s + 6u) % 3u == 0 ? 0 : (int)(hash32(s + 7u) % 30u);
-    p->speckle_diff_q4 = (int)(hash32(s + 8u) % 40u);
+    p->speckle_diff_q11_4 = (int)(hash32(s + 8u) % 40u);
 }
 
 /* Every SIMD path available here gives the portable C's output exactly, on
@@ -394,7 +394,7 @@ static void test_sad_stereo_paths_bit_identical(void **state)
             if (memcmp(out, out2, (size_t)w * (size_t)h * sizeof out[0]) != 0)
                 fail_msg("path %d differs: %dx%d nd %d block %d cap %d tex %d uniq %d lr %d speckle %d/%d", pa,
                          w, h, p.num_disp, p.block, p.prefilter_cap, p.texture_threshold, p.uniqueness_pct,
-                         p.lr_max_diff, p.speckle_size, p.speckle_diff_q4);
+                         p.lr_max_diff, p.speckle_size, p.speckle_diff_q11_4);
         }
     }
     print_message("# %d SIMD path(s) here (auto: %d)\n", paths, (int)k_sad_stereo_path_auto());
@@ -440,9 +440,9 @@ static void test_sad_stereo_bad_args(void **state)
 {
     k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9), q;
     const int w = 160, h = 40;
-    const size_t need = k_sad_stereo_get_buffer_size(&p, w, h);
+    const size_t need = k_sad_stereo_u8_get_buffer_size(&p, w, h);
     (void)state;
-    assert_int_equal(need, K_SAD_STEREO_SCRATCH_BYTES(160, 40, 32, 9));
+    assert_int_equal(need, K_SAD_STEREO_U8_BUFFER_SIZE(160, 40, 32, 9));
     assert_true(need > 0 && need <= sizeof scratch);
     memset(out, 0x5a, sizeof out);
     assert_int_equal(k_sad_stereo_u8(NULL, w, h, L, R, scratch, need, out), LRV_ERR_ARG);
@@ -459,11 +459,11 @@ static void test_sad_stereo_bad_args(void **state)
     assert_int_equal(k_sad_stereo_u8(&p, w, 0, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
     assert_int_equal(k_sad_stereo_u8(&p, K_SAD_STEREO_MAX_DIM + 1, h, L, R, scratch, sizeof scratch, out),
                      LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_get_buffer_size(&p, 32 + 9, h), 0);
-    assert_int_equal(k_sad_stereo_get_buffer_size(NULL, w, h), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, 32 + 9, h), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(NULL, w, h), 0);
     q = p; q.num_disp = 24;
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_sad_stereo_get_buffer_size(&q, w, h), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, w, h), 0);
     q = p; q.num_disp = 0;
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
     q = p; q.num_disp = 144;
@@ -486,12 +486,12 @@ static void test_sad_stereo_bad_args(void **state)
     assert_int_equal(k_sad_stereo_u8_ref(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
     q = p; q.speckle_size = -1;
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_sad_stereo_get_buffer_size(&q, w, h), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, w, h), 0);
     q = p; q.speckle_size = K_SPECKLE_MAX_SIZE + 1;
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    q = p; q.speckle_size = 10; q.speckle_diff_q4 = -1;
+    q = p; q.speckle_size = 10; q.speckle_diff_q11_4 = -1;
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    q = p; q.speckle_size = 10; q.speckle_diff_q4 = 65536;
+    q = p; q.speckle_size = 10; q.speckle_diff_q11_4 = 65536;
     assert_int_equal(k_sad_stereo_u8_ref(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
     /* nothing was written */
     assert_int_equal((uint16_t)out[0], 0x5a5a);
@@ -507,7 +507,7 @@ static void test_sad_stereo_bad_args(void **state)
  * filter's, and with the filter off only the matching's. */
 static void test_sad_stereo_speckle_step(void **state)
 {
-    static uint8_t sp_scratch[K_SPECKLE_SCRATCH_BYTES(MAX_W, MAX_H)];
+    static uint8_t sp_scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H)];
     k_sad_stereo_params_t p = { 64, 9, 31, 10, 5, 1, 0, 0 }, q;
     k_speckle_params_t sp = { 40, 16 };
     const int w = 320, h = 120, n = w * h;
@@ -519,7 +519,7 @@ static void test_sad_stereo_speckle_step(void **state)
     assert_int_equal(k_speckle_s16(&sp, w, h, out, sp_scratch, sizeof sp_scratch), LRV_OK);
     q = p;
     q.speckle_size = sp.max_size;
-    q.speckle_diff_q4 = sp.max_diff_q4;
+    q.speckle_diff_q11_4 = sp.max_diff_q11_4;
     for (pa = K_SAD_STEREO_PATH_PORTABLE; pa < K_SAD_STEREO_PATH_COUNT; pa++) {
         if (!k_sad_stereo_path_available((k_sad_stereo_path_t)pa))
             continue;
@@ -542,17 +542,17 @@ static void test_sad_stereo_speckle_step(void **state)
     print_message("# speckle 40/16 px: %d of %d valid pixels removed\n", removed, removed + kept);
     assert_true(removed > 0 && kept > 5 * removed);
     /* scratch */
-    off = k_sad_stereo_get_buffer_size(&p, w, h);
-    on = k_sad_stereo_get_buffer_size(&q, w, h);
+    off = k_sad_stereo_u8_get_buffer_size(&p, w, h);
+    on = k_sad_stereo_u8_get_buffer_size(&q, w, h);
     assert_int_equal(off, K_SAD_STEREO__MATCH_BYTES(w, 64, 9));
-    assert_int_equal(on, K_SPECKLE_SCRATCH_BYTES(w, h) > off ? K_SPECKLE_SCRATCH_BYTES(w, h) : off);
-    assert_int_equal(on, K_SAD_STEREO_SCRATCH_BYTES(w, h, 64, 9));
+    assert_int_equal(on, K_SPECKLE_S16_BUFFER_SIZE(w, h) > off ? K_SPECKLE_S16_BUFFER_SIZE(w, h) : off);
+    assert_int_equal(on, K_SAD_STEREO_U8_BUFFER_SIZE(w, h, 64, 9));
     assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, off, out2), LRV_OK);
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, on, out2), LRV_OK);
     assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, on - 1, out2), LRV_ERR_SIZE);
-    assert_int_equal(K_SAD_STEREO_SCRATCH_BYTES(512, 384, 64, 9), 212996u);
+    assert_int_equal(K_SAD_STEREO_U8_BUFFER_SIZE(512, 384, 64, 9), 212996u);
     assert_int_equal(K_SAD_STEREO__MATCH_BYTES(512, 64, 9), 139584u);
-    assert_int_equal(K_SAD_STEREO_SCRATCH_BYTES(160, 120, 32, 9), 35588u);
+    assert_int_equal(K_SAD_STEREO_U8_BUFFER_SIZE(160, 120, 32, 9), 35588u);
     assert_int_equal(K_SAD_STEREO__MATCH_BYTES(160, 32, 9), 25408u);
 }
 
@@ -647,7 +647,7 @@ static void test_gray_weights(void **state)
     uint8_t rgb[3 * 256], g[256];
     int i;
     (void)state;
-    assert_int_equal(K_GRAY_R_Q15 + K_GRAY_G_Q15 + K_GRAY_B_Q15, 32768);
+    assert_int_equal(K_GRAY_R_UQ0_15 + K_GRAY_G_UQ0_15 + K_GRAY_B_UQ0_15, 32768);
     rgb[0] = 255; rgb[1] = 0; rgb[2] = 0;
     rgb[3] = 0; rgb[4] = 255; rgb[5] = 0;
     rgb[6] = 0; rgb[7] = 0; rgb[8] = 255;

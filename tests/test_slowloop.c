@@ -101,7 +101,7 @@ static void make_rbf(void)
         for (int i = 0; i < K_RBF_DIM; i++) centres[j][i] = (uint8_t)(i < 100 ? rnd_range(60, 200) : 128);
         beta[j] = 4295u * (uint32_t)rnd_range(2, 20);   /* 2e-6 .. 2e-5 */
     }
-    assert_int_equal(k_rbf_u8_init(centres, beta, &g_rbf), LRV_OK);
+    assert_int_equal(k_rbf_model_init(centres, beta, &g_rbf), LRV_OK);
 }
 
 static void make_w0(int small)
@@ -178,7 +178,7 @@ static void check_points(void)
         /* argmax of the likelihoods, ties to the lower class */
         int b = 0;
         for (int c = 1; c < 5; c++)
-            if (o->p_q16[c] > o->p_q16[b]) b = c;
+            if (o->p_uq0_16[c] > o->p_uq0_16[b]) b = c;
         assert_int_equal(o->cls, b + 1);
         assert_int_equal(o->row, win[i].row);
         assert_int_equal(o->col, win[i].col);
@@ -220,7 +220,7 @@ static void test_sl_samples_enter_buffers(void **state)
     assert_int_equal(sup_label_windows(&g_s.sup, rect, n_tab, lab), LRV_OK);
     /* the features of each window are the conv kernel's on its row */
     static int16_t feat[PYR_MAX_ROW_WINDOWS * 100];
-    static uint8_t scratch[K_CONVFEAT_SCRATCH_BYTES(PYR_MAX_W)];
+    static uint8_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W)];
     for (int k = 0; k < PYR_ROWS; k++) {
         int w = 0, n_out = 0;
         const int16_t *yuv = pyr_row_yuv(&g_s.pyr, k, &w);
@@ -249,10 +249,10 @@ static void test_sl_samples_enter_buffers(void **state)
         assert_non_null(sm);
         assert_int_equal(sm->label, c);
         assert_int_equal(sm->frame, 0);
-        assert_memory_equal(sm->p_q15, lab[i].p_q15, sizeof sm->p_q15);
+        assert_memory_equal(sm->p_uq1_15, lab[i].p_uq1_15, sizeof sm->p_uq1_15);
         assert_memory_equal(sm->x, g_s.feat[i], sizeof sm->x);
-        const uint32_t t = c == SUP_GROUND ? 2u * lab[i].g_q15 : c == SUP_OBSTACLE ? 2u * lab[i].o_q15 : 65536u;
-        assert_int_equal(sm->t_q16, t);
+        const uint32_t t = c == SUP_GROUND ? 2u * lab[i].g_uq1_15 : c == SUP_OBSTACLE ? 2u * lab[i].o_uq1_15 : 65536u;
+        assert_int_equal(sm->t_uq1_16, t);
     }
     assert_int_equal(g_out.n_labelled, labelled);
     int total = 0;
@@ -373,15 +373,15 @@ static void test_sl_learns(void **state)
     int conf[6][6] = { { 0 } };
     int capped_at = -1;
     uint16_t conf0 = 0;
-    cfg.sgd.lr_q31 = INT32_C(1) << 27;    /* 2^-4: the random features spread only ~0.1 */
-    cfg.sgd.decay_q31 = INT32_C(1) << 15; /* 2^-16 */
+    cfg.sgd.lr_q0_31 = INT32_C(1) << 27;    /* 2^-4: the random features spread only ~0.1 */
+    cfg.sgd.decay_q0_31 = INT32_C(1) << 15; /* 2^-16 */
     cfg.label_max_range_m = 0.0f;         /* every labelled window, so the super-obstacle buffer fills */
     init_with(&cfg);
     for (int f = 0; f < NF; f++) {
         assert_int_equal(step(g_l, g_r), LRV_OK);
         assert_true(g_out.trained);
         weights_bounded();
-        if (f == 0) conf0 = g_out.conf_q16;
+        if (f == 0) conf0 = g_out.conf_uq0_16;
         /* the same scene every frame: each buffer holds min(1000, (f + 1) x
          * its frame's samples) (none expire before frame 20), and the
          * super-obstacle buffer reaches the 1000 cap */
@@ -406,7 +406,7 @@ static void test_sl_learns(void **state)
     }
     print_message("learning: after %d frames %d of %d labelled windows agree (%d lethality), confidence %u -> %u "
                   "(Q0.16)\n",
-                  NF, agree, labelled, agree_lethal, conf0, g_out.conf_q16);
+                  NF, agree, labelled, agree_lethal, conf0, g_out.conf_uq0_16);
     print_message("ring cap 1000 reached at frame %d\n", capped_at);
     assert_true(capped_at >= 0 && capped_at < NF);
     assert_true(labelled >= 100);
@@ -415,8 +415,8 @@ static void test_sl_learns(void **state)
     /* the training share of the last epoch rose to 0.85 (of the 20 frames'
      * buffered samples, the box's obstacle/super-obstacle pair untrained
      * against each other) */
-    assert_true(g_out.conf_q16 > conf0);
-    assert_true(g_out.conf_q16 >= 55705);
+    assert_true(g_out.conf_uq0_16 > conf0);
+    assert_true(g_out.conf_uq0_16 >= 55705);
 }
 
 /* fixed_w0: weights never change, buffers still fill, no training. */
@@ -443,7 +443,7 @@ static void test_sl_fixed_w0(void **state)
         for (int i = 0; i < g_out.n_points; i += 17) {
             uint16_t p[5];
             assert_int_equal(k_logreg_forward_s16(&g_w0, g_s.feat[i], p), LRV_OK);
-            assert_memory_equal(p, g_out.pts[i].p_q16, sizeof p);
+            assert_memory_equal(p, g_out.pts[i].p_uq0_16, sizeof p);
         }
     }
 }
@@ -500,8 +500,8 @@ static void test_sl_adversarial(void **state)
     make_w0(1);
     sl_cfg_t cfg;
     cfg_for(&cfg, SL_FEATURES_CONV);
-    cfg.sgd.lr_q31 = INT32_MAX;
-    cfg.sgd.decay_q31 = 0;
+    cfg.sgd.lr_q0_31 = INT32_MAX;
+    cfg.sgd.decay_q0_31 = 0;
     init_with(&cfg);
     g_rng = 0xbad5eedu;
     int supervised = 0, trained = 0, no_pyr = 0;
@@ -581,8 +581,8 @@ static void test_sl_golden(void **state)
     make_w0(1);
     sl_cfg_t cfg;
     cfg_for(&cfg, SL_FEATURES_CONV);
-    cfg.sgd.lr_q31 = INT32_C(1) << 25;    /* the hash was taken at 2^-6, 2^-16: pinned, not the default */
-    cfg.sgd.decay_q31 = INT32_C(1) << 15;
+    cfg.sgd.lr_q0_31 = INT32_C(1) << 25;    /* the hash was taken at 2^-6, 2^-16: pinned, not the default */
+    cfg.sgd.decay_q0_31 = INT32_C(1) << 15;
     cfg.label_max_range_m = 0.0f;
     init_with(&cfg);
     uint32_t h = 2166136261u;
@@ -591,11 +591,11 @@ static void test_sl_golden(void **state)
         for (int i = 0; i < g_out.n_points; i++) {
             const sl_point_t *o = &g_out.pts[i];
             h = fnv1a(h, o->xyz, sizeof o->xyz);
-            h = fnv1a(h, o->p_q16, sizeof o->p_q16);
+            h = fnv1a(h, o->p_uq0_16, sizeof o->p_uq0_16);
             h = fnv1a(h, &o->cls, 1);
             h = fnv1a(h, &o->label, 1);
         }
-        h = fnv1a(h, &g_out.conf_q16, sizeof g_out.conf_q16);
+        h = fnv1a(h, &g_out.conf_uq0_16, sizeof g_out.conf_uq0_16);
         h = fnv1a(h, g_out.n_live, sizeof g_out.n_live);
     }
     h = fnv1a(h, sl_weights(&g_s), sizeof(k_logreg_weights_t));
@@ -633,7 +633,7 @@ static void test_sl_bad_args(void **state)
     cfg.features = 7;
     assert_int_equal(sl_init(&g_s, &cfg), LRV_ERR_RANGE);
     cfg_for(&cfg, SL_FEATURES_CONV);
-    cfg.sgd.lr_q31 = -1;
+    cfg.sgd.lr_q0_31 = -1;
     assert_int_equal(sl_init(&g_s, &cfg), LRV_ERR_RANGE);
     static k_rbf_model_t unbuilt;
     cfg_for(&cfg, SL_FEATURES_RBF);

@@ -24,8 +24,8 @@
 #define MAX_N (MAX_W * MAX_H)
 
 static int16_t m[MAX_N], m2[MAX_N], orig[MAX_N];
-static uint8_t scratch[K_SPECKLE_SCRATCH_BYTES(MAX_W, MAX_H) + 8];
-static uint8_t ref_scratch[K_SPECKLE_REF_SCRATCH_BYTES(MAX_W, MAX_H)];
+static uint8_t scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H) + 8];
+static uint8_t ref_scratch[K_SPECKLE_S16_REF_BUFFER_SIZE(MAX_W, MAX_H)];
 
 #define I K_DISP_INVALID
 
@@ -33,7 +33,7 @@ static void run(int max_size, int max_diff, int w, int h, int16_t *map)
 {
     k_speckle_params_t p;
     p.max_size = max_size;
-    p.max_diff_q4 = max_diff;
+    p.max_diff_q11_4 = max_diff;
     assert_int_equal(k_speckle_s16(&p, w, h, map, scratch, sizeof scratch), LRV_OK);
 }
 
@@ -41,7 +41,7 @@ static void run_ref(int max_size, int max_diff, int w, int h, int16_t *map)
 {
     k_speckle_params_t p;
     p.max_size = max_size;
-    p.max_diff_q4 = max_diff;
+    p.max_diff_q11_4 = max_diff;
     assert_int_equal(k_speckle_s16_ref(&p, w, h, map, ref_scratch, sizeof ref_scratch), LRV_OK);
 }
 
@@ -264,42 +264,42 @@ static void test_speckle_bad_args(void **state)
     k_speckle_params_t p = { 10, 16 }, q;
     int16_t one[4] = { 5, 5, 5, 5 };
     (void)state;
-    assert_int_equal(k_speckle_get_buffer_size(&p, 512, 384), 212996u);
-    assert_int_equal(k_speckle_get_buffer_size(&p, 160, 120), 35588u);
-    assert_int_equal(k_speckle_get_buffer_size(&p, 3, 3), 9u + 4u + 36u);
-    assert_int_equal(K_SPECKLE_SCRATCH_BYTES(512, 384), 212996u);
-    assert_int_equal(k_speckle_get_buffer_size(NULL, 8, 8), 0u);
-    assert_int_equal(k_speckle_get_buffer_size(&p, 0, 8), 0u);
-    assert_int_equal(k_speckle_get_buffer_size(&p, 8, K_SPECKLE_MAX_DIM + 1), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 512, 384), 212996u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 160, 120), 35588u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 3, 3), 9u + 4u + 36u);
+    assert_int_equal(K_SPECKLE_S16_BUFFER_SIZE(512, 384), 212996u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(NULL, 8, 8), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 0, 8), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 8, K_SPECKLE_MAX_DIM + 1), 0u);
     assert_int_equal(k_speckle_s16(NULL, 2, 2, one, scratch, sizeof scratch), LRV_ERR_ARG);
     assert_int_equal(k_speckle_s16(&p, 2, 2, NULL, scratch, sizeof scratch), LRV_ERR_ARG);
     assert_int_equal(k_speckle_s16(&p, 2, 2, one, NULL, sizeof scratch), LRV_ERR_ARG);
     assert_int_equal(k_speckle_s16_ref(&p, 2, 2, one, NULL, sizeof scratch), LRV_ERR_ARG);
     q = p; q.max_size = -1;
     assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
-    assert_int_equal(k_speckle_get_buffer_size(&q, 2, 2), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&q, 2, 2), 0u);
     q = p; q.max_size = K_SPECKLE_MAX_SIZE + 1;
     assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
     assert_int_equal(k_speckle_s16_ref(&q, 2, 2, one, ref_scratch, sizeof ref_scratch), LRV_ERR_RANGE);
-    q = p; q.max_diff_q4 = -1;
+    q = p; q.max_diff_q11_4 = -1;
     assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
-    q = p; q.max_diff_q4 = 65536;
+    q = p; q.max_diff_q11_4 = 65536;
     assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
     assert_int_equal(k_speckle_s16(&p, 0, 2, one, scratch, sizeof scratch), LRV_ERR_SIZE);
     assert_int_equal(k_speckle_s16(&p, 2, -1, one, scratch, sizeof scratch), LRV_ERR_SIZE);
     assert_int_equal(k_speckle_s16(&p, K_SPECKLE_MAX_DIM + 1, 1, one, scratch, sizeof scratch), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_SCRATCH_BYTES(2, 2) - 1), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16_ref(&p, 2, 2, one, ref_scratch, K_SPECKLE_REF_SCRATCH_BYTES(2, 2) - 1),
+    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2) - 1), LRV_ERR_SIZE);
+    assert_int_equal(k_speckle_s16_ref(&p, 2, 2, one, ref_scratch, K_SPECKLE_S16_REF_BUFFER_SIZE(2, 2) - 1),
                      LRV_ERR_SIZE);
     /* untouched by every failed call: a 4 px blob at max_size 10 would go */
     assert_int_equal(one[0], 5);
     assert_int_equal(one[3], 5);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_SCRATCH_BYTES(2, 2)), LRV_OK);
+    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2)), LRV_OK);
     assert_int_equal(one[0], K_DISP_INVALID);
     assert_int_equal(one[3], K_DISP_INVALID);
 }
 
-/* Any scratch alignment; exactly K_SPECKLE_SCRATCH_BYTES is enough; no heap. */
+/* Any scratch alignment; exactly K_SPECKLE_S16_BUFFER_SIZE is enough; no heap. */
 static void test_speckle_unaligned_no_heap(void **state)
 {
     const int w = 320, h = 240, n = w * h;
@@ -312,7 +312,7 @@ static void test_speckle_unaligned_no_heap(void **state)
         k_speckle_params_t p = { 30, 16 };
         memcpy(m, orig, sizeof m[0] * (size_t)n);
         lrv_heap_guard_arm();
-        assert_int_equal(k_speckle_s16(&p, w, h, m, scratch + off, K_SPECKLE_SCRATCH_BYTES(w, h)), LRV_OK);
+        assert_int_equal(k_speckle_s16(&p, w, h, m, scratch + off, K_SPECKLE_S16_BUFFER_SIZE(w, h)), LRV_OK);
         assert_int_equal(lrv_heap_guard_disarm(), 0);
         assert_memory_equal(m, m2, (size_t)n * sizeof m[0]);
     }

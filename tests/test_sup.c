@@ -156,9 +156,9 @@ static void check_label_sane(const sup_label_t *lb)
 {
     if (lb->cls == SUP_NONE) return;
     uint32_t sum = 0;
-    for (int k = 0; k < SUP_CLASSES; k++) sum += lb->p_q15[k];
+    for (int k = 0; k < SUP_CLASSES; k++) sum += lb->p_uq1_15[k];
     assert_int_equal(sum, 32768);
-    assert_true(lb->p_q15[lb->cls - 1] > 0);
+    assert_true(lb->p_uq1_15[lb->cls - 1] > 0);
 }
 
 /* ---- tests ------------------------------------------------------------------ */
@@ -416,7 +416,7 @@ static void test_sup_deterministic(void **state)
         for (int i = 0; i < W * H; i++) x = (x ^ f[i]) * 1099511628211ull;
         for (int i = 0; i < n; i++) {
             x = (x ^ g_lab[i].cls) * 1099511628211ull;
-            for (int k = 0; k < SUP_CLASSES; k++) x = (x ^ g_lab[i].p_q15[k]) * 1099511628211ull;
+            for (int k = 0; k < SUP_CLASSES; k++) x = (x ^ g_lab[i].p_uq1_15[k]) * 1099511628211ull;
         }
         for (int k = 0; k < out.planes.n_planes; k++) {
             uint32_t b[4];

@@ -1,4 +1,4 @@
-/* test_warp.c - k_warp_affine_u8 and k_warp_params_from_corners, portable
+/* test_warp.c - k_warp_affine_u8 and k_warp_affine_params_from_corners, portable
  * (also cross-built and run under qemu): analytic cases (identity, integer
  * and half-pixel shifts, a 2x reduction to 2x2 means), exact equality with
  * an independent integer model written the way OpenCV's warpAffine and
@@ -72,9 +72,9 @@ static int64_t floordiv(int64_t a, int64_t b)
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-static int model_px(const uint8_t *s, int w, int h, int x, int y, int c, k_warp_border_t b)
+static int model_px(const uint8_t *s, int w, int h, int x, int y, int c, k_warp_affine_border_t b)
 {
-    if (b == K_WARP_BORDER_REPLICATE) {
+    if (b == K_WARP_AFFINE_BORDER_REPLICATE) {
         x = x < 0 ? 0 : x >= w ? w - 1 : x;
         y = y < 0 ? 0 : y >= h ? h - 1 : y;
     } else if (x < 0 || y < 0 || x >= w || y >= h) {
@@ -83,7 +83,7 @@ static int model_px(const uint8_t *s, int w, int h, int x, int y, int c, k_warp_
     return s[(y * w + x) * 3 + c];
 }
 
-static void model_warp(const k_warp_params_t *p, int sw, int sh, const uint8_t *s, int dw, int dh, uint8_t *d)
+static void model_warp(const k_warp_affine_params_t *p, int sw, int sh, const uint8_t *s, int dw, int dh, uint8_t *d)
 {
     int dx, dy, c;
     for (dy = 0; dy < dh; dy++)
@@ -131,7 +131,7 @@ static const double ROT[5][2] = {
     { 1.0, 0.0 }, { 0.99904822158185776, 0.043619387365336000 }, { 0.99619469809174553, 0.087155742747658166 },
 };
 
-static lrv_status_t warp_guarded(const k_warp_params_t *p, int sw, int sh, const uint8_t *s, int dw, int dh,
+static lrv_status_t warp_guarded(const k_warp_affine_params_t *p, int sw, int sh, const uint8_t *s, int dw, int dh,
                                  uint8_t *d)
 {
     lrv_status_t st;
@@ -146,17 +146,17 @@ static lrv_status_t warp_guarded(const k_warp_params_t *p, int sw, int sh, const
 static void test_warp_identity(void **state)
 {
     float c[3][2] = { { 0.0f, 0.0f }, { (float)SW, 0.0f }, { 0.0f, (float)SH } };
-    k_warp_params_t p;
+    k_warp_affine_params_t p;
     (void)state;
     make_image(src, SW, SH, 1);
-    assert_int_equal(k_warp_params_from_corners(&p, c, SW, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, SW, SH), LRV_OK);
     /* 1 and 0 with the parity fix: 1 + 2^-32, 2^-32 offsets */
     assert_true(p.m[0] == ((int64_t)1 << 32) + 1 && p.m[1] == 0 && p.m[2] == 1);
     assert_true(p.m[3] == 1 && p.m[4] == ((int64_t)1 << 32) && p.m[5] == 1);
-    assert_int_equal(p.border, K_WARP_BORDER_ZERO);
+    assert_int_equal(p.border, K_WARP_AFFINE_BORDER_ZERO);
     assert_int_equal(warp_guarded(&p, SW, SH, src, SW, SH, dst), LRV_OK);
     assert_memory_equal(dst, src, sizeof src);
-    p.border = K_WARP_BORDER_REPLICATE;
+    p.border = K_WARP_AFFINE_BORDER_REPLICATE;
     memset(dst, 0, sizeof dst);
     assert_int_equal(warp_guarded(&p, SW, SH, src, SW, SH, dst), LRV_OK);
     assert_memory_equal(dst, src, sizeof src);
@@ -166,13 +166,13 @@ static void test_warp_integer_shift(void **state)
 {
     /* dst (dx, dy) <- src (dx + 3, dy - 2): corners moved by (3, -2) */
     float c[3][2] = { { 3.0f, -2.0f }, { 3.0f + SW, -2.0f }, { 3.0f, SH - 2.0f } };
-    k_warp_params_t p;
+    k_warp_affine_params_t p;
     int x, y, k, b;
     (void)state;
     make_image(src, SW, SH, 2);
-    assert_int_equal(k_warp_params_from_corners(&p, c, SW, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, SW, SH), LRV_OK);
     for (b = 0; b < 2; b++) {
-        p.border = b ? K_WARP_BORDER_REPLICATE : K_WARP_BORDER_ZERO;
+        p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
         assert_int_equal(warp_guarded(&p, SW, SH, src, SW, SH, dst), LRV_OK);
         for (y = 0; y < SH; y++)
             for (x = 0; x < SW; x++)
@@ -191,11 +191,11 @@ static void test_warp_half_pixel_and_reduction(void **state)
      * destination pixel is the rounded mean of a 2x2 block */
     float red[3][2] = { { 10.0f, 20.0f }, { 110.0f, 20.0f }, { 10.0f, 70.0f } };
     static uint8_t big[120 * 80 * 3];
-    k_warp_params_t p;
+    k_warp_affine_params_t p;
     int x, y, k;
     (void)state;
     make_image(src, SW, SH, 3);
-    assert_int_equal(k_warp_params_from_corners(&p, half, SW - 1, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, half, SW - 1, SH), LRV_OK);
     assert_int_equal(warp_guarded(&p, SW, SH, src, SW - 1, SH, dst), LRV_OK);
     for (y = 0; y < SH; y++)
         for (x = 0; x < SW - 1; x++)
@@ -204,7 +204,7 @@ static void test_warp_half_pixel_and_reduction(void **state)
                 assert_int_equal(dst[(y * (SW - 1) + x) * 3 + k], (a + b + 1) >> 1);
             }
     make_image(big, 120, 80, 4);
-    assert_int_equal(k_warp_params_from_corners(&p, red, 50, 25), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, red, 50, 25), LRV_OK);
     /* m0 = m4 = 2, m2 = 10.5, m5 = 20.5 to within the parity LSB */
     assert_true(llabs(p.m[0] - ((int64_t)2 << 32)) <= 1 && llabs(p.m[4] - ((int64_t)2 << 32)) <= 1);
     assert_true(llabs(p.m[2] - (int64_t)(10.5 * 4294967296.0)) <= 1);
@@ -233,14 +233,14 @@ static void test_warp_vs_model(void **state)
         for (s = 0; s < 7; s++)
             for (b = 0; b < 2; b++) {
                 float c[3][2];
-                k_warp_params_t p;
+                k_warp_affine_params_t p;
                 uint32_t hs = hash32((uint32_t)(r * 100 + s * 10 + b));
                 float cx = 20.0f + (float)(hs % 60u), cy = 10.0f + (float)((hs >> 8) % 40u);
                 float hw = 30.0f + (float)((hs >> 16) % 30u), hh = 12.0f + (float)((hs >> 24) % 20u);
                 int dw = (int)(2.0 * hw * scale[s]) + 1, dh = (int)(2.0 * hh * scale[s]) + 1;
                 rect_corners(cx, cy, hw, hh, ROT[r][0], ROT[r][1], c);
-                assert_int_equal(k_warp_params_from_corners(&p, c, dw, dh), LRV_OK);
-                p.border = b ? K_WARP_BORDER_REPLICATE : K_WARP_BORDER_ZERO;
+                assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+                p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
                 assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
                 model_warp(&p, SW, SH, src, dw, dh, want);
                 if (memcmp(dst, want, (size_t)dw * (size_t)dh * 3u) != 0)
@@ -260,7 +260,7 @@ static void test_warp_vs_model_raw_coeffs(void **state)
     (void)state;
     make_image(src, SW, SH, 6);
     for (it = 0; it < 200; it++) {
-        k_warp_params_t p;
+        k_warp_affine_params_t p;
         int i, dw, dh;
         for (i = 0; i < 6; i++) {
             s = hash32(s + (uint32_t)i);
@@ -271,7 +271,7 @@ static void test_warp_vs_model_raw_coeffs(void **state)
             if ((s >> 20) % 4u == 0u)
                 p.m[i] &= ~(((int64_t)1 << 21) - 1);
         }
-        p.border = (it & 1) ? K_WARP_BORDER_REPLICATE : K_WARP_BORDER_ZERO;
+        p.border = (it & 1) ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
         dw = 1 + (int)(hash32(s ^ 1u) % 80u);
         dh = 1 + (int)(hash32(s ^ 2u) % 50u);
         assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
@@ -294,14 +294,14 @@ static void test_warp_vs_ref(void **state)
     for (r = 0; r < 5; r++)
         for (b = 0; b < 2; b++) {
             float c[3][2];
-            k_warp_params_t p;
+            k_warp_affine_params_t p;
             int dw = 83, dh = 47, dx, dy, k;
             double m[6];
             rect_corners(48.0f, 30.0f, 50.0f, 30.0f, ROT[r][0], ROT[r][1], c);
-            assert_int_equal(k_warp_params_from_corners(&p, c, dw, dh), LRV_OK);
-            p.border = b ? K_WARP_BORDER_REPLICATE : K_WARP_BORDER_ZERO;
+            assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+            p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
             assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
-            assert_int_equal(k_warp_affine_ref(&p, SW, SH, src, dw, dh, ref), LRV_OK);
+            assert_int_equal(k_warp_affine_u8_ref(&p, SW, SH, src, dw, dh, ref), LRV_OK);
             for (k = 0; k < 6; k++)
                 m[k] = (double)p.m[k] / 4294967296.0;
             for (dy = 0; dy < dh; dy++)
@@ -339,14 +339,14 @@ static void test_warp_vs_ref(void **state)
 static void test_warp_golden_hash(void **state)
 {
     float c[3][2];
-    k_warp_params_t p;
+    k_warp_affine_params_t p;
     int dw = 50, dh = 20;
     uint32_t h;
     (void)state;
     make_image(src, SW, SH, 8);
     rect_corners(50.0f, 35.0f, 60.0f, 24.0f, ROT[4][0], ROT[4][1], c);
-    assert_int_equal(k_warp_params_from_corners(&p, c, dw, dh), LRV_OK);
-    p.border = K_WARP_BORDER_REPLICATE;
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+    p.border = K_WARP_AFFINE_BORDER_REPLICATE;
     assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
     model_warp(&p, SW, SH, src, dw, dh, want);
     assert_memory_equal(dst, want, (size_t)dw * (size_t)dh * 3u);
@@ -358,24 +358,24 @@ static void test_warp_golden_hash(void **state)
 static void test_warp_bad_input(void **state)
 {
     float c[3][2] = { { 0.0f, 0.0f }, { 10.0f, 0.0f }, { 0.0f, 10.0f } };
-    k_warp_params_t p, q;
+    k_warp_affine_params_t p, q;
     (void)state;
-    assert_int_equal(k_warp_params_from_corners(&p, c, 10, 10), LRV_OK);
-    assert_int_equal(k_warp_params_from_corners(NULL, c, 10, 10), LRV_ERR_ARG);
-    assert_int_equal(k_warp_params_from_corners(&q, NULL, 10, 10), LRV_ERR_ARG);
-    assert_int_equal(k_warp_params_from_corners(&q, c, 0, 10), LRV_ERR_SIZE);
-    assert_int_equal(k_warp_params_from_corners(&q, c, 10, K_WARP_MAX_DIM + 1), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, 10, 10), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(NULL, c, 10, 10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, NULL, 10, 10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 0, 10), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, K_WARP_AFFINE_MAX_DIM + 1), LRV_ERR_SIZE);
     c[1][0] = NAN;
-    assert_int_equal(k_warp_params_from_corners(&q, c, 10, 10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_ARG);
     c[1][0] = 1e7f;                                   /* gain 1e6 px/px */
     q = p;
-    assert_int_equal(k_warp_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
     assert_memory_equal(&q, &p, sizeof p);            /* unchanged */
     c[1][0] = 10.0f;
     c[0][0] = 3e5f;                                   /* offset beyond 2^18 */
     c[1][0] = 3e5f + 10.0f;
     c[2][0] = 3e5f;
-    assert_int_equal(k_warp_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
 
     memset(dst, 0xab, 300);
     assert_int_equal(k_warp_affine_u8(NULL, 10, 10, src, 10, 10, dst), LRV_ERR_ARG);
@@ -383,16 +383,16 @@ static void test_warp_bad_input(void **state)
     assert_int_equal(k_warp_affine_u8(&p, 10, 10, src, 10, 10, NULL), LRV_ERR_ARG);
     assert_int_equal(k_warp_affine_u8(&p, 0, 10, src, 10, 10, dst), LRV_ERR_SIZE);
     assert_int_equal(k_warp_affine_u8(&p, 10, 10, src, 10, -1, dst), LRV_ERR_SIZE);
-    assert_int_equal(k_warp_affine_u8(&p, K_WARP_MAX_DIM + 1, 10, src, 10, 10, dst), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_u8(&p, K_WARP_AFFINE_MAX_DIM + 1, 10, src, 10, 10, dst), LRV_ERR_SIZE);
     q = p;
-    q.border = (k_warp_border_t)7;
+    q.border = (k_warp_affine_border_t)7;
     assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_ARG);
     q = p;
-    q.m[0] = ((int64_t)K_WARP_MAX_GAIN << 32) + 1;
+    q.m[0] = ((int64_t)K_WARP_AFFINE_MAX_GAIN << 32) + 1;
     assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
-    assert_int_equal(k_warp_affine_ref(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8_ref(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
     q = p;
-    q.m[5] = -((int64_t)K_WARP_MAX_OFFSET << 32) - 1;
+    q.m[5] = -((int64_t)K_WARP_AFFINE_MAX_OFFSET << 32) - 1;
     assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
     {
         int i;
@@ -402,8 +402,8 @@ static void test_warp_bad_input(void **state)
     }
     /* at the bounds: accepted, and a map entirely outside gives zeros */
     q = p;
-    q.m[2] = (int64_t)K_WARP_MAX_OFFSET << 32;
-    q.m[0] = q.m[4] = (int64_t)K_WARP_MAX_GAIN << 32;
+    q.m[2] = (int64_t)K_WARP_AFFINE_MAX_OFFSET << 32;
+    q.m[0] = q.m[4] = (int64_t)K_WARP_AFFINE_MAX_GAIN << 32;
     assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_OK);
     {
         int i;
@@ -414,7 +414,7 @@ static void test_warp_bad_input(void **state)
     {
         uint8_t one[3] = { 10, 200, 77 };
         q = p;
-        q.border = K_WARP_BORDER_REPLICATE;
+        q.border = K_WARP_AFFINE_BORDER_REPLICATE;
         assert_int_equal(k_warp_affine_u8(&q, 1, 1, one, 10, 10, dst), LRV_OK);
         assert_int_equal(dst[3 * 55 + 0], 10);
         assert_int_equal(dst[3 * 55 + 1], 200);

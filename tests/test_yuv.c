@@ -87,7 +87,7 @@ static void test_yuv_all_colours(void **state)
         lrv_heap_guard_arm();
         assert_int_equal(k_yuv_u8(CW, CH, in, y, u, v), LRV_OK);
         assert_int_equal(lrv_heap_guard_disarm(), 0);
-        assert_int_equal(k_yuv_ref(CW, CH, in, ry, ru, rv), LRV_OK);
+        assert_int_equal(k_yuv_u8_ref(CW, CH, in, ry, ru, rv), LRV_OK);
         for (i = 0; i < CHUNK; i++) {
             int m[3], d;
             model(in[3 * i], in[3 * i + 1], in[3 * i + 2], m);
@@ -120,8 +120,8 @@ static void test_yuv_bad_input(void **state)
     assert_int_equal(k_yuv_u8(0, 1, px, &a, &b, &c), LRV_ERR_SIZE);
     assert_int_equal(k_yuv_u8(1, -3, px, &a, &b, &c), LRV_ERR_SIZE);
     assert_int_equal(k_yuv_u8(K_YUV_MAX_DIM + 1, 1, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_ref(1, 0, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_ref(1, 1, px, &a, &b, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8_ref(1, 0, px, &a, &b, &c), LRV_ERR_SIZE);
+    assert_int_equal(k_yuv_u8_ref(1, 1, px, &a, &b, NULL), LRV_ERR_ARG);
     assert_true(a == 7 && b == 7 && c == 7);
 }
 

@@ -29,7 +29,7 @@ typedef struct {
     k_logreg_weights_t w0;                   /* unused here; lrv_fixture_conv_weights fills it */
     int16_t yuv[PYR_ROW_YUV_MAX];
     float yuv_f[PYR_ROW_YUV_MAX];
-    uint32_t scratch[(K_CONVFEAT_SCRATCH_BYTES(PYR_MAX_W) + 3) / 4];
+    uint32_t scratch[(K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W) + 3) / 4];
     int16_t feat[MAXN * NF];
     float feat_f[MAXN * NF];
     /* RBF */
@@ -106,7 +106,7 @@ lrv_status_t lrv_bench_convfeat_setup(void **ctx)
     if (st == LRV_OK) {
         c->trained = lrv_fixture_conv_weights(&c->q, &c->w0);
         lrv_fixture_conv_weights_ref(&c->q, &c->f);
-        st = k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
+        st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
     }
     if (st != LRV_OK) {
         free(c);
@@ -140,7 +140,7 @@ lrv_status_t lrv_bench_convfeat_ref(void *ctx)
 {
     cf_ctx_t *c = ctx;
     int n = 0;
-    lrv_status_t st = k_convfeat_ref(&c->f, c->w, c->yuv_f, c->feat_f, &n);
+    lrv_status_t st = k_convfeat_s16_ref(&c->f, c->w, c->yuv_f, c->feat_f, &n);
     return st == LRV_OK && n != c->n ? LRV_ERR_STATE : st;
 }
 
@@ -215,7 +215,7 @@ lrv_status_t lrv_bench_rbf_ref(void *ctx)
     cf_ctx_t *c = ctx;
     int j;
     for (j = 0; j < c->n; j++) {
-        lrv_status_t st = k_rbf_ref(lrv_rbf_centres, c->beta, c->w, PYR_ROW_H, c->w, c->y8, c->u8, c->v8,
+        lrv_status_t st = k_rbf_u8_ref(lrv_rbf_centres, c->beta, c->w, PYR_ROW_H, c->w, c->y8, c->u8, c->v8,
                                     RBF_X0(j), RBF_Y0, c->rfeat_d + (size_t)j * K_RBF_CENTRES);
         if (st != LRV_OK) return st;
     }

@@ -5,7 +5,7 @@
  * supervisor's plane 0 of it, and the pyramid (pyr_step) on that plane; the
  * row with the most windows (row 0..6, as the slow loop feeds it).
  *  - conv: k_convfeat_s16 (fixed point, the fastest SIMD path here) against
- *    k_convfeat_ref (double, window by window) on the row's Q5.10 planes
+ *    k_convfeat_s16_ref (double, window by window) on the row's Q5.10 planes
  *    and their exact float values, with lrv_fixture_conv_weights and their
  *    float twin (lrv_fixture_conv_weights_ref: exact but for biases of more
  *    than 24 significant bits).  The check: every feature within the
@@ -15,7 +15,7 @@
  *    in LSB of Q1.14 and the path.
  *  - rbf: k_rbf_u8 on every window of the row as sl_features calls it (the
  *    central 10x10 of u8 planes made from the Q5.10 row by slowloop.h's
- *    mapping) against k_rbf_ref (double, k_gauss_exp_det) on the same
+ *    mapping) against k_rbf_u8_ref (double, lrv_exp_det) on the same
  *    windows, with the trained centres of weights/rbf_centres.h.  The check:
  *    every feature within 0.63 LSB of Q1.14 (k_rbf_u8.h's bound).
  * The time ratio column is fixed point / float. */

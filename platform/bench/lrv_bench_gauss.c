@@ -33,7 +33,7 @@ static lrv_status_t setup(void **ctx, int n, float sigma)
         return LRV_ERR_SIZE;
     c->n = n;
     c->sigma = sigma;
-    if ((st = k_gauss_taps_q15(n, sigma, c->taps)) != LRV_OK) {
+    if ((st = k_gauss_taps_u16(n, sigma, c->taps)) != LRV_OK) {
         free(c);
         return st;
     }

@@ -25,7 +25,7 @@ typedef struct {
     int16_t lrv[MAXN], ref[MAXN];
     uint16_t d16[MAXN];
     size_t scratch_bytes;
-    uint8_t scratch[K_SAD_STEREO_SCRATCH_BYTES(MAXW, MAXH, 64, 9)];
+    uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(MAXW, MAXH, 64, 9)];
 } stereo_ctx_t;
 
 /* Renders the frame, keeps its grey pair and ground truth. */
@@ -82,7 +82,7 @@ static lrv_status_t setup(void **ctx, int res, int nd)
         free(c);
         return st;
     }
-    c->scratch_bytes = k_sad_stereo_get_buffer_size(&c->p, c->w, c->h);
+    c->scratch_bytes = k_sad_stereo_u8_get_buffer_size(&c->p, c->w, c->h);
     c->bm = lrv_cv_stereobm_create(nd, 9);
     if (c->scratch_bytes == 0 || c->scratch_bytes > sizeof c->scratch || !c->bm) {
         lrv_cv_stereobm_destroy(c->bm);

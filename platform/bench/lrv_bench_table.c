@@ -45,11 +45,11 @@ const lrv_bench_entry_t lrv_bench_table[] = {
       lrv_bench_gauss_check },
     { "conv features pyramid row", "features of every window of one pyramid row", 0,
       lrv_bench_convfeat_setup, lrv_bench_convfeat_teardown,
-      { "k_convfeat_s16", lrv_bench_convfeat_lrv }, { "k_convfeat_ref (float)", lrv_bench_convfeat_ref },
+      { "k_convfeat_s16", lrv_bench_convfeat_lrv }, { "k_convfeat_s16_ref (float)", lrv_bench_convfeat_ref },
       lrv_bench_convfeat_check },
     { "rbf features pyramid row", "features of every window of one pyramid row", 0,
       lrv_bench_convfeat_setup, lrv_bench_convfeat_teardown,
-      { "k_rbf_u8", lrv_bench_rbf_lrv }, { "k_rbf_ref (float exp)", lrv_bench_rbf_ref },
+      { "k_rbf_u8", lrv_bench_rbf_lrv }, { "k_rbf_u8_ref (float exp)", lrv_bench_rbf_ref },
       lrv_bench_rbf_check },
 };
 

@@ -35,8 +35,8 @@ static lrv_status_t init_eye(lrv_rp_run_t *r, int eye, const sup_cam_t *cam)
     cfg.rbf = r->cfg.rbf;
     cfg.conv = r->cfg.conv;
     cfg.w0 = r->cfg.w0;
-    if (r->cfg.lr_q31 > 0) cfg.sgd.lr_q31 = r->cfg.lr_q31;
-    if (r->cfg.decay_q31 > 0) cfg.sgd.decay_q31 = r->cfg.decay_q31;
+    if (r->cfg.lr_q0_31 > 0) cfg.sgd.lr_q0_31 = r->cfg.lr_q0_31;
+    if (r->cfg.decay_q0_31 > 0) cfg.sgd.decay_q0_31 = r->cfg.decay_q0_31;
     if (r->cfg.label_max_m > 0.0f) cfg.label_max_range_m = r->cfg.label_max_m;
     const char *bad = sl_cfg_check(&cfg);
     if (!bad) bad = sup_cfg_check(&cfg.sup);
@@ -149,7 +149,7 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, const lrv_
             f->eyes_trained += r->out.trained != 0;
             f->live += live;
             if (r->out.conf_frame >= 0) {
-                f->conf_sum += r->out.conf_q16 / 65535.0;
+                f->conf_sum += r->out.conf_uq0_16 / 65535.0;
                 f->n_conf++;
             }
         }

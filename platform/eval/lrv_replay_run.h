@@ -58,7 +58,7 @@ typedef struct {
     const k_rbf_model_t *rbf;            /* for SL_FEATURES_RBF (built) */
     const k_logreg_weights_t *w0;        /* default weights */
     int quiet_records;                   /* 1: count bad records without a line each */
-    int32_t lr_q31, decay_q31;           /* SGD learning rate and decay toward W0, Q0.31; <= 0: sl_cfg_default's */
+    int32_t lr_q0_31, decay_q0_31;           /* SGD learning rate and decay toward W0, Q0.31; <= 0: sl_cfg_default's */
     float label_max_m;                   /* > 0: sl_cfg_t.label_max_range_m; 0: sl_cfg_default's */
 } lrv_rp_run_cfg_t;
 

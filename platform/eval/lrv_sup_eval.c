@@ -163,13 +163,13 @@ void lrv_sup_vis_points(const uint8_t *flags, const uint8_t *plane_px, const uin
     }
 }
 
-void lrv_sup_vis_disparity(const int16_t *disp_q12_4, int n_pixels, int max_disp, uint8_t *rgb)
+void lrv_sup_vis_disparity(const int16_t *disp_q11_4, int n_pixels, int max_disp, uint8_t *rgb)
 {
     for (int i = 0; i < n_pixels; i++) {
-        if (disp_q12_4[i] < 0) {
+        if (disp_q11_4[i] < 0) {
             rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0;
             continue;
         }
-        lrv_vis_ramp((double)disp_q12_4[i] / (16.0 * max_disp), &rgb[3 * i]);
+        lrv_vis_ramp((double)disp_q11_4[i] / (16.0 * max_disp), &rgb[3 * i]);
     }
 }

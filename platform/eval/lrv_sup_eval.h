@@ -56,6 +56,6 @@ void lrv_sup_vis_classes(const uint8_t *cls_img, const uint8_t *base_rgb, int n_
 void lrv_sup_vis_points(const uint8_t *flags, const uint8_t *plane_px, const uint8_t *base_rgb, int n_pixels,
                         uint8_t *rgb);
 /* Disparity (Q12.4) on the turbo ramp over 0..max_disp, invalid black. */
-void lrv_sup_vis_disparity(const int16_t *disp_q12_4, int n_pixels, int max_disp, uint8_t *rgb);
+void lrv_sup_vis_disparity(const int16_t *disp_q11_4, int n_pixels, int max_disp, uint8_t *rgb);
 
 #endif

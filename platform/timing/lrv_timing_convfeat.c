@@ -14,7 +14,7 @@ typedef struct {
     k_convfeat_weights_t w;
     int16_t yuv[PLANE(ROW512)];
     int16_t rows[LRV_TM_CONVFEAT_ROWS][PLANE(LRV_TM_CONVFEAT_ROW_W)];
-    int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(ROW512) / 2];
+    int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(ROW512) / 2];
     int16_t feat[K_CONVFEAT_N_OUT(ROW512) * K_CONVFEAT_FEATURES];
     int16_t frame_feat[LRV_TM_CONVFEAT_ROWS][K_CONVFEAT_N_OUT(LRV_TM_CONVFEAT_ROW_W) * K_CONVFEAT_FEATURES];
     int n;                            /* the step's result, kept so it is not dead */

@@ -19,9 +19,9 @@ typedef struct {
     int32_t a[N], b[N];               /* full int32 range: a quarter of a + b saturate */
     int8_t shift[N];                  /* 0..23 */
     int32_t small[N];                 /* -384..639: a third saturates to u8 */
-    lrv_q15_t x[N], w[MAC_TAPS];      /* full Q15 range, -1.0 included */
+    lrv_q0_15_t x[N], w[MAC_TAPS];      /* full Q15 range, -1.0 included */
     int32_t out[N];
-    lrv_q15_t dot[N / MAC_TAPS];
+    lrv_q0_15_t dot[N / MAC_TAPS];
     uint8_t u8[N];
 } fixed_ctx_t;
 
@@ -39,10 +39,10 @@ lrv_status_t lrv_tm_fixed_setup(void **ctx)
         c->b[i] = (int32_t)lrv_fixture_hash32(i ^ 0x10000000u);
         c->shift[i] = (int8_t)(lrv_fixture_hash32(i ^ 0x20000000u) % 24u);
         c->small[i] = (int32_t)(lrv_fixture_hash32(i ^ 0x30000000u) % 1024u) - 384;
-        c->x[i] = (lrv_q15_t)(lrv_fixture_hash32(i ^ 0x40000000u) & 0xffffu);
+        c->x[i] = (lrv_q0_15_t)(lrv_fixture_hash32(i ^ 0x40000000u) & 0xffffu);
     }
     for (i = 0; i < MAC_TAPS; i++)
-        c->w[i] = (lrv_q15_t)(lrv_fixture_hash32(i ^ 0x50000000u) & 0xffffu);
+        c->w[i] = (lrv_q0_15_t)(lrv_fixture_hash32(i ^ 0x50000000u) & 0xffffu);
     *ctx = c;
     return LRV_OK;
 }
@@ -71,17 +71,17 @@ lrv_status_t lrv_tm_fixed_rshift_round_s32_step(void *ctx)
 }
 
 /* Q15 dot products of MAC_TAPS taps: each product rounded to Q15 by
- * lrv_qmul_q15, accumulated in int32 with lrv_sat_add_s32 (never saturates
+ * lrv_qmul_q0_15, accumulated in int32 with lrv_sat_add_s32 (never saturates
  * at 256 taps: |sum| <= 2^23), narrowed to Q15 once with saturation. */
 lrv_status_t lrv_tm_fixed_qmul_q15_mac_step(void *ctx)
 {
     fixed_ctx_t *c = ctx;
     uint32_t j, k;
     for (j = 0; j < N / MAC_TAPS; j++) {
-        const lrv_q15_t *x = c->x + (size_t)j * MAC_TAPS;
+        const lrv_q0_15_t *x = c->x + (size_t)j * MAC_TAPS;
         int32_t acc = 0;
         for (k = 0; k < MAC_TAPS; k++)
-            acc = lrv_sat_add_s32(acc, lrv_qmul_q15(x[k], c->w[k]));
+            acc = lrv_sat_add_s32(acc, lrv_qmul_q0_15(x[k], c->w[k]));
         c->dot[j] = lrv_sat_s32_to_s16(acc);
     }
     return LRV_OK;

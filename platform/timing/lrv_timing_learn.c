@@ -54,7 +54,7 @@ lrv_status_t lrv_tm_rbf_setup(void **ctx)
         c->wx[j] = (int)(lrv_fixture_hash32(0xa000u + j) % (LRV_TM_RBF_WIDTH - K_RBF_WIN + 1));
         c->wy[j] = (int)(lrv_fixture_hash32(0xb000u + j) % (RBF_H - K_RBF_WIN + 1));
     }
-    st = k_rbf_u8_init((const uint8_t (*)[K_RBF_DIM])c->centres, c->beta, &c->model);
+    st = k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])c->centres, c->beta, &c->model);
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -117,13 +117,13 @@ lrv_status_t lrv_tm_logreg_setup(void **ctx)
         c->w0.b[i] = 0;
     }
     c->w = c->w0;
-    c->cfg.lr_q31 = 1 << 21;                        /* ~1e-3 */
-    c->cfg.decay_q31 = 1 << 14;                     /* ~7.6e-6 */
+    c->cfg.lr_q0_31 = 1 << 21;                        /* ~1e-3 */
+    c->cfg.decay_q0_31 = 1 << 14;                     /* ~7.6e-6 */
     for (i = 0; i < LRV_TM_SGD_SAMPLES; i++) {
         lrv_status_t st;
         for (j = 0; j < K_LOGREG_FEATURES; j++)
             c->xs[i][j] = (int16_t)(lrv_fixture_hash32(0x200000u + i * 100u + j) % 16385u);
-        st = k_logreg_target((int)(i % K_LOGREG_CLASSES), K_LOGREG_ONE_Q16, c->t[i], &c->mask[i]);
+        st = k_logreg_target((int)(i % K_LOGREG_CLASSES), K_LOGREG_ONE_UQ1_16, c->t[i], &c->mask[i]);
         if (st != LRV_OK) {
             free(c);
             return st;

@@ -25,9 +25,9 @@ typedef struct {
     uint8_t rows[TPIX * 3];                   /* the warped rows, back to back */
     uint8_t y[TPIX], u[TPIX], v[TPIX];
     int16_t cn[CN_W * CN_H];
-    k_warp_params_t wp[NROWS];
+    k_warp_affine_params_t wp[NROWS];
     int dw[NROWS], dh[NROWS];
-    k_cnorm_params_t cp;
+    k_contrast_norm_params_t cp;
     uint32_t scratch[(K_CONTRAST_NORM_U8_BUFFER_SIZE(CN_W, CN_H) + 3) / 4];
 } pyr_ctx_t;
 
@@ -56,15 +56,15 @@ lrv_status_t lrv_tm_pyramid_setup(void **ctx)
         }
         c->dw[r] = (int)(TW / sub[r] + 0.5);
         c->dh[r] = (int)(band_h[r] / sub[r] + 0.5);
-        st = k_warp_params_from_corners(&c->wp[r], corner, c->dw[r], c->dh[r]);
+        st = k_warp_affine_params_from_corners(&c->wp[r], corner, c->dw[r], c->dh[r]);
         if (st != LRV_OK) {
             free(c);
             return st;
         }
-        c->wp[r].border = K_WARP_BORDER_REPLICATE;
+        c->wp[r].border = K_WARP_AFFINE_BORDER_REPLICATE;
         top -= band_h[r];
     }
-    st = k_contrast_norm_params_init(&c->cp, K_CNORM_SIGMA);
+    st = k_contrast_norm_params_init(&c->cp, K_CONTRAST_NORM_SIGMA);
     if (st == LRV_OK)
         st = k_yuv_u8(TW, TH, c->left, c->y, c->u, c->v);   /* the Y the cnorm step reads */
     if (st != LRV_OK) {

@@ -22,7 +22,7 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_fixed_setup, lrv_tm_fixed_sat_add_s32_step, lrv_tm_fixed_teardown },
     { "fixed_rshift_round_s32_64k", LRV_LOOP_FAST, 200, "64K lrv_rshift_round_s32, shifts 0..23",
       lrv_tm_fixed_setup, lrv_tm_fixed_rshift_round_s32_step, lrv_tm_fixed_teardown },
-    { "fixed_qmul_q15_mac_64k",     LRV_LOOP_FAST, 200, "64K lrv_qmul_q15 MACs, 256 dots of 256",
+    { "fixed_qmul_q15_mac_64k",     LRV_LOOP_FAST, 200, "64K lrv_qmul_q0_15 MACs, 256 dots of 256",
       lrv_tm_fixed_setup, lrv_tm_fixed_qmul_q15_mac_step, lrv_tm_fixed_teardown },
     { "fixed_sat_s32_to_u8_64k",    LRV_LOOP_FAST, 200, "64K lrv_sat_s32_to_u8",
       lrv_tm_fixed_setup, lrv_tm_fixed_sat_s32_to_u8_step, lrv_tm_fixed_teardown },

@@ -49,8 +49,8 @@ static lrv_status_t fill_rings(sl_state_t *s)
             } else {
                 memset(d, 0, sizeof *d);
                 memcpy(d->x, s->feat[i % s->n_win], sizeof d->x);
-                d->p_q15[c] = 32768;
-                d->t_q16 = K_LOGREG_ONE_Q16;
+                d->p_uq1_15[c] = 32768;
+                d->t_uq1_16 = K_LOGREG_ONE_UQ1_16;
                 d->label = (uint8_t)(c + 1);
             }
             d->frame = stamp;
@@ -75,7 +75,7 @@ static lrv_status_t setup(void **ctx, int features)
     cfg.expire_frames = SL_MAX_EXPIRE;
     cfg.ring_cap = SL_RING_CAP;
     if (features == SL_FEATURES_RBF) {
-        if (st == LRV_OK) st = k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
+        if (st == LRV_OK) st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
         cfg.rbf = &c->rbf;
         cfg.w0 = &lrv_w0_rbf;
     } else {

@@ -18,7 +18,7 @@ typedef struct {
     uint8_t gl[FW * FH], gr[FW * FH];
     int16_t disp[FW * FH];            /* the step's result, kept so it is not dead */
     size_t scratch_bytes;
-    uint8_t scratch[K_SAD_STEREO_SCRATCH_BYTES(FW, FH, 64, 9)];
+    uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(FW, FH, 64, 9)];
 } stereo_ctx_t;
 
 /* dst (w x h) = 3x3 means of src (FW x FH) around the points of a grid
@@ -82,7 +82,7 @@ static lrv_status_t setup(void **ctx, int w, int h, int nd)
         k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(nd, 9);
         c->p = p;
     }
-    c->scratch_bytes = k_sad_stereo_get_buffer_size(&c->p, w, h);
+    c->scratch_bytes = k_sad_stereo_u8_get_buffer_size(&c->p, w, h);
     if (c->scratch_bytes == 0 || c->scratch_bytes > sizeof c->scratch) {
         free(c);
         return LRV_ERR_SIZE;

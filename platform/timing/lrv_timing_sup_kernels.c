@@ -17,7 +17,7 @@
 /* ---- points --------------------------------------------------------------- */
 
 typedef struct {
-    k_points_params_t p;
+    k_disp_to_points_params_t p;
     int16_t disp[TPIX];
     int16_t xyz[3 * TPIX];
     int32_t idx[TPIX];
@@ -42,7 +42,7 @@ lrv_status_t lrv_tm_points_setup(void **ctx)
     c = calloc(1, sizeof *c);
     if (!c)
         return LRV_ERR_SIZE;
-    st = k_points_params_init(&c->p, TW, TH, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t, 32.0f);
+    st = k_disp_to_points_params_init(&c->p, TW, TH, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t, 32.0f);
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -128,8 +128,8 @@ lrv_status_t lrv_tm_gauss_setup(void **ctx)
     c = calloc(1, sizeof *c);
     if (!c)
         return LRV_ERR_SIZE;
-    if ((st = k_gauss_taps_q15(25, 0.0f, c->tx)) != LRV_OK || (st = k_gauss_taps_q15(12, 0.0f, c->ty)) != LRV_OK
-        || (st = k_gauss_taps_q15(25, 4.1f, c->t25)) != LRV_OK || (st = k_gauss_taps_q15(7, 1.5f, c->t7)) != LRV_OK) {
+    if ((st = k_gauss_taps_u16(25, 0.0f, c->tx)) != LRV_OK || (st = k_gauss_taps_u16(12, 0.0f, c->ty)) != LRV_OK
+        || (st = k_gauss_taps_u16(25, 4.1f, c->t25)) != LRV_OK || (st = k_gauss_taps_u16(7, 1.5f, c->t7)) != LRV_OK) {
         free(c);
         return st;
     }

@@ -395,8 +395,8 @@ static int features_rbf(const char *cpath, const char *bpath, const char *ppath,
         const uint8_t *q = b.data + 4 * j;
         beta[j] = (uint32_t)q[0] | (uint32_t)q[1] << 8 | (uint32_t)q[2] << 16 | (uint32_t)q[3] << 24;
     }
-    if (k_rbf_u8_init((const uint8_t(*)[K_RBF_DIM])centres, beta, &model) != LRV_OK) {
-        fprintf(stderr, PROG ": k_rbf_u8_init failed\n");
+    if (k_rbf_model_init((const uint8_t(*)[K_RBF_DIM])centres, beta, &model) != LRV_OK) {
+        fprintf(stderr, PROG ": k_rbf_model_init failed\n");
         goto out;
     }
     npy_t o;
@@ -467,7 +467,7 @@ static int features_conv(const char *wpath, const char *xpath, const char *opath
 {
     static k_convfeat_weights_t wt;
     static int16_t win[K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W];
-    static int16_t scratch[K_CONVFEAT_SCRATCH_BYTES(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
+    static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
     const long per = K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W;
     npy_in_t x;
     int rc = 1;
@@ -725,7 +725,7 @@ static const char *base_name(const char *p)
 }
 
 
-static uint8_t u8_of_y_q10(int16_t q)
+static uint8_t u8_of_y_q5_10(int16_t q)
 {
     /* round(q / 8), ties away from zero; q <= 0 rounds to <= 0 and clamps to 0 */
     if (q <= 0) return 0;
@@ -733,7 +733,7 @@ static uint8_t u8_of_y_q10(int16_t q)
     return (uint8_t)(v > 255 ? 255 : v);
 }
 
-static uint8_t u8_of_uv_q10(int16_t q)
+static uint8_t u8_of_uv_q5_10(int16_t q)
 {
     int v = q / 4 + 128;     /* q = (u - 128) * 4 exactly, so the division is exact */
     return (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
@@ -750,15 +750,15 @@ static int write_window(const pyr_window_t *w, const int16_t *row_yuv, int row_w
             for (int x = 0; x < PYR_WIN_W; x++) put_u16(&buf[2 * ((c * PYR_ROW_H + r) * PYR_WIN_W + x)], (uint16_t)src[x]);
             if (r >= RBF_ROW0 && r < RBF_ROW0 + K_RBF_WIN)
                 for (int x = 0; x < K_RBF_WIN; x++)
-                    rbf[c * 100 + (r - RBF_ROW0) * 10 + x] = c ? u8_of_uv_q10(src[RBF_COL0 + x]) : u8_of_y_q10(src[RBF_COL0 + x]);
+                    rbf[c * 100 + (r - RBF_ROW0) * 10 + x] = c ? u8_of_uv_q5_10(src[RBF_COL0 + x]) : u8_of_y_q5_10(src[RBF_COL0 + x]);
         }
     if (npy_row(&g_out[F_YUV], buf) || npy_row(&g_out[F_RBF], rbf)) return -1;
     uint8_t b[32];
     b[0] = lb->cls;
     if (npy_row(&g_out[F_LABEL], b)) return -1;
-    for (int c = 0; c < SUP_CLASSES; c++) put_u16(b + 2 * c, lb->cls != SUP_NONE ? lb->p_q15[c] : 0);
+    for (int c = 0; c < SUP_CLASSES; c++) put_u16(b + 2 * c, lb->cls != SUP_NONE ? lb->p_uq1_15[c] : 0);
     if (npy_row(&g_out[F_P], b)) return -1;
-    put_u16(b, lb->g_q15); put_u16(b + 2, lb->f_q15); put_u16(b + 4, lb->o_q15); put_u16(b + 6, lb->cover_q15);
+    put_u16(b, lb->g_uq1_15); put_u16(b + 2, lb->f_uq1_15); put_u16(b + 4, lb->o_uq1_15); put_u16(b + 6, lb->cover_uq1_15);
     if (npy_row(&g_out[F_GFOC], b)) return -1;
     put_u16(b, (uint16_t)w->row); put_u16(b + 2, (uint16_t)w->col);
     if (npy_row(&g_out[F_ROWCOL], b)) return -1;

@@ -273,7 +273,7 @@ static int on_frame(void *vctx, const lrv_rp_frame_t *f)
         pct(e_lab, sizeof e_lab, &f->eval->lab, 0, LRV_RP_BANDS - 1);
         pct(e_cl, sizeof e_cl, &f->eval->cls_on_lab, 0, LRV_RP_BANDS - 1);
     }
-    const double conf = out->conf_frame >= 0 ? 100.0 * out->conf_q16 / 65535.0 : 0.0;
+    const double conf = out->conf_frame >= 0 ? 100.0 * out->conf_uq0_16 / 65535.0 : 0.0;
     char logtag[32] = "";
     if (o->n_logs > 1) snprintf(logtag, sizeof logtag, "log %d ", f->log + 1);
     if (!o->quiet) {
@@ -507,8 +507,8 @@ static int write_json(const opts_t *o, double median)
     {
         sl_cfg_t d;
         sl_cfg_default(&d);
-        const double lr = o->lr_log2 ? ldexp(1.0, -o->lr_log2) : d.sgd.lr_q31 / 2147483648.0;
-        const double dc = o->decay_log2 ? ldexp(1.0, -o->decay_log2) : d.sgd.decay_q31 / 2147483648.0;
+        const double lr = o->lr_log2 ? ldexp(1.0, -o->lr_log2) : d.sgd.lr_q0_31 / 2147483648.0;
+        const double dc = o->decay_log2 ? ldexp(1.0, -o->decay_log2) : d.sgd.decay_q0_31 / 2147483648.0;
         fprintf(f, "  \"sgd_lr\": %.9g,\n  \"sgd_decay\": %.9g,\n", lr, dc);
     }
     fprintf(f, "  \"definitions\": {\"error\": ");
@@ -593,12 +593,12 @@ int main(int argc, char **argv)
     cfg.fixed_w0 = o.fixed_w0;
     cfg.eye_mask = o.eye_mask;
     cfg.max_frames = o.max_frames;
-    if (o.lr_log2) cfg.lr_q31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
-    if (o.decay_log2) cfg.decay_q31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
+    if (o.lr_log2) cfg.lr_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
+    if (o.decay_log2) cfg.decay_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
     cfg.w0 = ex->w0;
     if (ex->kind == SL_FEATURES_RBF) {
-        if (k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf) != LRV_OK) {
+        if (k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf) != LRV_OK) {
             fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
             return 1;
         }

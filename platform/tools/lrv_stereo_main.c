@@ -173,7 +173,7 @@ int main(int argc, char **argv)
         p = d;
         if (spk >= 0) p.speckle_size = spk;
     }
-    need = k_sad_stereo_get_buffer_size(&p, w, h);
+    need = k_sad_stereo_u8_get_buffer_size(&p, w, h);
     if (need == 0) {
         fprintf(stderr, "lrv-stereo: %dx%d is too small for %d disparities and block %d: the image must be "
                 "wider than %d and taller than %d pixels\n", w, h, nd, blk, nd + blk, blk);

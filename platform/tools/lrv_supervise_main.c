@@ -52,7 +52,7 @@ static void usage(FILE *f)
             "  --json FILE    write the summary as one JSON object\n"
             "  --set K=V      override a supervisor parameter (sup.h sup_cfg_t): ground_thresh_mm,\n"
             "                 low_mean_mm, high_mean_mm, low_var_mm2, high_var_mm2,\n"
-            "                 region_min_points, foot_min_per_px, min_cover_q15, min_plane0_pct,\n"
+            "                 region_min_points, foot_min_per_px, min_cover_uq1_15, min_plane0_pct,\n"
             "                 min_facet_permille, facet_join_mm, facet_join_pct, facet_margin_mm,\n"
             "                 facet_near_pct, face_rise_mm\n"
             "  --quiet        no per-frame lines\n"
@@ -171,7 +171,7 @@ static int apply_set(sup_cfg_t *c, const char *kv, long v)
         { "high_var_mm2", offsetof(sup_cfg_t, high_var_mm2) },
         { "region_min_points", offsetof(sup_cfg_t, region_min_points) },
         { "foot_min_per_px", offsetof(sup_cfg_t, foot_min_per_px) },
-        { "min_cover_q15", offsetof(sup_cfg_t, min_cover_q15) },
+        { "min_cover_uq1_15", offsetof(sup_cfg_t, min_cover_uq1_15) },
         { "min_plane0_pct", offsetof(sup_cfg_t, min_plane0_pct) },
         { "min_facet_permille", offsetof(sup_cfg_t, min_facet_permille) },
         { "facet_join_mm", offsetof(sup_cfg_t, facet_join_mm) },
