@@ -7,8 +7,9 @@
  *
  * In a flight build (LRV_FLIGHT defined, the default of every lrv build) a
  * failure increments tel->assert_failures (saturating at UINT32_MAX) and
- * records the file and line of the most recent failure; the robot keeps
- * running and the counter goes out with the process's telemetry.  In a debug
+ * records the base name of the file and the line of the most recent failure
+ * (lrv_telemetry.h); the robot keeps running and the counter goes out with
+ * the module's telemetry.  In a debug
  * build (LRV_FLIGHT undefined) a failure prints the expression and aborts, so
  * a developer sees it at once.  Telemetry is a per-module struct owned by the
  * caller: there is no global counter.  cond is evaluated exactly once; tel is
@@ -25,22 +26,11 @@
 
 #include <stdint.h>
 
-typedef struct {
-    uint32_t assert_failures;   /* saturating count of failed LRV_ASSERTs */
-    uint32_t last_line;         /* line of the most recent failure, 0 if none */
-    const char *last_file;      /* file of the most recent failure, NULL if none */
-} lrv_telemetry_t;
-
-#define LRV_TELEMETRY_INIT { 0u, 0u, 0 }
+#include "lrv_telemetry.h"
 
 static inline int lrv_assert_count(lrv_telemetry_t *tel, const char *file, uint32_t line)
 {
-    if (tel) {
-        if (tel->assert_failures != UINT32_MAX) tel->assert_failures++;
-        tel->last_line = line;
-        tel->last_file = file;
-    }
-    return 0;
+    return lrv_telemetry_assert(tel, file, line);
 }
 
 #endif /* LRV_ASSERT_H */

@@ -34,8 +34,8 @@ static void test_assert_telemetry_init(void **state)
     lrv_telemetry_t tel = LRV_TELEMETRY_INIT;
     (void)state;
     assert_int_equal(tel.assert_failures, 0);
-    assert_int_equal(tel.last_line, 0);
-    assert_null(tel.last_file);
+    assert_int_equal(tel.last_assert_line, 0);
+    assert_string_equal(tel.last_assert_file, "");
 }
 
 static void test_assert_flight_pass(void **state)
@@ -46,8 +46,8 @@ static void test_assert_flight_pass(void **state)
     assert_int_equal(LRV_ASSERT(&tel, x == 3), 1);
     assert_int_equal(LRV_ASSERT(&tel, x), 1);         /* any non-zero holds */
     assert_int_equal(tel.assert_failures, 0);
-    assert_int_equal(tel.last_line, 0);
-    assert_null(tel.last_file);
+    assert_int_equal(tel.last_assert_line, 0);
+    assert_string_equal(tel.last_assert_file, "");
 }
 
 static void test_assert_flight_fail_counts(void **state)
@@ -60,22 +60,21 @@ static void test_assert_flight_fail_counts(void **state)
     r = LRV_ASSERT(&tel, x == 4);
     assert_int_equal(r, 0);
     assert_int_equal(tel.assert_failures, 1);
-    assert_int_equal(tel.last_line, line1);
-    assert_non_null(tel.last_file);
-    assert_string_equal(tel.last_file, __FILE__);
+    assert_int_equal(tel.last_assert_line, line1);
+    assert_string_equal(tel.last_assert_file, "test_assert.c");
 
     line2 = __LINE__ + 1;
     r = LRV_ASSERT(&tel, x > 10);
     assert_int_equal(r, 0);
     assert_int_equal(tel.assert_failures, 2);
-    assert_int_equal(tel.last_line, line2);
+    assert_int_equal(tel.last_assert_line, line2);
     assert_true(line2 != line1);
 
     /* a passing assertion leaves the record of the last failure alone */
     assert_int_equal(LRV_ASSERT(&tel, x == 3), 1);
     assert_int_equal(tel.assert_failures, 2);
-    assert_int_equal(tel.last_line, line2);
-    assert_string_equal(tel.last_file, __FILE__);
+    assert_int_equal(tel.last_assert_line, line2);
+    assert_string_equal(tel.last_assert_file, "test_assert.c");
 }
 
 static void test_assert_flight_saturates(void **state)
@@ -94,7 +93,7 @@ static void test_assert_flight_saturates(void **state)
         assert_int_equal(LRV_ASSERT(&tel, zero), 0);
         assert_int_equal(tel.assert_failures, UINT32_MAX);   /* no wrap to 0 */
     }
-    assert_int_equal(tel.last_line, line);                   /* still recorded */
+    assert_int_equal(tel.last_assert_line, line);                   /* still recorded */
 }
 
 static void test_assert_flight_null_telemetry(void **state)
@@ -135,8 +134,8 @@ static void test_assert_flight_guard_idiom(void **state)
     assert_int_equal(tel.assert_failures, 0);
     assert_int_equal(guarded_size(&tel, 5), -2);
     assert_int_equal(tel.assert_failures, 1);
-    assert_true(tel.last_line != 0);
-    assert_string_equal(tel.last_file, __FILE__);
+    assert_true(tel.last_assert_line != 0);
+    assert_string_equal(tel.last_assert_file, "test_assert.c");
 }
 
 static void test_assert_count_direct(void **state)
@@ -146,8 +145,8 @@ static void test_assert_count_direct(void **state)
     (void)state;
     assert_int_equal(lrv_assert_count(&tel, file, 123u), 0);
     assert_int_equal(tel.assert_failures, 1);
-    assert_int_equal(tel.last_line, 123);
-    assert_ptr_equal(tel.last_file, file);
+    assert_int_equal(tel.last_assert_line, 123);
+    assert_string_equal(tel.last_assert_file, "file.c");
 }
 
 /* ---- debug mode: the same header, LRV_FLIGHT undefined ----------------------- */
@@ -260,7 +259,56 @@ static void test_assert_mode_restored(void **state)
     assert_int_equal(flight_check(&tel, 42), 1);
     assert_int_equal(flight_check(&tel, 7), 0);      /* counts, does not abort */
     assert_int_equal(tel.assert_failures, 1);
-    assert_string_equal(tel.last_file, __FILE__);
+    assert_string_equal(tel.last_assert_file, "test_assert.c");
+}
+
+/* ---- step telemetry (lrv_telemetry.h) ------------------------------------- */
+
+static int64_t fake_now(void *user)
+{
+    int64_t *t = user;
+    return *t;
+}
+
+/* Steps are counted, timed by the module's clock, the worst kept, and a
+ * step longer than the period is an overrun; without a clock nothing is
+ * timed; a long file name is truncated to the array, NUL-terminated. */
+static void test_telemetry_steps(void **state)
+{
+    lrv_telemetry_t tel;
+    int64_t now = 1000;
+    const lrv_clock_t clk = { fake_now, &now }, none = LRV_CLOCK_NONE;
+    static const int64_t dur[] = { 10, 250, 40, 100, 101 };
+    (void)state;
+    lrv_telemetry_init(&tel, 100);
+    for (size_t i = 0; i < sizeof dur / sizeof dur[0]; i++) {
+        int64_t t0 = lrv_telemetry_start(&clk);
+        now += dur[i];
+        lrv_telemetry_stop(&tel, &clk, t0);
+        assert_int_equal(tel.last_ns, dur[i]);
+    }
+    assert_int_equal(tel.steps, 5);
+    assert_int_equal(tel.worst_ns, 250);
+    assert_int_equal(tel.overruns, 2);               /* 250 and 101; 100 is on budget */
+    {
+        int64_t t0 = lrv_telemetry_start(&none);
+        assert_int_equal(t0, 0);
+        lrv_telemetry_stop(&tel, &none, t0);
+    }
+    assert_int_equal(tel.steps, 6);
+    assert_int_equal(tel.last_ns, 101);              /* untimed step: unchanged */
+    {                                                /* a clock running backwards counts 0 */
+        int64_t t0 = lrv_telemetry_start(&clk);
+        now -= 5;
+        lrv_telemetry_stop(&tel, &clk, t0);
+        assert_int_equal(tel.last_ns, 0);
+    }
+    lrv_telemetry_init(&tel, -3);                    /* no period: never an overrun */
+    assert_int_equal(tel.period_ns, 0);
+    assert_int_equal(lrv_assert_count(&tel, "a/b/a_very_long_module_file_name.c", 7u), 0);
+    assert_int_equal(tel.last_assert_file[sizeof tel.last_assert_file - 1], 0);
+    assert_int_equal((int)strlen(tel.last_assert_file), (int)sizeof tel.last_assert_file - 1);
+    assert_memory_equal(tel.last_assert_file, "a_very_long_module_file", 23);
 }
 
 int main(void)
@@ -274,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_assert_flight_cond_once),
         cmocka_unit_test(test_assert_flight_guard_idiom),
         cmocka_unit_test(test_assert_count_direct),
+        cmocka_unit_test(test_telemetry_steps),
         cmocka_unit_test(test_assert_debug_pass),
         cmocka_unit_test(test_assert_debug_pass_child_exits),
         cmocka_unit_test(test_assert_debug_fail_aborts),

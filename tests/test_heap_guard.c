@@ -1,15 +1,16 @@
 /* test_heap_guard.c - the heap guard sees allocator calls made by lrv's
- * objects, and flight kernels make none. */
+ * objects: the test's own and those inside lrv's static libraries. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "k_crc32_u8.h"
+#include "log/lrv_log.h"
 #include "lrv_heap_guard.h"
 
 /* Through a volatile pointer so the compiler cannot elide the calls. */
@@ -33,21 +34,34 @@ static void test_heap_guard_counts_allocations(void **state)
     assert_int_equal(lrv_heap_guard_count(), 5);
 }
 
-static void test_heap_guard_kernels_do_not_allocate(void **state)
+/* The wrap reaches into lrv's static libraries, not only the test's own
+ * object: the log writer (liblrv_platform.a) allocates its three buffers at
+ * open and frees them at close, and the guard must see all six calls.  A
+ * test binary linked without the --wrap flags, or a guard that only counted
+ * its own translation unit, fails here; the flight suites' "no allocation
+ * in the step" checks rest on this. */
+static void test_heap_guard_sees_library_allocations(void **state)
 {
-    static uint8_t buf[4096];
+    lrv_log_writer_t w;
+    lrv_log_header_t hdr;
+    FILE *f = tmpfile();
     (void)state;
-    memset(buf, 0x5a, sizeof buf);
+    assert_non_null(f);
+    memset(&hdr, 0, sizeof hdr);
+    lrv_log_default_rig(&hdr);
     lrv_heap_guard_arm();
-    assert_true(k_crc32_u8(0, buf, sizeof buf) != 0);
-    assert_int_equal(lrv_heap_guard_disarm(), 0);
+    assert_int_equal(lrv_log_writer_open_stream(&w, f, &hdr, NULL), LRV_OK);
+    assert_int_equal(lrv_heap_guard_count(), 3);
+    assert_int_equal(lrv_log_writer_close(&w), LRV_OK);
+    assert_int_equal(lrv_heap_guard_disarm(), 6);
+    fclose(f);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_heap_guard_counts_allocations),
-        cmocka_unit_test(test_heap_guard_kernels_do_not_allocate),
+        cmocka_unit_test(test_heap_guard_sees_library_allocations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -46,6 +46,18 @@ uint64_t lrv_timing_now_ns(void)
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
+static int64_t clock_monotonic_ns(void *user)
+{
+    (void)user;
+    return (int64_t)lrv_timing_now_ns();
+}
+
+lrv_clock_t lrv_clock_monotonic(void)
+{
+    lrv_clock_t c = { clock_monotonic_ns, 0 };
+    return c;
+}
+
 static int cmp_u64(const void *a, const void *b)
 {
     uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;

@@ -29,6 +29,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "lrv_telemetry.h"
+
 #include "lrv_status.h"
 
 /* The two rate groups of SPEC section 3 and their periods. */
@@ -79,6 +81,9 @@ const char *lrv_timing_loop_name(lrv_loop_t loop);   /* "fast" or "slow" */
 
 /* CLOCK_MONOTONIC in nanoseconds. */
 uint64_t lrv_timing_now_ns(void);
+/* The same clock as a module's lrv_clock_t (lrv_telemetry.h), for the cfg of
+ * any module a tool runs, so its telemetry records real compute times. */
+lrv_clock_t lrv_clock_monotonic(void);
 
 /* Median, p99 and max of n >= 1 nanosecond samples, which are sorted in place. */
 void lrv_timing_stats(uint64_t *samples_ns, uint32_t n, lrv_timing_stats_t *out);
