@@ -80,30 +80,14 @@ typedef struct {
 
 #define GP_MAX_REFINE_PASSES 8
 
-/* Defaults, for the 512x384 long-range cloud (SPEC 2: cameras 1 m up,
- * 12 degrees down, stereo out to about 12 m):
- *  max_planes 3 (thesis); subset 512 (2M votes per plane, about 1.5 ms on
- *  the x86-64 host; 1024 gave the same accuracy on the test scenes at twice
- *  the cost, since the refits, not the Hough cell, set the final plane);
- *  slope_max tan(20 deg) = 0.36397023, beyond what the robot drives;
- *  offsets -2.080..2.016 m: bins of exactly 64 mm (a power-of-two range
- *  makes the offset binning exact, k_hough_plane_s16.h) with d = 0, the
- *  ground under the vehicle, at the centre of bin 32 rather than on a bin
- *  edge; a facet of up to 20 degrees starting up to about 5.5 m ahead
- *  (d = c cos(slope));
- *  refit_thresh 150 mm: half an offset bin plus half a slope bin at 12 m
- *  (32 + 69 mm) plus 2.5 sigma of 2 cm stereo height noise;
- *  refine_thresh 60 mm (3 sigma of that noise), refine_passes 3: on two
- *  facets meeting at a 10-15 degree crease the facets' worst angle error
- *  over 60 scenes falls from 0.55 degrees (one pass of 80 mm) to 0.19;
- *  remove_thresh 100 mm: the "tight threshold" (5 sigma of that noise);
- *  min_points 300, min_inliers 300 (under 0.3% of a 100k cloud is not a
- *  facet worth supervising);
- *  min_votes 48, 9.4% of the subset.  Measured peaks (30 scenes each,
- *  subset 512): uniform clutter 2 m deep 32, 1 m deep 49, 0.7 m deep 68;
- *  clutter over a found ground plane (30% of the points in the 2 m above it)
- *  at most 39; a hill's flank after the ground at least 62; a ground plane
- *  holding 70% of the points at least 188. */
+/* Defaults, for the 512x384 long-range cloud (SPEC 2: cameras 1 m up, 12
+ * degrees down, stereo out to about 12 m): max_planes 3 (thesis), subset
+ * 512, slope_max tan(20 deg), offsets -2.080..2.016 m (bins of exactly
+ * 64 mm: a power-of-two range makes the offset binning exact, and d = 0,
+ * the ground under the vehicle, sits at the centre of bin 32), refit 150 mm,
+ * refine 60 mm x 3 passes, remove 100 mm, min_points and min_inliers 300,
+ * min_votes 48 (9.4% of the subset).  The reasoning and the measurements
+ * behind each: docs/tuning/ground_planes.md. */
 #define GP_CFG_DEFAULT {                                                          \
     .max_planes = 3, .subset = 512, .seed = 0x2545f491u,                          \
     .slope_max = 0.36397023f, .off_min_mm = -2080, .off_max_mm = 2016,            \

@@ -134,19 +134,11 @@ typedef struct {
 } sl_cfg_t;
 
 /* Defaults: sup_cfg_default, pyr_cfg_default, conv features, lr 2^-4
- * (Q0.31 2^27) and decay 2^-16 per sample (2^15): chosen with the trained
- * conv extractor (weights/conv_sup.c) by lrv-replay --lr/--decay on 40-frame
- * logs of training worlds (seed 4 of every biome, never the held-out 9000+):
- * 2^-4 beat the earlier 2^-6 on all five (forest 38.6%, hills 24.7%, meadow
- * 17.7%, scrub 38.8%, park 9.3%, against 40.6, 24.9, 17.7, 39.9, 9.8%);
- * 2^-8, 2^-10 and decays 2^-12, 2^-20 were worse; 2^-3 was within a point
- * (forest 37.6, hills 24.9, meadow 17.6; scrub, park not run) and 2^-4 was
- * kept as the smaller step; label_max_range_m 15 m (sup's max_range_m:
- * beyond it a window's label rests on the few stereo points it has left),
- * chosen the same way: summed error over the five logs 111.5 points at
- * 15 m, 117.2 at 9 or 12 m (row 0 only), 123.0 at 25 m, 130.1 with no limit;
- * ring_cap 1000, expire 20, hold 10, default plane n = (0, 0, 1), d = 0;
- * weight pointers NULL and sup.cam zeroed: the caller fills them in. */
+ * (Q0.31 2^27) and decay 2^-16 per sample (2^15), label_max_range_m 15 m
+ * (the supervisor's max_range_m), ring_cap 1000, expire 20, hold 10,
+ * default plane n = (0, 0, 1), d = 0; weight pointers NULL and sup.cam
+ * zeroed: the caller fills them in.  How lr, decay and label_max_range_m
+ * were chosen (training worlds only): docs/tuning/slowloop.md. */
 void sl_cfg_default(sl_cfg_t *cfg);
 /* Which field of cfg is invalid (sl's own fields; sup_cfg_check and
  * pyr_cfg_check for the rest), or NULL. */
