@@ -4,29 +4,26 @@
 #include <math.h>
 #include <string.h>
 
+#include "bands.h"
 #include "k_warp_affine_u8.h"
 #include "k_yuv_u8.h"
 
-/* SPEC 4 bands (camera depth, m) and subsampling 6.7^((6-k)/6): the values of
- * sup_labels.c's table (float), repeated because sup.h has no accessor. */
-static const float band_near_m[PYR_ROWS] = { 4.0f, 11.0f, 17.5f, 27.8f, 44.2f, 70.4f, 112.0f };
-static const float band_far[PYR_ROWS] = { 11.0f, 17.5f, 27.8f, 44.2f, 70.4f, 112.0f, 1e30f };
-static const float band_sub[PYR_ROWS] = { 6.7f, 4.8797286f, 3.5539927f, 2.5884358f,
-                                          1.8852036f, 1.3730272f, 1.0f };
+/* Row k is band k of bands.h (camera depth, m; subsampling s_k). */
+_Static_assert(PYR_ROWS == BAND_COUNT, "one pyramid row per band");
 
 float pyr_band_scale(int k)
 {
-    return (k >= 0 && k < PYR_ROWS) ? band_sub[k] : 0.0f;
+    return (k >= 0 && k < PYR_ROWS) ? band_table[k].sub : 0.0f;
 }
 
 float pyr_band_near_m(int k)
 {
-    return (k >= 0 && k < PYR_ROWS) ? band_near_m[k] : 0.0f;
+    return (k >= 0 && k < PYR_ROWS) ? band_table[k].near_m : 0.0f;
 }
 
 float pyr_band_far_m(int k)
 {
-    return (k >= 0 && k < PYR_ROWS) ? band_far[k] : 0.0f;
+    return (k >= 0 && k < PYR_ROWS) ? band_table[k].far_m : 0.0f;
 }
 
 static int finite_d(double x)
@@ -268,14 +265,14 @@ static int16_t clamp_s16(int32_t x)
 /* Geometry of row k: corners, width, support; fills rm. */
 static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_t *rm)
 {
-    const double s = band_sub[k];
+    const double s = band_table[k].sub;
     const double half = 0.5 * PYR_ROW_H * s;
     double E[2], F[2], len, wk;
     int width, i;
     double inv_z;
     memset(row, 0, sizeof *row);
     if (k < PYR_ROWS - 1) {
-        const double c = sqrt((double)band_near_m[k] * (double)band_far[k]);
+        const double c = sqrt((double)band_table[k].near_m * (double)band_table[k].far_m);
         inv_z = 1.0 / c;
         row->anchor_depth_m = (float)c;
         row->anchor_y = 0.5f * PYR_ROW_H;
@@ -286,8 +283,8 @@ static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_
     } else {
         /* bottom edge on the 112 m line: centre line half a row above it */
         const double dv = half / g->cos_t;
-        inv_z = 1.0 / (double)band_near_m[k];
-        row->anchor_depth_m = band_near_m[k];
+        inv_z = 1.0 / (double)band_table[k].near_m;
+        row->anchor_depth_m = band_table[k].near_m;
         row->anchor_y = (float)PYR_ROW_H;
         E[0] = 0.0;
         E[1] = line_v(g, inv_z, 0.0) - dv;

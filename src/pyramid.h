@@ -31,9 +31,9 @@
  * Rows (k = 0 nearest .. 6 farthest).  Bands of camera depth (SPEC 4's ground
  * ranges used as depths) 4-11, 11-17.5, 17.5-27.8, 27.8-44.2, 44.2-70.4,
  * 70.4-112, 112-inf m; subsampling s_k = 6.7^((6-k)/6) = 6.7, 4.8797,
- * 3.5540, 2.5884, 1.8852, 1.3730, 1.0 (pyr_band_scale; the same constants as
- * sup_labels.c's band table, repeated here because sup.h exports no accessor
- * for it).  Row k is one window high: 12 pyramid pixels = 12 s_k image pixels
+ * 3.5540, 2.5884, 1.8852, 1.3730, 1.0 (pyr_band_scale; bands.h's table, which
+ * the supervisor's window sizes read too).  Row k is one window high: 12
+ * pyramid pixels = 12 s_k image pixels
  *  - k < 6: centred on the line of depth c_k = sqrt(r_k r_{k+1}) (6.633,
  *    13.874, 22.057, 35.053, 55.782, 88.795 m): that line is the row's
  *    pyramid line y = 6 (its "anchor", anchor_y = 6);
@@ -112,6 +112,7 @@
 
 #include "k_contrast_norm_u8.h"
 #include "k_plane.h"
+#include "lrv_fixed.h"
 #include "lrv_status.h"
 #include "sup.h"
 
@@ -229,6 +230,29 @@ lrv_status_t pyr_step(pyr_state_t *s, const uint8_t *rgb, const k_plane_t *groun
 /* Row k's Q5.10 planes (3 x 12 x width, k_convfeat_s16 layout) and width;
  * NULL (width 0) when k is out of range or the last step failed. */
 const int16_t *pyr_row_yuv(const pyr_state_t *s, int k, int *width);
+/* The u8 image of a row's Q5.10 sample, for the RBF extractor's input
+ * (k_rbf_u8 takes u8 planes): the one mapping the slow loop (SL_FEATURES_RBF)
+ * and the training tool (lrv-dataset rbf_u8.npy) both use.
+ *   Y: u8 = clamp(round(Y' * 128), 0, 255), Y' = q / 1024 the
+ *      contrast-normalised value (about 1.0 on average texture -> 128):
+ *      q / 8 rounded ties away from zero (lrv_rshift_round_s32_bounded:
+ *      an int16 is well inside its domain), then saturated, so q <= 3
+ *      (and every q < 0) gives 0, q = 4 gives 1, q >= 2036 gives 255 (2044,
+ *      255.5, would round to 256 and clips).
+ *   U, V: u8 = clamp(q / 4 + 128, 0, 255), q / 4 truncated toward zero: the
+ *      exact inverse of the pyramid's (u - 128) * 4, so -512 -> 0, 0 -> 128,
+ *      508 -> 255 (512 and above clip to 255).
+ * Pure; every int16 q is valid. */
+static inline uint8_t pyr_u8_of_y_q5_10(int16_t q)
+{
+    return lrv_sat_s32_to_u8(lrv_rshift_round_s32_bounded(q, 3));
+}
+
+static inline uint8_t pyr_u8_of_uv_q5_10(int16_t q)
+{
+    return lrv_sat_s32_to_u8((int32_t)q / 4 + 128);
+}
+
 /* Row k's geometry, NULL as above. */
 const pyr_row_t *pyr_row(const pyr_state_t *s, int k);
 /* The window table of the last step and its length (NULL, 0 as above). */

@@ -148,19 +148,6 @@ const k_logreg_weights_t *sl_weights(const sl_state_t *s)
 
 /* ---- features ----------------------------------------------------------- */
 
-static uint8_t y_to_u8(int16_t q)
-{
-    if (q <= 0) return 0;
-    const int32_t v = ((int32_t)q + 4) / 8;   /* round(q * 128 / 1024), q > 0 */
-    return v > 255 ? 255 : (uint8_t)v;
-}
-
-static uint8_t uv_to_u8(int16_t q)
-{
-    const int32_t v = (int32_t)q / 4 + 128;   /* exact for the pyramid's (u - 128) * 4 */
-    return v < 0 ? 0 : v > 255 ? 255 : (uint8_t)v;
-}
-
 lrv_status_t sl_features(sl_state_t *s)
 {
     if (!s) return LRV_ERR_ARG;
@@ -188,9 +175,9 @@ lrv_status_t sl_features(sl_state_t *s)
         } else {
             const int n = PYR_ROW_H * w;
             for (int i = 0; i < n; i++) {
-                s->y8[i] = y_to_u8(yuv[i]);
-                s->u8[i] = uv_to_u8(yuv[n + i]);
-                s->v8[i] = uv_to_u8(yuv[2 * n + i]);
+                s->y8[i] = pyr_u8_of_y_q5_10(yuv[i]);
+                s->u8[i] = pyr_u8_of_uv_q5_10(yuv[n + i]);
+                s->v8[i] = pyr_u8_of_uv_q5_10(yuv[2 * n + i]);
             }
             for (int j = 0; j < row->n_windows; j++) {
                 const int x0 = 4 * j + (PYR_WIN_W - K_RBF_WIN) / 2;   /* 4j + 7 */

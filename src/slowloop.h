@@ -20,13 +20,12 @@
  *     SL_FEATURES_RBF   k_rbf_u8 on the window's central 10x10 of u8 Y, U, V
  *                       planes made from the row's Q5.10 planes (pyramid.c
  *                       keeps only Q5.10), columns 4j + 7 .. 4j + 16, rows
- *                       1 .. 10.  Mapping (documented choice):
- *                         Y u8 = clamp(round(Y' * 128), 0, 255) with Y' the
- *                           contrast-normalised Q5.10 value (about 1.0 on
- *                           average texture -> 128; Y' >= 255.5/128 clips),
- *                           i.e. (q + 4) / 8 for q >= 0 (q < 0 -> 0);
- *                         U, V u8 = clamp(q / 4 + 128, 0, 255): exact
- *                           inverse of the pyramid's (u - 128) * 4.
+ *                       1 .. 10.  Mapping: pyramid.h's
+ *                       pyr_u8_of_y_q5_10, Y u8 = clamp(round(Y' * 128),
+ *                       0, 255) with Y' the contrast-normalised Q5.10 value,
+ *                       and pyr_u8_of_uv_q5_10, U, V u8 = clamp(q / 4 + 128,
+ *                       0, 255), the inverse of the pyramid's (u - 128) * 4
+ *                       (lrv-dataset's rbf_u8.npy uses the same functions).
  *  5. If supervised and the pyramid succeeded: sup_label_windows on every
  *     window's image rectangle (rect, with w and h capped at
  *     K_GAUSS_MAX_TAPS around the same centre, the supervisor's limit).

@@ -224,7 +224,10 @@ const int16_t *sup_disparity(const sup_state_t *s);
 const uint8_t *sup_flags(const sup_state_t *s);
 const uint8_t *sup_plane_of_pixel(const sup_state_t *s);
 
-/* Band (0..6) of a ground range, and its window size in image pixels. */
+/* Band (0..6) of a ground range: the k whose bands.h [near_m, far_m) holds
+ * it (below 4 m band 0, NaN band 6), and band k's window size in image
+ * pixels, w = floor(25 sub + 0.5), h = floor(12 sub + 0.5) with bands.h's
+ * sub (band clamped to 0..6): the pyramid's 12x25 window at that band. */
 int sup_band_of_range(float range_m);
 void sup_band_window(int band, int *w, int *h);
 

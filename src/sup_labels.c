@@ -5,16 +5,14 @@
 #include <math.h>
 #include <string.h>
 
-/* SPEC 4 pyramid: the far edge of each band's ground range (m) and its
- * subsampling, geometric from 6.7 down to 1.0 (6.7^((6-k)/6)). */
-static const float band_far_m[SUP_BANDS] = { 11.0f, 17.5f, 27.8f, 44.2f, 70.4f, 112.0f, 1e30f };
-static const float band_sub[SUP_BANDS] = { 6.7f, 4.8797286f, 3.5539927f, 2.5884358f,
-                                           1.8852036f, 1.3730272f, 1.0f };
+#include "bands.h"
+
+_Static_assert(SUP_BANDS == BAND_COUNT, "the supervisor's bands are bands.h's");
 
 int sup_band_of_range(float range_m)
 {
     for (int k = 0; k < SUP_BANDS - 1; k++)
-        if (range_m < band_far_m[k]) return k;
+        if (range_m < band_table[k].far_m) return k;
     return SUP_BANDS - 1;
 }
 
@@ -22,8 +20,8 @@ void sup_band_window(int band, int *w, int *h)
 {
     if (band < 0) band = 0;
     if (band >= SUP_BANDS) band = SUP_BANDS - 1;
-    *w = (int)floorf(25.0f * band_sub[band] + 0.5f);
-    *h = (int)floorf(12.0f * band_sub[band] + 0.5f);
+    *w = (int)floorf(25.0f * band_table[band].sub + 0.5f);
+    *h = (int)floorf(12.0f * band_table[band].sub + 0.5f);
 }
 
 int sup_class_lethal(int cls)

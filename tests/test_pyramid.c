@@ -644,6 +644,30 @@ static void test_pyr_golden(void **state)
     assert_int_equal(h2, GOLDEN_ROLLED);
 }
 
+/* ---- Q5.10 -> u8 (the RBF input mapping shared with lrv-dataset) ----------- */
+
+static void test_pyr_u8_of_q5_10(void **state)
+{
+    (void)state;
+    /* Y: round(q / 8), ties away from zero, clamped to 0..255 */
+    static const int16_t yq[] = { INT16_MIN, -1024, -5, -4, -3, -1, 0, 3, 4, 11, 12, 1024,
+                                  2035, 2036, 2039, 2040, 2043, 2044, 2048, 4096, INT16_MAX };
+    static const uint8_t yu[] = { 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 2, 128,
+                                  254, 255, 255, 255, 255, 255, 255, 255, 255 };
+    for (size_t i = 0; i < sizeof yq / sizeof yq[0]; i++) assert_int_equal(pyr_u8_of_y_q5_10(yq[i]), yu[i]);
+    /* U, V: q / 4 (truncated) + 128, clamped: the inverse of (u - 128) * 4 */
+    static const int16_t uq[] = { INT16_MIN, -516, -512, -508, -5, -4, -1, 0, 3, 4, 508, 511, 512, INT16_MAX };
+    static const uint8_t uu[] = { 0, 0, 0, 1, 127, 127, 128, 128, 128, 129, 255, 255, 255, 255 };
+    for (size_t i = 0; i < sizeof uq / sizeof uq[0]; i++) assert_int_equal(pyr_u8_of_uv_q5_10(uq[i]), uu[i]);
+    /* every int16: the formulas as documented, and u8 -> Q5.10 -> u8 exact */
+    for (int32_t q = INT16_MIN; q <= INT16_MAX; q++) {
+        const int32_t y = q <= 0 ? 0 : (q + 4) / 8, uv = q / 4 + 128;
+        assert_int_equal(pyr_u8_of_y_q5_10((int16_t)q), y > 255 ? 255 : y);
+        assert_int_equal(pyr_u8_of_uv_q5_10((int16_t)q), uv < 0 ? 0 : uv > 255 ? 255 : uv);
+    }
+    for (int u = 0; u < 256; u++) assert_int_equal(pyr_u8_of_uv_q5_10((int16_t)((u - 128) * 4)), u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -655,6 +679,7 @@ int main(void)
         cmocka_unit_test(test_pyr_off_image),
         cmocka_unit_test(test_pyr_bad_input),
         cmocka_unit_test(test_pyr_golden),
+        cmocka_unit_test(test_pyr_u8_of_q5_10),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

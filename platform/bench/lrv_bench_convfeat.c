@@ -40,19 +40,6 @@ typedef struct {
     double rfeat_d[MAXN * K_RBF_CENTRES];
 } cf_ctx_t;
 
-/* slowloop.h's Q5.10 -> u8 mapping of the RBF features */
-static uint8_t y_to_u8(int16_t q)
-{
-    const int32_t v = q <= 0 ? 0 : ((int32_t)q + 4) / 8;
-    return (uint8_t)(v > 255 ? 255 : v);
-}
-
-static uint8_t uv_to_u8(int16_t q)
-{
-    const int32_t v = (int32_t)q / 4 + 128;
-    return (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
-}
-
 /* The frame, its plane 0 and pyramid: keeps the row with the most windows. */
 static lrv_status_t make_row(cf_ctx_t *c)
 {
@@ -115,9 +102,9 @@ lrv_status_t lrv_bench_convfeat_setup(void **ctx)
     for (j = 0; j < K_RBF_CENTRES; j++) c->beta[j] = ldexp((double)lrv_rbf_beta_q32[j], -32);
     for (i = 0; i < PYR_ROW_H * c->w; i++) {
         const int n = PYR_ROW_H * c->w;
-        c->y8[i] = y_to_u8(c->yuv[i]);
-        c->u8[i] = uv_to_u8(c->yuv[n + i]);
-        c->v8[i] = uv_to_u8(c->yuv[2 * n + i]);
+        c->y8[i] = pyr_u8_of_y_q5_10(c->yuv[i]);   /* the slow loop's RBF input mapping */
+        c->u8[i] = pyr_u8_of_uv_q5_10(c->yuv[n + i]);
+        c->v8[i] = pyr_u8_of_uv_q5_10(c->yuv[2 * n + i]);
     }
     *ctx = c;
     return LRV_OK;
