@@ -339,7 +339,9 @@ $(BIN)/lrv-replay: $(OUT)/obj/platform/tools/lrv_replay_main.o $(HOST_LIB) $(PLA
 	@mkdir -p $(@D)
 	$(HOST_LINK)
 
-$(BIN)/lrv-dataset: $(OUT)/obj/platform/tools/lrv_dataset_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+# lrv-dataset is one program in several files, one a job (platform/tools/lrv_dataset.h).
+DATASET_SRC := $(wildcard platform/tools/lrv_dataset_*.c) platform/tools/lrv_npy.c
+$(BIN)/lrv-dataset: $(call obj,$(DATASET_SRC)) $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)
 
