@@ -1,10 +1,11 @@
 /* k_convfeat_s16_avx2.c - the AVX2 path of k_convfeat_s16 (see
- * k_convfeat_s16_paths.h): 16 columns per 256-bit register, pairs of taps
- * by vpmaddwd; the body is k_convfeat_s16_x86.h.  Compiled for x86 only,
- * with target("avx2"); chosen at run time by __builtin_cpu_supports("avx2").
- * Elsewhere the entry points fall back to the portable C (never called:
- * the path is reported unavailable). */
-#include "k_convfeat_s16_paths.h"
+ * k_convfeat_s16_internal.h): 16 columns per 256-bit register, pairs of
+ * taps by vpmaddwd; the body is k_convfeat_s16_x86.h.  Rows with fewer than
+ * 16 feature columns run layer 2 on the SSE2 path.  Built for x86 only
+ * (Makefile, FLIGHT_SRC), with per-function target("avx2"); run only when
+ * ctx->path is LRV_PATH_AVX2, which k_ctx_init sets only on a CPU with
+ * AVX2. */
+#include "k_convfeat_s16_internal.h"
 
 #include <string.h>
 

@@ -1,13 +1,13 @@
 /* k_convfeat_s16_neon.c - the NEON path of k_convfeat_s16 for aarch64 (see
- * k_convfeat_s16_paths.h): 8 columns per block as two int32x4
+ * k_convfeat_s16_internal.h): 8 columns per block as two int32x4
  * accumulators, one widening multiply-add (vmlal_n_s16) of a kernel tap by
  * 8 input columns per step; pooling by pairwise max, the requantisation on
  * the magnitude with the sign put back, the saturating narrow and the clamp
  * in int16, as the x86 paths.  The last block of a row is moved back to end
  * at the row's end (it overlaps the one before and writes the same values).
- * Elsewhere the entry points fall back to the portable C (never called:
- * the path is reported unavailable). */
-#include "k_convfeat_s16_paths.h"
+ * Rows with fewer than 8 feature columns run layer 2 in the portable C.
+ * Built for aarch64 only (Makefile, FLIGHT_SRC). */
+#include "k_convfeat_s16_internal.h"
 
 #include <string.h>
 

@@ -1,10 +1,10 @@
 /* k_convfeat_s16_sse2.c - the SSE2 path of k_convfeat_s16 (see
- * k_convfeat_s16_paths.h): 8 columns per 128-bit register, pairs of taps
+ * k_convfeat_s16_internal.h): 8 columns per 128-bit register, pairs of taps
  * by pmaddwd; the x86-64 baseline, and i686 built with -msse2.  The body is
- * k_convfeat_s16_x86.h.  SSE2 has no 32-bit max: cmpgt and a select.
- * Elsewhere the entry points fall back to the portable C (never called:
- * the path is reported unavailable). */
-#include "k_convfeat_s16_paths.h"
+ * k_convfeat_s16_x86.h.  SSE2 has no 32-bit max: cmpgt and a select.  Rows
+ * with fewer than 8 feature columns run layer 2 in the portable C.  Built
+ * for x86 only (Makefile, FLIGHT_SRC). */
+#include "k_convfeat_s16_internal.h"
 
 #include <string.h>
 

@@ -1,7 +1,8 @@
 /* k_convfeat_s16_x86.h - internal: the body of the SSE2 and AVX2 paths of
- * k_convfeat_s16 (see k_convfeat_s16_paths.h), included once by
- * k_convfeat_s16_sse2.c and once by k_convfeat_s16_avx2.c after they
- * define the vector type and its operations:
+ * k_convfeat_s16 (see k_convfeat_s16_internal.h), a template included once
+ * by k_convfeat_s16_sse2.c and once by k_convfeat_s16_avx2.c after they
+ * include k_convfeat_s16_internal.h and define the vector type and its
+ * operations:
  *   CF_V, CF_N (int16 lanes), CF_TGT (function attribute), CF_SUFFIX(name),
  *   CF_LOADU(p), CF_ADD32, CF_SUB32, CF_XOR, CF_SRAI32(v, n), CF_SRL32(v, cnt),
  *   CF_MADD, CF_UNPACKLO16, CF_UNPACKHI16, CF_UNPACKLO32, CF_SHUF32(v, imm),

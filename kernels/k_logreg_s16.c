@@ -1,23 +1,17 @@
-/* k_logreg_s16.c - five logistic regressions, forward and one SGD step with
- * decay toward W0; see k_logreg_s16.h for formats, rounding and bounds.
- * The portable C path, the run-time choice of a SIMD path and the shared
- * sigmoid; the AVX2 and NEON sums and updates are k_logreg_s16_{avx2,neon}.c
- * (k_logreg_s16_paths.h says why they are bit-identical). */
+/* k_logreg_s16.c - what k_logreg_forward_s16 and k_logreg_sgd_s16 share
+ * outside their own files (k_logreg_s16.h): the sigmoid table, and the
+ * targets of a label (k_logreg_target). */
 #include "k_logreg_s16.h"
-#include "lrv_math.h"
-#include "k_logreg_s16_paths.h"
 
-#include "k_gauss_q15.h"
-#include "lrv_fixed.h"
-#include "lrv_simd.h"
+#include "k_logreg_s16_internal.h"
 
-/* sig_uq2_30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
+/* k_logreg_sigmoid_uq2_30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
  * lrv_exp_det in double, rounded half up (all values positive).
  * Generated with:
  *     for (i = 0; i <= 2048; i++)
  *         q = floor(1073741824.0 / (1.0 + lrv_exp_det(-i / 128.0)) + 0.5);
  * tests/test_logreg.c regenerates and compares every entry. */
-static const uint32_t sig_uq2_30[K_LOGREG_SIG_N + 1] = {
+const uint32_t k_logreg_sigmoid_uq2_30[K_LOGREG_SIG_N + 1] = {
     0x20000000u, 0x201ffff5u, 0x203fffabu, 0x205ffee0u, 0x207ffd55u, 0x209ffacbu,
     0x20bff701u, 0x20dff1b6u, 0x20ffeaadu, 0x211fe1a4u, 0x213fd65cu, 0x215fc895u,
     0x217fb810u, 0x219fa48du, 0x21bf8dceu, 0x21df7391u, 0x21ff5599u, 0x221f33a7u,
@@ -362,215 +356,7 @@ static const uint32_t sig_uq2_30[K_LOGREG_SIG_N + 1] = {
     0x3fffff85u, 0x3fffff86u, 0x3fffff87u,
 };
 
-/* p in Q0.16 from acc in Q37 (see the header). */
-static uint16_t sigmoid_uq0_16(int64_t acc)
-{
-    uint64_t m = acc < 0 ? (uint64_t)0 - (uint64_t)acc : (uint64_t)acc;
-    uint64_t i = m >> 30;
-    uint32_t q, v;
-    if (i >= K_LOGREG_SIG_N) {
-        v = (uint32_t)1 << 30;
-    } else {
-        uint64_t f = (m >> 14) & 0xffffu;
-        uint32_t lo = sig_uq2_30[i], hi = sig_uq2_30[i + 1];
-        v = lo + (uint32_t)(((uint64_t)(hi - lo) * f + 0x8000u) >> 16);
-    }
-    q = (v + 0x2000u) >> 14;                    /* 0..65536 */
-    if (acc >= 0)
-        return (uint16_t)(q > 65535u ? 65535u : q);
-    return (uint16_t)(65536u - q);
-}
-
-/* ---- paths ------------------------------------------------------------------ */
-
-
-int k_logreg_path_available(k_logreg_path_t path)
-{
-    switch (path) {
-    case K_LOGREG_PATH_AUTO:
-    case K_LOGREG_PATH_PORTABLE:
-        return 1;
-    case K_LOGREG_PATH_AVX2:
-        return lrv_path_offered(LRV_PATH_AVX2);
-    case K_LOGREG_PATH_NEON:
-        return lrv_path_offered(LRV_PATH_NEON);
-    default:
-        return 0;
-    }
-}
-
-k_logreg_path_t k_logreg_path_auto(void)
-{
-    if (k_logreg_path_available(K_LOGREG_PATH_AVX2)) return K_LOGREG_PATH_AVX2;
-    if (k_logreg_path_available(K_LOGREG_PATH_NEON)) return K_LOGREG_PATH_NEON;
-    return K_LOGREG_PATH_PORTABLE;
-}
-
-/* AUTO resolved; any other path as it is (checked by the caller). */
-static k_logreg_path_t resolve(k_logreg_path_t path)
-{
-    return path == K_LOGREG_PATH_AUTO ? k_logreg_path_auto() : path;
-}
-
-static int path_ok(k_logreg_path_t path)
-{
-    return path >= K_LOGREG_PATH_AUTO && path < K_LOGREG_PATH_COUNT && k_logreg_path_available(path);
-}
-
-void k_logreg_acc_portable(const k_logreg_weights_t *w, const int16_t *x, int64_t acc[K_LOGREG_CLASSES])
-{
-    int c, j;
-    for (c = 0; c < K_LOGREG_CLASSES; c++) {
-        const int32_t *wc = w->w[c];
-        int64_t a = (int64_t)w->b[c] * K_LOGREG_ONE_Q1_14;
-        for (j = 0; j < K_LOGREG_FEATURES; j++)
-            a += (int64_t)wc[j] * (int64_t)x[j];
-        acc[c] = a;
-    }
-}
-
-static void forward_path(k_logreg_path_t path, const k_logreg_weights_t *w, const int16_t *x,
-                         uint16_t p[K_LOGREG_CLASSES])
-{
-    int64_t acc[K_LOGREG_CLASSES];
-    int c;
-    switch (path) {
-#if LRV_BUILD_X86
-    case K_LOGREG_PATH_AVX2: k_logreg_acc_avx2(w, x, acc); break;
-#endif
-#if LRV_BUILD_NEON
-    case K_LOGREG_PATH_NEON: k_logreg_acc_neon(w, x, acc); break;
-#endif
-    default:                 k_logreg_acc_portable(w, x, acc); break;
-    }
-    for (c = 0; c < K_LOGREG_CLASSES; c++)
-        p[c] = sigmoid_uq0_16(acc[c]);
-}
-
-lrv_status_t k_logreg_forward_s16(const k_logreg_weights_t *w, const int16_t *x_q1_14,
-                                  uint16_t p_uq0_16[K_LOGREG_CLASSES])
-{
-    if (!w || !x_q1_14 || !p_uq0_16)
-        return LRV_ERR_ARG;
-    forward_path(k_logreg_path_auto(), w, x_q1_14, p_uq0_16);
-    return LRV_OK;
-}
-
-lrv_status_t k_logreg_forward_batch_s16_path(k_logreg_path_t path, const k_logreg_weights_t *w, int n,
-                                             const int16_t *x_q1_14, uint16_t *p_uq0_16)
-{
-    int k;
-    if (!path_ok(path))
-        return LRV_ERR_STATE;
-    if (!w || !x_q1_14 || !p_uq0_16)
-        return LRV_ERR_ARG;
-    if (n < 0 || n > K_LOGREG_MAX_BATCH)
-        return LRV_ERR_SIZE;
-    path = resolve(path);
-    for (k = 0; k < n; k++)
-        forward_path(path, w, x_q1_14 + (size_t)k * K_LOGREG_FEATURES, p_uq0_16 + (size_t)k * K_LOGREG_CLASSES);
-    return LRV_OK;
-}
-
-lrv_status_t k_logreg_forward_batch_s16(const k_logreg_weights_t *w, int n, const int16_t *x_q1_14,
-                                        uint16_t *p_uq0_16)
-{
-    return k_logreg_forward_batch_s16_path(K_LOGREG_PATH_AUTO, w, n, x_q1_14, p_uq0_16);
-}
-
-static int32_t clamp_w(int64_t v)
-{
-    return v > K_LOGREG_W_MAX ? K_LOGREG_W_MAX : v < -K_LOGREG_W_MAX ? -K_LOGREG_W_MAX : (int32_t)v;
-}
-
-/* v / 2^n rounded to nearest, ties away from zero: lrv_rshift_round_s64(v, n)
- * for |v| < 2^62 and 1 <= n <= 61, without branches.  In offset binary
- * (u = v + 2^63 as uint64, never negative) floor((v + 2^(n-1) - [v < 0]) / 2^n)
- * is ((u + 2^(n-1) - [v < 0]) >> n) - 2^(63-n): half up, except that the
- * [v < 0] moves exact negative ties one step down, i.e. away from zero.
- * No intermediate wraps for |v| < 2^62; the final conversion of a value in
- * int64 range from uint64 is the modulo one every lrv target has (as in
- * lrv_fixed.h). */
-static inline int64_t round_shift(int64_t v, int n)
-{
-    uint64_t u = (uint64_t)v + ((uint64_t)1 << 63);
-    u = u + ((uint64_t)1 << (n - 1)) - (uint64_t)(v < 0);
-    return (int64_t)((u >> n) - ((uint64_t)1 << (63 - n)));
-}
-
-/* clamp(w + round(g * x / 2^38) - round(decay * (w - w0) / 2^31)), exact
- * for any int32 w, w0: |g x| <= 2^62, |w - w0| < 2^32 so
- * |decay (w - w0)| < 2^63, and the sum is far inside int64. */
-static inline int32_t step_one(int32_t w, int32_t w0, int64_t g, int32_t x, int32_t decay)
-{
-    int64_t dg = round_shift(g * (int64_t)x, 38);
-    int64_t dd = lrv_rshift_round_s64((int64_t)decay * ((int64_t)w - (int64_t)w0), 31);
-    return clamp_w((int64_t)w + dg - dd);
-}
-
-void k_logreg_update_portable(int32_t *w, const int32_t *w0, const int16_t *x, int32_t e, int32_t lr,
-                              int32_t decay)
-{
-    const int64_t g = (int64_t)lr * (int64_t)e;
-    int j;
-    for (j = 0; j < K_LOGREG_FEATURES; j++)
-        w[j] = step_one(w[j], w0[j], g, x[j], decay);
-}
-
-lrv_status_t k_logreg_sgd_s16_path(k_logreg_path_t path, const k_logreg_sgd_t *cfg,
-                                   const k_logreg_weights_t *w0, const int16_t *x_q1_14,
-                                   const uint32_t t_uq1_16[K_LOGREG_CLASSES], uint8_t active_mask,
-                                   k_logreg_weights_t *w, uint16_t p_q16_out[K_LOGREG_CLASSES])
-{
-    uint16_t p[K_LOGREG_CLASSES];
-    int c;
-    if (!path_ok(path))
-        return LRV_ERR_STATE;
-    if (!cfg || !w0 || !x_q1_14 || !t_uq1_16 || !w)
-        return LRV_ERR_ARG;
-    if (active_mask & ~K_LOGREG_ALL_MASK)
-        return LRV_ERR_ARG;
-    if (cfg->lr_q0_31 < 0 || cfg->decay_q0_31 < 0)
-        return LRV_ERR_RANGE;
-    for (c = 0; c < K_LOGREG_CLASSES; c++)
-        if (t_uq1_16[c] > K_LOGREG_ONE_UQ1_16)
-            return LRV_ERR_RANGE;
-    path = resolve(path);
-    forward_path(path, w, x_q1_14, p);
-    for (c = 0; c < K_LOGREG_CLASSES; c++) {
-        int32_t e;
-        int done = 0;
-        if (!((active_mask >> c) & 1u))
-            continue;
-        e = (int32_t)t_uq1_16[c] - (int32_t)p[c];   /* -65535 .. 65536 */
-#if LRV_BUILD_X86
-        if (path == K_LOGREG_PATH_AVX2)
-            done = k_logreg_update_avx2(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
-#endif
-#if LRV_BUILD_NEON
-        if (path == K_LOGREG_PATH_NEON)
-            done = k_logreg_update_neon(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
-#endif
-        if (!done)
-            k_logreg_update_portable(w->w[c], w0->w[c], x_q1_14, e, cfg->lr_q0_31, cfg->decay_q0_31);
-        w->b[c] = step_one(w->b[c], w0->b[c], (int64_t)cfg->lr_q0_31 * (int64_t)e, K_LOGREG_ONE_Q1_14,
-                           cfg->decay_q0_31);
-    }
-    if (p_q16_out)
-        for (c = 0; c < K_LOGREG_CLASSES; c++)
-            p_q16_out[c] = p[c];
-    return LRV_OK;
-}
-
-lrv_status_t k_logreg_sgd_s16(const k_logreg_sgd_t *cfg, const k_logreg_weights_t *w0,
-                              const int16_t *x_q1_14, const uint32_t t_uq1_16[K_LOGREG_CLASSES],
-                              uint8_t active_mask, k_logreg_weights_t *w,
-                              uint16_t p_q16_out[K_LOGREG_CLASSES])
-{
-    return k_logreg_sgd_s16_path(K_LOGREG_PATH_AUTO, cfg, w0, x_q1_14, t_uq1_16, active_mask, w, p_q16_out);
-}
-
-lrv_status_t k_logreg_target(int label, uint32_t p_uq0_16, uint32_t t_uq1_16[K_LOGREG_CLASSES],
+lrv_status_t k_logreg_target(int label, uint32_t p_uq1_16, uint32_t t_uq1_16[K_LOGREG_CLASSES],
                              uint8_t *active_mask)
 {
     static const uint8_t masks[K_LOGREG_CLASSES] = {
@@ -581,76 +367,12 @@ lrv_status_t k_logreg_target(int label, uint32_t p_uq0_16, uint32_t t_uq1_16[K_L
         K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_OBSTACLE),        /* super-obstacle */
     };
     int c;
-    if (!t_uq1_16 || !active_mask || label < 0 || label >= K_LOGREG_CLASSES)
+    if (!t_uq1_16 || !active_mask)
         return LRV_ERR_ARG;
-    if (p_uq0_16 > K_LOGREG_ONE_UQ1_16)
+    if (label < 0 || label >= K_LOGREG_CLASSES || p_uq1_16 > K_LOGREG_ONE_UQ1_16)
         return LRV_ERR_RANGE;
     for (c = 0; c < K_LOGREG_CLASSES; c++)
-        t_uq1_16[c] = c == label ? p_uq0_16 : 0u;
+        t_uq1_16[c] = c == label ? p_uq1_16 : 0u;
     *active_mask = masks[label];
-    return LRV_OK;
-}
-
-/* ---- float twins ------------------------------------------------------------ */
-
-static double sigmoid_ref(double z)
-{
-    if (z >= 0.0)
-        return 1.0 / (1.0 + lrv_exp_det(-z));
-    {
-        double e = lrv_exp_det(z);
-        return e / (1.0 + e);
-    }
-}
-
-static void forward_ref(const k_logreg_weights_ref_t *w, const double *x, double p[K_LOGREG_CLASSES])
-{
-    int c, j;
-    for (c = 0; c < K_LOGREG_CLASSES; c++) {
-        double z = w->b[c];
-        for (j = 0; j < K_LOGREG_FEATURES; j++)
-            z += w->w[c][j] * x[j];
-        p[c] = sigmoid_ref(z);
-    }
-}
-
-lrv_status_t k_logreg_forward_s16_ref(const k_logreg_weights_ref_t *w, const double *x,
-                                  double p[K_LOGREG_CLASSES])
-{
-    if (!w || !x || !p)
-        return LRV_ERR_ARG;
-    forward_ref(w, x, p);
-    return LRV_OK;
-}
-
-static double clamp_ref(double v)
-{
-    const double lim = (double)K_LOGREG_W_MAX / (double)(1 << K_LOGREG_W_FRAC);
-    return v > lim ? lim : v < -lim ? -lim : v;
-}
-
-lrv_status_t k_logreg_sgd_s16_ref(double lr, double decay, const k_logreg_weights_ref_t *w0,
-                              const double *x, const double t[K_LOGREG_CLASSES], uint8_t active_mask,
-                              k_logreg_weights_ref_t *w, double p_out[K_LOGREG_CLASSES])
-{
-    double p[K_LOGREG_CLASSES];
-    int c, j;
-    if (!w0 || !x || !t || !w || (active_mask & ~K_LOGREG_ALL_MASK))
-        return LRV_ERR_ARG;
-    if (!(lr >= 0.0) || !(decay >= 0.0))
-        return LRV_ERR_RANGE;
-    forward_ref(w, x, p);
-    for (c = 0; c < K_LOGREG_CLASSES; c++) {
-        double e;
-        if (!((active_mask >> c) & 1u))
-            continue;
-        e = lr * (t[c] - p[c]);
-        for (j = 0; j < K_LOGREG_FEATURES; j++)
-            w->w[c][j] = clamp_ref(w->w[c][j] + e * x[j] - decay * (w->w[c][j] - w0->w[c][j]));
-        w->b[c] = clamp_ref(w->b[c] + e - decay * (w->b[c] - w0->b[c]));
-    }
-    if (p_out)
-        for (c = 0; c < K_LOGREG_CLASSES; c++)
-            p_out[c] = p[c];
     return LRV_OK;
 }

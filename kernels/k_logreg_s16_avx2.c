@@ -1,12 +1,12 @@
-/* k_logreg_s16_avx2.c - the AVX2 path of k_logreg_s16's forward sums and
- * weight update (see k_logreg_s16_paths.h for why it is bit-identical to
- * the portable C): 8 features per 256-bit register, 32 x 32 -> 64 products
- * on the even and odd lanes.  The last 4 of the 100 features use the
- * 128-bit forms of the same instructions.  Compiled for x86 only, with
- * target("avx2"); chosen at run time by __builtin_cpu_supports("avx2").
- * Elsewhere the entry points are stubs that are never called (the path is
- * reported unavailable). */
-#include "k_logreg_s16_paths.h"
+/* k_logreg_s16_avx2.c - the AVX2 path of the forward sums and the weight
+ * update of k_logreg_forward_s16 and k_logreg_sgd_s16 (see
+ * k_logreg_s16_internal.h for why it is bit-identical to the portable C):
+ * 8 features per 256-bit register, 32 x 32 -> 64 products on the even and
+ * odd lanes.  The last 4 of the 100 features use the 128-bit forms of the
+ * same instructions.  Built for x86 only (Makefile, FLIGHT_SRC), with
+ * per-function target("avx2"); run only when ctx->path is LRV_PATH_AVX2,
+ * which k_ctx_init sets only on a CPU with AVX2. */
+#include "k_logreg_s16_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_X86

@@ -1,11 +1,10 @@
-/* k_logreg_s16_neon.c - the NEON path of k_logreg_s16's forward sums and
- * weight update for aarch64 (see k_logreg_s16_paths.h for why it is
- * bit-identical to the portable C): 4 features per register, signed
- * 32 x 32 -> 64 widening multiplies, the rounded shifts on the product's
- * magnitude with its sign put back, as the AVX2 path.  Elsewhere the entry
- * points are stubs that are never called (the path is reported
- * unavailable). */
-#include "k_logreg_s16_paths.h"
+/* k_logreg_s16_neon.c - the NEON path of the forward sums and the weight
+ * update of k_logreg_forward_s16 and k_logreg_sgd_s16 for aarch64 (see
+ * k_logreg_s16_internal.h for why it is bit-identical to the portable C):
+ * 4 features per register, signed 32 x 32 -> 64 widening multiplies, the
+ * rounded shifts on the product's magnitude with its sign put back, as the
+ * AVX2 path.  Built for aarch64 only (Makefile, FLIGHT_SRC). */
+#include "k_logreg_s16_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_NEON

@@ -1,11 +1,11 @@
-/* k_rbf_u8_avx2.c - the AVX2 path of k_rbf_u8's distances (see
- * k_rbf_u8_paths.h): the window widened to int16 once, four centres per
- * pass sharing its loads, 16 byte differences per register squared and
- * summed in pairs by vpmaddwd, int32 lanes (each <= 20 * 2 * 255^2).
- * Compiled for x86 only, with target("avx2"); chosen at run time by
- * __builtin_cpu_supports("avx2").  Elsewhere the entry point falls back to
- * the portable C (never called: the path is reported unavailable). */
-#include "k_rbf_u8_paths.h"
+/* k_rbf_u8_avx2.c - the AVX2 path of the distances of k_rbf_u8 and
+ * k_rbf_row_u8 (see k_rbf_u8_internal.h): the window widened to int16 once,
+ * four centres per pass sharing its loads, 16 byte differences per register
+ * squared and summed in pairs by vpmaddwd, int32 lanes (each <= 20 * 2 *
+ * 255^2).  Built for x86 only (Makefile, FLIGHT_SRC), with per-function
+ * target("avx2"); run only when ctx->path is LRV_PATH_AVX2, which
+ * k_ctx_init sets only on a CPU with AVX2. */
+#include "k_rbf_u8_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_X86

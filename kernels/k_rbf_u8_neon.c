@@ -1,10 +1,9 @@
-/* k_rbf_u8_neon.c - the NEON path of k_rbf_u8's distances for aarch64 (see
- * k_rbf_u8_paths.h): widening absolute byte differences (vabdl_u8, <= 255)
- * squared and accumulated in uint32 lanes (vmlal_u16, each lane <= 40 *
- * 255^2), four centres per pass sharing the window's loads.  Elsewhere the
- * entry point falls back to the portable C (never called: the path is
- * reported unavailable). */
-#include "k_rbf_u8_paths.h"
+/* k_rbf_u8_neon.c - the NEON path of the distances of k_rbf_u8 and
+ * k_rbf_row_u8 for aarch64 (see k_rbf_u8_internal.h): widening absolute
+ * byte differences (vabdl_u8, <= 255) squared and accumulated in uint32
+ * lanes (vmlal_u16, each lane <= 40 * 255^2), four centres per pass sharing
+ * the window's loads.  Built for aarch64 only (Makefile, FLIGHT_SRC). */
+#include "k_rbf_u8_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_NEON

@@ -268,4 +268,17 @@ static inline double lrv_q_to_double(int32_t q, int frac)
     return ldexp((double)q, -frac);
 }
 
+/* ---- k_convfeat_s16, k_logreg_s16: clamping to a bound -------------------
+ * x clamped to [lo, hi] (lo <= hi), for bounds that are not a C type's
+ * range: hardtanh's +-1.0 in Q1.14, the +-128.0 bound of a Q8.23 weight. */
+static inline int32_t lrv_clamp_s32(int32_t x, int32_t lo, int32_t hi)
+{
+    return x > hi ? hi : x < lo ? lo : x;
+}
+
+static inline int64_t lrv_clamp_s64(int64_t x, int64_t lo, int64_t hi)
+{
+    return x > hi ? hi : x < lo ? lo : x;
+}
+
 #endif

@@ -60,6 +60,8 @@ lrv_status_t sl_init(sl_state_t *s, const sl_cfg_t *cfg)
     if (st != LRV_OK) return st;
     st = pyr_init(&s->pyr, &s->cfg.pyr);
     if (st != LRV_OK) return st;
+    st = k_ctx_init(&s->ctx, s->conv_scratch, sizeof s->conv_scratch);
+    if (st != LRV_OK) return st;
     s->w0 = *cfg->w0;
     s->w = *cfg->w0;
     s->frame = 0;
@@ -178,10 +180,11 @@ lrv_status_t sl_features(sl_state_t *s)
             row->first_window + row->n_windows > n_tab)
             return LRV_ERR_STATE;
         if (s->cfg.features == SL_FEATURES_CONV) {
-            int n_out = 0;
-            const size_t need = k_convfeat_s16_get_buffer_size(w);
+            int32_t n_out = 0;
+            const k_dims_t dims = { w, PYR_ROW_H };
+            const size_t need = k_convfeat_s16_get_buffer_size(dims);
             if (need == 0 || need > sizeof s->conv_scratch) return LRV_ERR_SIZE;
-            const lrv_status_t st = k_convfeat_s16(s->cfg.conv, w, yuv, s->conv_scratch, sizeof s->conv_scratch,
+            const lrv_status_t st = k_convfeat_s16(&s->ctx, s->cfg.conv, dims, yuv,
                                                    &s->feat[row->first_window][0], &n_out);
             if (st != LRV_OK) return st;
             if (n_out != row->n_windows) return LRV_ERR_STATE;
@@ -192,10 +195,13 @@ lrv_status_t sl_features(sl_state_t *s)
                 s->u8[i] = uv_to_u8(yuv[n + i]);
                 s->v8[i] = uv_to_u8(yuv[2 * n + i]);
             }
+            const k_dims_t dims = { w, PYR_ROW_H };
+            const k_rbf_planes_t img = { s->y8, s->u8, s->v8, w };
             for (int j = 0; j < row->n_windows; j++) {
-                const int x0 = 4 * j + (PYR_WIN_W - K_RBF_WIN) / 2;   /* 4j + 7 */
-                const lrv_status_t st = k_rbf_u8(s->cfg.rbf, w, PYR_ROW_H, w, s->y8, s->u8, s->v8, x0,
-                                                 (PYR_ROW_H - K_RBF_WIN) / 2, &s->feat[row->first_window + j][0]);
+                const k_rbf_window_t rw = { 4 * j + (PYR_WIN_W - K_RBF_WIN) / 2,   /* 4j + 7 */
+                                            (PYR_ROW_H - K_RBF_WIN) / 2 };
+                const lrv_status_t st = k_rbf_u8(&s->ctx, s->cfg.rbf, dims, &img, rw,
+                                                 &s->feat[row->first_window + j][0]);
                 if (st != LRV_OK) return st;
             }
         }
@@ -236,12 +242,12 @@ lrv_status_t sl_train(sl_state_t *s, int32_t *n_samples)
         uint16_t p[K_LOGREG_CLASSES];
         lrv_status_t st;
         if (s->cfg.fixed_w0) {
-            st = k_logreg_forward_s16(&s->w, sm->x, p);
+            st = k_logreg_forward_s16(&s->ctx, &s->w, 1, sm->x, p);
         } else {
             uint32_t t[K_LOGREG_CLASSES];
             uint8_t mask = 0;
             st = k_logreg_target(lab, sm->t_uq1_16, t, &mask);
-            if (st == LRV_OK) st = k_logreg_sgd_s16(&s->cfg.sgd, &s->w0, sm->x, t, mask, &s->w, p);
+            if (st == LRV_OK) st = k_logreg_sgd_s16(&s->ctx, &s->cfg.sgd, &s->w0, sm->x, t, mask, p, &s->w);
         }
         if (st != LRV_OK) return st;
         correct += argmax5(p) == lab;
@@ -265,7 +271,7 @@ lrv_status_t sl_classify(sl_state_t *s, sl_out_t *out)
     const pyr_window_t *win = pyr_windows(&s->pyr, &n);
     if (!win || n != s->n_win || n > SL_MAX_POINTS) return LRV_ERR_STATE;
     for (int i = 0; i < n; i++) {
-        const lrv_status_t st = k_logreg_forward_s16(&s->w, s->feat[i], s->p[i]);
+        const lrv_status_t st = k_logreg_forward_s16(&s->ctx, &s->w, 1, s->feat[i], s->p[i]);
         if (st != LRV_OK) return st;
         sl_point_t *o = &out->pts[i];
         const int cls = 1 + argmax5(s->p[i]);

@@ -123,7 +123,7 @@ typedef struct {
     const k_convfeat_weights_t *conv;   /* required for SL_FEATURES_CONV */
     const k_rbf_model_t *rbf;           /* required for SL_FEATURES_RBF (built by k_rbf_model_init) */
     const k_logreg_weights_t *w0;       /* default weights, required; copied */
-    k_logreg_sgd_t sgd;              /* learning rate and decay toward W0 per sample */
+    k_logreg_sgd_params_t sgd;       /* learning rate and decay toward W0 per sample */
     int fixed_w0;                    /* 1: weights stay W0, no training */
     int ring_cap;                    /* 1..SL_RING_CAP (default 1000) */
     int expire_frames;               /* 1..SL_MAX_EXPIRE (default 20) */
@@ -223,6 +223,7 @@ typedef struct {
     uint16_t conf_uq0_16;
     int32_t conf_frame, conf_samples;
     uint32_t conv_scratch[(SL_CONV_SCRATCH + 3) / 4];
+    k_ctx_t ctx;                     /* over conv_scratch, made in sl_init: every kernel's ctx */
     uint8_t y8[PYR_ROW_H * PYR_MAX_W], u8[PYR_ROW_H * PYR_MAX_W], v8[PYR_ROW_H * PYR_MAX_W];
 } sl_state_t;
 

@@ -989,6 +989,32 @@ static void test_fixed_bounded_and_double_round(void **state)
     }
 }
 
+/* ---- k_convfeat_s16, k_logreg_s16: clamping -------------------------------- */
+
+static void test_fixed_clamp_golden(void **state)
+{
+    static const struct { int32_t x, lo, hi, want; } t32[] = {
+        { 0, -16384, 16384, 0 },           { 16384, -16384, 16384, 16384 },
+        { 16385, -16384, 16384, 16384 },   { -16385, -16384, 16384, -16384 },
+        { INT32_MAX, -16384, 16384, 16384 }, { INT32_MIN, -16384, 16384, -16384 },
+        { -7, -7, -7, -7 },                { 5, -7, -7, -7 },
+        { INT32_MIN, INT32_MIN, INT32_MAX, INT32_MIN },
+    };
+    static const struct { int64_t x, lo, hi, want; } t64[] = {
+        { 0, -(INT64_C(1) << 30), INT64_C(1) << 30, 0 },
+        { (INT64_C(1) << 30) + 1, -(INT64_C(1) << 30), INT64_C(1) << 30, INT64_C(1) << 30 },
+        { -(INT64_C(1) << 30) - 1, -(INT64_C(1) << 30), INT64_C(1) << 30, -(INT64_C(1) << 30) },
+        { INT64_MAX, -(INT64_C(1) << 30), INT64_C(1) << 30, INT64_C(1) << 30 },
+        { INT64_MIN, -(INT64_C(1) << 30), INT64_C(1) << 30, -(INT64_C(1) << 30) },
+        { -12345, -(INT64_C(1) << 30), INT64_C(1) << 30, -12345 },
+    };
+    (void)state;
+    for (size_t i = 0; i < ROWS(t32); i++)
+        EXPECT_ROW(lrv_clamp_s32(t32[i].x, t32[i].lo, t32[i].hi), t32[i].want, i);
+    for (size_t i = 0; i < ROWS(t64); i++)
+        EXPECT_ROW(lrv_clamp_s64(t64[i].x, t64[i].lo, t64[i].hi), t64[i].want, i);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1021,6 +1047,7 @@ int main(void)
         cmocka_unit_test(test_fixed_q_double_random),
         cmocka_unit_test(test_fixed_bit_identity_crc),
         cmocka_unit_test(test_fixed_bounded_and_double_round),
+        cmocka_unit_test(test_fixed_clamp_golden),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

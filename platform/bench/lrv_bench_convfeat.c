@@ -5,7 +5,6 @@
 
 #include "eval/lrv_rig.h"
 #include "k_convfeat_s16.h"
-#include "k_convfeat_s16_paths.h"
 #include "k_rbf_u8.h"
 #include "pyramid.h"
 #include "rbf_centres.h"
@@ -30,11 +29,13 @@ typedef struct {
     int16_t yuv[PYR_ROW_YUV_MAX];
     float yuv_f[PYR_ROW_YUV_MAX];
     uint32_t scratch[(K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W) + 3) / 4];
+    double ref_scratch[K_CONVFEAT_S16_REF_BUFFER_SIZE / sizeof(double)];
+    k_ctx_t kctx, ref_ctx;                   /* over scratch and ref_scratch, made at setup */
     int16_t feat[MAXN * NF];
     float feat_f[MAXN * NF];
     /* RBF */
     k_rbf_model_t rbf;
-    double beta[K_RBF_CENTRES];
+    k_rbf_model_ref_t rbf_ref;
     uint8_t y8[PYR_ROW_H * PYR_MAX_W], u8[PYR_ROW_H * PYR_MAX_W], v8[PYR_ROW_H * PYR_MAX_W];
     int16_t rfeat[MAXN * K_RBF_CENTRES];
     double rfeat_d[MAXN * K_RBF_CENTRES];
@@ -108,11 +109,14 @@ lrv_status_t lrv_bench_convfeat_setup(void **ctx)
         lrv_fixture_conv_weights_ref(&c->q, &c->f);
         st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
     }
+    if (st == LRV_OK) st = k_ctx_init(&c->kctx, c->scratch, sizeof c->scratch);
+    if (st == LRV_OK) st = k_ctx_init(&c->ref_ctx, c->ref_scratch, sizeof c->ref_scratch);
     if (st != LRV_OK) {
         free(c);
         return st;
     }
-    for (j = 0; j < K_RBF_CENTRES; j++) c->beta[j] = ldexp((double)lrv_rbf_beta_q32[j], -32);
+    memcpy(c->rbf_ref.centre, lrv_rbf_centres, sizeof c->rbf_ref.centre);
+    for (j = 0; j < K_RBF_CENTRES; j++) c->rbf_ref.beta[j] = ldexp((double)lrv_rbf_beta_q32[j], -32);
     for (i = 0; i < PYR_ROW_H * c->w; i++) {
         const int n = PYR_ROW_H * c->w;
         c->y8[i] = y_to_u8(c->yuv[i]);
@@ -131,27 +135,19 @@ void lrv_bench_convfeat_teardown(void *ctx)
 lrv_status_t lrv_bench_convfeat_lrv(void *ctx)
 {
     cf_ctx_t *c = ctx;
-    int n = 0;
-    lrv_status_t st = k_convfeat_s16(&c->q, c->w, c->yuv, c->scratch, sizeof c->scratch, c->feat, &n);
+    const k_dims_t dims = { c->w, PYR_ROW_H };
+    int32_t n = 0;
+    lrv_status_t st = k_convfeat_s16(&c->kctx, &c->q, dims, c->yuv, c->feat, &n);
     return st == LRV_OK && n != c->n ? LRV_ERR_STATE : st;
 }
 
 lrv_status_t lrv_bench_convfeat_ref(void *ctx)
 {
     cf_ctx_t *c = ctx;
-    int n = 0;
-    lrv_status_t st = k_convfeat_s16_ref(&c->f, c->w, c->yuv_f, c->feat_f, &n);
+    const k_dims_t dims = { c->w, PYR_ROW_H };
+    int32_t n = 0;
+    lrv_status_t st = k_convfeat_s16_ref(&c->ref_ctx, &c->f, dims, c->yuv_f, c->feat_f, &n);
     return st == LRV_OK && n != c->n ? LRV_ERR_STATE : st;
-}
-
-static const char *path_name(k_convfeat_path_t p)
-{
-    switch (p) {
-    case K_CONVFEAT_PATH_AVX2: return "AVX2";
-    case K_CONVFEAT_PATH_SSE2: return "SSE2";
-    case K_CONVFEAT_PATH_NEON: return "NEON";
-    default: return "portable C";
-    }
 }
 
 lrv_status_t lrv_bench_convfeat_check(void *ctx, char *note, size_t note_len)
@@ -188,7 +184,7 @@ lrv_status_t lrv_bench_convfeat_check(void *ctx, char *note, size_t note_len)
     snprintf(note, note_len,
              "row %d, %d px, %d windows, %s weights, %s path: max |fixed - float| %.3f LSB of Q1.14 "
              "(bound <= %.2f), %d of %d saturated%s",
-             c->row, c->w, c->n, c->trained ? "trained" : "hashed", path_name(k_convfeat_path_auto()),
+             c->row, c->w, c->n, c->trained ? "trained" : "hashed", lrv_path_name(c->kctx.path),
              worst * 16384.0, worst_lsb_bound, sat, c->n * NF, over ? " (OVER THE BOUND)" : "");
     return over ? LRV_ERR_RANGE : LRV_OK;
 }
@@ -201,10 +197,12 @@ lrv_status_t lrv_bench_convfeat_check(void *ctx, char *note, size_t note_len)
 lrv_status_t lrv_bench_rbf_lrv(void *ctx)
 {
     cf_ctx_t *c = ctx;
+    const k_dims_t dims = { c->w, PYR_ROW_H };
+    const k_rbf_planes_t img = { c->y8, c->u8, c->v8, c->w };
     int j;
     for (j = 0; j < c->n; j++) {
-        lrv_status_t st = k_rbf_u8(&c->rbf, c->w, PYR_ROW_H, c->w, c->y8, c->u8, c->v8, RBF_X0(j), RBF_Y0,
-                                   c->rfeat + (size_t)j * K_RBF_CENTRES);
+        const k_rbf_window_t win = { RBF_X0(j), RBF_Y0 };
+        lrv_status_t st = k_rbf_u8(&c->kctx, &c->rbf, dims, &img, win, c->rfeat + (size_t)j * K_RBF_CENTRES);
         if (st != LRV_OK) return st;
     }
     return LRV_OK;
@@ -213,10 +211,12 @@ lrv_status_t lrv_bench_rbf_lrv(void *ctx)
 lrv_status_t lrv_bench_rbf_ref(void *ctx)
 {
     cf_ctx_t *c = ctx;
+    const k_dims_t dims = { c->w, PYR_ROW_H };
+    const k_rbf_planes_t img = { c->y8, c->u8, c->v8, c->w };
     int j;
     for (j = 0; j < c->n; j++) {
-        lrv_status_t st = k_rbf_u8_ref(lrv_rbf_centres, c->beta, c->w, PYR_ROW_H, c->w, c->y8, c->u8, c->v8,
-                                    RBF_X0(j), RBF_Y0, c->rfeat_d + (size_t)j * K_RBF_CENTRES);
+        const k_rbf_window_t win = { RBF_X0(j), RBF_Y0 };
+        lrv_status_t st = k_rbf_u8_ref(&c->rbf_ref, dims, &img, win, c->rfeat_d + (size_t)j * K_RBF_CENTRES);
         if (st != LRV_OK) return st;
     }
     return LRV_OK;

@@ -15,9 +15,10 @@ typedef struct {
     int16_t yuv[PLANE(ROW512)];
     int16_t rows[LRV_TM_CONVFEAT_ROWS][PLANE(LRV_TM_CONVFEAT_ROW_W)];
     int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(ROW512) / 2];
+    k_ctx_t kctx;                     /* over scratch, made once at setup */
     int16_t feat[K_CONVFEAT_N_OUT(ROW512) * K_CONVFEAT_FEATURES];
     int16_t frame_feat[LRV_TM_CONVFEAT_ROWS][K_CONVFEAT_N_OUT(LRV_TM_CONVFEAT_ROW_W) * K_CONVFEAT_FEATURES];
-    int n;                            /* the step's result, kept so it is not dead */
+    int32_t n;                        /* the step's result, kept so it is not dead */
 } convfeat_ctx_t;
 
 /* Hashed value in [-a, a]. */
@@ -58,6 +59,10 @@ lrv_status_t lrv_tm_convfeat_setup(void **ctx)
                 c->w.w2[t][i][j] = (int8_t)hsym(k++, 60);
     for (m = 0; m < K_CONVFEAT_FEATURES; m++)
         c->w.b2[m] = hsym(k++, 1 << 22);
+    if (k_ctx_init(&c->kctx, c->scratch, sizeof c->scratch) != LRV_OK) {
+        free(c);
+        return LRV_ERR_STATE;
+    }
     fill_row(c->yuv, ROW512, 0x10000000u);
     for (r = 0; r < LRV_TM_CONVFEAT_ROWS; r++)
         fill_row(c->rows[r], LRV_TM_CONVFEAT_ROW_W, 0x20000000u + 0x01000000u * (uint32_t)r);
@@ -68,16 +73,17 @@ lrv_status_t lrv_tm_convfeat_setup(void **ctx)
 lrv_status_t lrv_tm_convfeat_row512_step(void *ctx)
 {
     convfeat_ctx_t *c = ctx;
-    return k_convfeat_s16(&c->w, ROW512, c->yuv, c->scratch, sizeof c->scratch, c->feat, &c->n);
+    const k_dims_t dims = { ROW512, K_CONVFEAT_IN_H };
+    return k_convfeat_s16(&c->kctx, &c->w, dims, c->yuv, c->feat, &c->n);
 }
 
 lrv_status_t lrv_tm_convfeat_frame_step(void *ctx)
 {
     convfeat_ctx_t *c = ctx;
+    const k_dims_t dims = { LRV_TM_CONVFEAT_ROW_W, K_CONVFEAT_IN_H };
     int r;
     for (r = 0; r < LRV_TM_CONVFEAT_ROWS; r++) {
-        lrv_status_t st = k_convfeat_s16(&c->w, LRV_TM_CONVFEAT_ROW_W, c->rows[r], c->scratch,
-                                         sizeof c->scratch, c->frame_feat[r], &c->n);
+        lrv_status_t st = k_convfeat_s16(&c->kctx, &c->w, dims, c->rows[r], c->frame_feat[r], &c->n);
         if (st != LRV_OK)
             return st;
     }

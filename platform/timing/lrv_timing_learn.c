@@ -18,7 +18,8 @@ typedef struct {
     uint8_t plane[3][RBF_H * LRV_TM_RBF_WIDTH];
     int wx[LRV_TM_RBF_WINDOWS], wy[LRV_TM_RBF_WINDOWS];
     int16_t feat[LRV_TM_RBF_WIDTH * K_RBF_CENTRES];   /* results, kept so they are not dead */
-    int n;
+    int32_t n;
+    k_ctx_t kctx;                                     /* no scratch; the path, made at setup */
 } rbf_ctx_t;
 
 lrv_status_t lrv_tm_rbf_setup(void **ctx)
@@ -55,6 +56,8 @@ lrv_status_t lrv_tm_rbf_setup(void **ctx)
         c->wy[j] = (int)(lrv_fixture_hash32(0xb000u + j) % (RBF_H - K_RBF_WIN + 1));
     }
     st = k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])c->centres, c->beta, &c->model);
+    if (st == LRV_OK)
+        st = k_ctx_init(&c->kctx, NULL, 0);
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -67,11 +70,12 @@ lrv_status_t lrv_tm_rbf_setup(void **ctx)
 lrv_status_t lrv_tm_rbf_window_step(void *ctx)
 {
     rbf_ctx_t *c = ctx;
+    const k_dims_t dims = { LRV_TM_RBF_WIDTH, RBF_H };
+    const k_rbf_planes_t img = { c->plane[0], c->plane[1], c->plane[2], LRV_TM_RBF_WIDTH };
     int k;
     for (k = 0; k < LRV_TM_RBF_WINDOWS; k++) {
-        lrv_status_t st = k_rbf_u8(&c->model, LRV_TM_RBF_WIDTH, RBF_H, LRV_TM_RBF_WIDTH, c->plane[0],
-                                   c->plane[1], c->plane[2], c->wx[k], c->wy[k],
-                                   c->feat + (size_t)k * K_RBF_CENTRES);
+        const k_rbf_window_t win = { c->wx[k], c->wy[k] };
+        lrv_status_t st = k_rbf_u8(&c->kctx, &c->model, dims, &img, win, c->feat + (size_t)k * K_RBF_CENTRES);
         if (st != LRV_OK)
             return st;
     }
@@ -81,8 +85,10 @@ lrv_status_t lrv_tm_rbf_window_step(void *ctx)
 lrv_status_t lrv_tm_rbf_row_step(void *ctx)
 {
     rbf_ctx_t *c = ctx;
-    return k_rbf_row_u8(&c->model, LRV_TM_RBF_WIDTH, RBF_H, LRV_TM_RBF_WIDTH, c->plane[0], c->plane[1],
-                        c->plane[2], 15, LRV_TM_RBF_STEP, LRV_TM_RBF_WIDTH, c->feat, &c->n);
+    const k_dims_t dims = { LRV_TM_RBF_WIDTH, RBF_H };
+    const k_rbf_planes_t img = { c->plane[0], c->plane[1], c->plane[2], LRV_TM_RBF_WIDTH };
+    const k_rbf_row_params_t rp = { 15, LRV_TM_RBF_STEP };
+    return k_rbf_row_u8(&c->kctx, &c->model, &rp, dims, &img, LRV_TM_RBF_WIDTH, c->feat, &c->n);
 }
 
 void lrv_tm_rbf_teardown(void *ctx)
@@ -94,7 +100,8 @@ void lrv_tm_rbf_teardown(void *ctx)
 
 typedef struct {
     k_logreg_weights_t w, w0;
-    k_logreg_sgd_t cfg;
+    k_logreg_sgd_params_t cfg;
+    k_ctx_t kctx;                                          /* no scratch; the path, made at setup */
     int16_t x[LRV_TM_FWD_WINDOWS][K_LOGREG_FEATURES];      /* windows to classify */
     int16_t xs[LRV_TM_SGD_SAMPLES][K_LOGREG_FEATURES];
     uint32_t t[LRV_TM_SGD_SAMPLES][K_LOGREG_CLASSES];
@@ -117,6 +124,10 @@ lrv_status_t lrv_tm_logreg_setup(void **ctx)
         c->w0.b[i] = 0;
     }
     c->w = c->w0;
+    if (k_ctx_init(&c->kctx, NULL, 0) != LRV_OK) {
+        free(c);
+        return LRV_ERR_STATE;
+    }
     c->cfg.lr_q0_31 = 1 << 21;                        /* ~1e-3 */
     c->cfg.decay_q0_31 = 1 << 14;                     /* ~7.6e-6 */
     for (i = 0; i < LRV_TM_SGD_SAMPLES; i++) {
@@ -141,8 +152,8 @@ lrv_status_t lrv_tm_logreg_sgd_step(void *ctx)
     logreg_ctx_t *c = ctx;
     int i;
     for (i = 0; i < LRV_TM_SGD_SAMPLES; i++) {
-        lrv_status_t st = k_logreg_sgd_s16(&c->cfg, &c->w0, c->xs[i], c->t[i], c->mask[i], &c->w,
-                                           c->p[i % LRV_TM_FWD_WINDOWS]);
+        lrv_status_t st = k_logreg_sgd_s16(&c->kctx, &c->cfg, &c->w0, c->xs[i], c->t[i], c->mask[i],
+                                           c->p[i % LRV_TM_FWD_WINDOWS], &c->w);
         if (st != LRV_OK)
             return st;
     }
@@ -152,7 +163,7 @@ lrv_status_t lrv_tm_logreg_sgd_step(void *ctx)
 lrv_status_t lrv_tm_logreg_forward_step(void *ctx)
 {
     logreg_ctx_t *c = ctx;
-    return k_logreg_forward_batch_s16(&c->w, LRV_TM_FWD_WINDOWS, &c->x[0][0], &c->p[0][0]);
+    return k_logreg_forward_s16(&c->kctx, &c->w, LRV_TM_FWD_WINDOWS, &c->x[0][0], &c->p[0][0]);
 }
 
 void lrv_tm_logreg_teardown(void *ctx)

@@ -24,7 +24,7 @@ void lrv_tm_rbf_teardown(void *ctx);
 
 /* Logistic regressions over hashed Q1.14 features and labels.
  * sgd step: one epoch, k_logreg_sgd_s16 over LRV_TM_SGD_SAMPLES samples;
- * forward step: k_logreg_forward_batch_s16 over LRV_TM_FWD_WINDOWS. */
+ * forward step: k_logreg_forward_s16 over LRV_TM_FWD_WINDOWS vectors. */
 lrv_status_t lrv_tm_logreg_setup(void **ctx);
 lrv_status_t lrv_tm_logreg_sgd_step(void *ctx);
 lrv_status_t lrv_tm_logreg_forward_step(void *ctx);

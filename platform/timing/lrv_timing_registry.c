@@ -72,7 +72,7 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_rbf_setup, lrv_tm_rbf_row_step, lrv_tm_rbf_teardown },
     { "k_logreg_sgd_s16_5000",     LRV_LOOP_SLOW, 100, "one epoch: k_logreg_sgd_s16 over 5 x 1000 ring-buffer samples",
       lrv_tm_logreg_setup, lrv_tm_logreg_sgd_step, lrv_tm_logreg_teardown },
-    { "k_logreg_forward_s16_4096", LRV_LOOP_SLOW, 100, "k_logreg_forward_batch_s16: 5 regressions on 4096 windows",
+    { "k_logreg_forward_s16_4096", LRV_LOOP_SLOW, 100, "k_logreg_forward_s16: 5 regressions on 4096 windows",
       lrv_tm_logreg_setup, lrv_tm_logreg_forward_step, lrv_tm_logreg_teardown },
     { "slowloop_512x384_conv",      LRV_LOOP_SLOW, 20, "slow loop sl_step at full buffers (5 x 1000), conv features: all of the stages below",
       lrv_tm_slowloop_setup, lrv_tm_slowloop_step, lrv_tm_slowloop_teardown },

@@ -372,6 +372,7 @@ static int features_rbf(const char *cpath, const char *bpath, const char *ppath,
 {
     static k_rbf_model_t model;
     static uint8_t centres[K_RBF_CENTRES][K_RBF_DIM];
+    k_ctx_t kctx;
     uint32_t beta[K_RBF_CENTRES];
     npy_in_t c, b, p;
     int rc = 1;
@@ -399,6 +400,7 @@ static int features_rbf(const char *cpath, const char *bpath, const char *ppath,
         fprintf(stderr, PROG ": k_rbf_model_init failed\n");
         goto out;
     }
+    if (k_ctx_init(&kctx, NULL, 0) != LRV_OK) goto out;
     npy_t o;
     char dir[4096];   /* npy_open wants a directory and a name */
     const char *slash = strrchr(opath, '/');
@@ -410,7 +412,9 @@ static int features_rbf(const char *cpath, const char *bpath, const char *ppath,
         int16_t feat[K_RBF_CENTRES];
         uint8_t row[2 * K_RBF_CENTRES];
         /* One patch is a 10x10 image of three planes, stride 10. */
-        lrv_status_t st = k_rbf_u8(&model, K_RBF_WIN, K_RBF_WIN, K_RBF_WIN, x, x + 100, x + 200, 0, 0, feat);
+        const k_rbf_planes_t img = { x, x + 100, x + 200, K_RBF_WIN };
+        lrv_status_t st = k_rbf_u8(&kctx, &model, (k_dims_t){ K_RBF_WIN, K_RBF_WIN }, &img, (k_rbf_window_t){ 0, 0 },
+                                   feat);
         if (st != LRV_OK) {
             fprintf(stderr, PROG ": k_rbf_u8 failed on patch %ld: %s\n", i, lrv_status_str(st));
             npy_close(&o);
@@ -469,9 +473,11 @@ static int features_conv(const char *wpath, const char *xpath, const char *opath
     static int16_t win[K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W];
     static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
     const long per = K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W;
+    k_ctx_t kctx;
     npy_in_t x;
     int rc = 1;
     if (conv_weights_read(wpath, &wt)) return 1;
+    if (k_ctx_init(&kctx, scratch, sizeof scratch) != LRV_OK) return 1;
     if (npy_read(xpath, &x)) return 1;
     if (strcmp(x.descr, "<i2") || x.ndim != 4 || x.shape[1] != K_CONVFEAT_IN_C || x.shape[2] != K_CONVFEAT_IN_H ||
         x.shape[3] != K_CONVFEAT_WIN_W) {
@@ -488,10 +494,10 @@ static int features_conv(const char *wpath, const char *xpath, const char *opath
         const uint8_t *q = x.data + (size_t)i * (size_t)per * 2;
         int16_t feat[K_CONVFEAT_FEATURES];
         uint8_t row[2 * K_CONVFEAT_FEATURES];
-        int n_out = 0;
+        int32_t n_out = 0;
         for (long k = 0; k < per; k++) win[k] = (int16_t)(uint16_t)((unsigned)q[2 * k] | (unsigned)q[2 * k + 1] << 8);
         /* One window is a pyramid row of width 25: one feature vector. */
-        lrv_status_t st = k_convfeat_s16(&wt, K_CONVFEAT_WIN_W, win, scratch, sizeof scratch, feat, &n_out);
+        lrv_status_t st = k_convfeat_s16(&kctx, &wt, (k_dims_t){ K_CONVFEAT_WIN_W, K_CONVFEAT_IN_H }, win, feat, &n_out);
         if (st != LRV_OK || n_out != 1) {
             fprintf(stderr, PROG ": k_convfeat_s16 failed on window %ld: %s\n", i, lrv_status_str(st));
             npy_close(&o);
