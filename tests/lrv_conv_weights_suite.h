@@ -67,6 +67,9 @@
 #define WIN_LEN (K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W)
 
 static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(K_CONVFEAT_WIN_W) / sizeof(int16_t)];
+static double ref_scratch[K_CONVFEAT_S16_REF_BUFFER_SIZE / sizeof(double)];
+static k_ctx_t g_ctx, g_rctx;         /* over scratch and ref_scratch, made in main */
+#define CW_WIN_DIMS ((k_dims_t){ K_CONVFEAT_WIN_W, K_CONVFEAT_IN_H })
 
 /* round(x), ties away from zero, exact for |x| < 2^52 */
 static double round_away(double x)
@@ -138,9 +141,7 @@ static void test_conv_weights_golden_exact(void **state)
     for (k = 0; k < GOLDEN_CONV_N; k++) {
         int16_t f[NF];
         memset(f, 0x55, sizeof f);
-        assert_int_equal(k_convfeat_s16(&CW_CONV, K_CONVFEAT_WIN_W, golden_conv_windows[k], scratch, sizeof scratch,
-                                        f, &n),
-                         LRV_OK);
+        assert_int_equal(k_convfeat_s16(&g_ctx, &CW_CONV, CW_WIN_DIMS, golden_conv_windows[k], f, &n), LRV_OK);
         assert_int_equal(n, 1);
         for (o = 0; o < NF; o++) {
             if (f[o] != golden_conv_features[k][o])
@@ -170,7 +171,9 @@ static void test_conv_weights_in_row(void **state)
     static int16_t rscratch[K_CONVFEAT_S16_BUFFER_SIZE(RW) / sizeof(int16_t)];
     static int16_t f[K_CONVFEAT_N_OUT(RW) * NF];
     int k, c, r, x, n;
+    k_ctx_t rc;
     (void)state;
+    assert_int_equal(k_ctx_init(&rc, rscratch, sizeof rscratch), LRV_OK);
     for (k = 0; k < GOLDEN_CONV_N; k++) {
         const int col = 4 * (k % K_CONVFEAT_N_OUT(RW));
         for (c = 0; c < K_CONVFEAT_IN_C; c++)
@@ -182,7 +185,7 @@ static void test_conv_weights_in_row(void **state)
                             ? golden_conv_windows[k][(c * K_CONVFEAT_IN_H + r) * K_CONVFEAT_WIN_W + wx]
                             : (int16_t)(c == 0 ? 1024 : 0);
                 }
-        assert_int_equal(k_convfeat_s16(&CW_CONV, RW, row, rscratch, sizeof rscratch, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&rc, &CW_CONV, ((k_dims_t){ RW, K_CONVFEAT_IN_H }), row, f, &n), LRV_OK);
         assert_int_equal(n, K_CONVFEAT_N_OUT(RW));
         assert_memory_equal(f + (size_t)(col / 4) * NF, golden_conv_features[k], sizeof golden_conv_features[k]);
     }
@@ -198,7 +201,7 @@ static void test_conv_weights_vs_ref(void **state)
         float f[NF];
         for (i = 0; i < WIN_LEN; i++)
             xf[i] = (float)golden_conv_windows[k][i] / 1024.0f;   /* Q5.10, exact */
-        assert_int_equal(k_convfeat_s16_ref(&golden_conv_ref_weights, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16_ref(&g_rctx, &golden_conv_ref_weights, CW_WIN_DIMS, xf, f, &n), LRV_OK);
         assert_int_equal(n, 1);
         for (i = 0; i < NF; i++) {
             const double dm = fabs((double)f[i] - (double)golden_conv_ref_features[k][i]);
@@ -259,7 +262,7 @@ static void test_conv_weights_vs_ref_stored(void **state)
         float f[NF];
         for (i = 0; i < WIN_LEN; i++)
             xf[i] = (float)golden_conv_windows[k][i] / 1024.0f;
-        assert_int_equal(k_convfeat_s16_ref(&dq, K_CONVFEAT_WIN_W, xf, f, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16_ref(&g_rctx, &dq, CW_WIN_DIMS, xf, f, &n), LRV_OK);
         for (o = 0; o < NF; o++) {
             const double d = fabs((double)golden_conv_features[k][o] / 16384.0 - (double)f[o]);
             if (d > bound[o])
@@ -305,8 +308,8 @@ static void test_w0_conv_on_golden(void **state)
         /* the script kept windows whose two best logits are >= 1e-3 apart,
          * so summation order cannot swap them */
         assert_int_equal(best, golden_w0_argmax[k]);
-        assert_int_equal(k_logreg_forward_s16(&CW_W0, golden_conv_features[k], p), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16_ref(&rw, x, pr), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &CW_W0, 1, golden_conv_features[k], p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, 1, x, pr), LRV_OK);
         for (c = 0; c < K_LOGREG_CLASSES; c++) {
             assert_true(isfinite(pr[c]) && pr[c] > 0.0 && pr[c] < 1.0);
             /* k_logreg_s16.h: <= 0.56 LSB where not clamped, +1 LSB at the clamp */
@@ -340,8 +343,8 @@ static void test_conv_weights_decisions(void **state)
             xf[j] = (double)golden_conv_ref_features[k][j];
             sum += fabs(xq[j] - xf[j]);
         }
-        assert_int_equal(k_logreg_forward_s16_ref(&rw, xq, pq), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16_ref(&rw, xf, pf), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, 1, xq, pq), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&rw, 1, xf, pf), LRV_OK);
         for (c = 1; c < K_LOGREG_CLASSES; c++) {
             bq = pq[c] > pq[bq] ? c : bq;
             bf = pf[c] > pf[bf] ? c : bf;
@@ -365,16 +368,17 @@ static void test_conv_weights_no_heap(void **state)
     int n;
     (void)state;
     lrv_heap_guard_arm();
-    assert_int_equal(k_convfeat_s16(&CW_CONV, K_CONVFEAT_WIN_W, golden_conv_windows[0], scratch, sizeof scratch, f,
-                                    &n),
-                     LRV_OK);
-    assert_int_equal(k_logreg_forward_s16(&CW_W0, f, p), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &CW_CONV, CW_WIN_DIMS, golden_conv_windows[0], f, &n), LRV_OK);
+    assert_int_equal(k_logreg_forward_s16(&g_ctx, &CW_W0, 1, f, p), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
 int main(void)
 {
     print_message("extractor " CW_NAME "\n");
+    if (k_ctx_init(&g_ctx, scratch, sizeof scratch) != LRV_OK ||
+        k_ctx_init(&g_rctx, ref_scratch, sizeof ref_scratch) != LRV_OK)
+        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_conv_weights_one_run),
         cmocka_unit_test(test_conv_weights_sane),

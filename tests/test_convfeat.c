@@ -46,6 +46,10 @@ static int16_t feat[MAX_NOUT * NF];
 static int16_t feat1[NF];
 static float feat_f[MAX_NOUT * NF];
 static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(MAXW) / 2 + 8];
+static double rscratch[K_CONVFEAT_S16_REF_BUFFER_SIZE / sizeof(double)];
+static k_ctx_t g_ctx, g_rctx;         /* over scratch and rscratch, made in main */
+
+#define DIMS(w) ((k_dims_t){ (w), K_CONVFEAT_IN_H })
 
 /* ---- random numbers (xorshift32) -------------------------------------------- */
 
@@ -178,7 +182,7 @@ static void check_row_vs_model(const k_convfeat_weights_t *w, const int16_t *in,
 {
     int n = -1, k, o;
     int16_t want[NF];
-    assert_int_equal(k_convfeat_s16(w, row_w, in, scratch, sizeof scratch, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, w, DIMS(row_w), in, feat, &n), LRV_OK);
     assert_int_equal(n, (row_w - 5) / 4 - 4);
     for (k = 0; k < n; k++) {
         model_window(w, in, row_w, 4 * k, want);
@@ -272,14 +276,16 @@ static void test_convfeat_sizes(void **state)
     assert_int_equal(K_CONVFEAT_N_OUT(29), 2);
     assert_int_equal(K_CONVFEAT_N_OUT(512), 122);
     assert_int_equal(K_CONVFEAT_POOLED_W(512), 126);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(25), 20u * 6u * 5u * 2u);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(512), 20u * 6u * 126u * 2u);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(512), K_CONVFEAT_S16_BUFFER_SIZE(512));
-    assert_int_equal(k_convfeat_s16_get_buffer_size(24), 0u);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(0), 0u);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(-5), 0u);
-    assert_int_equal(k_convfeat_s16_get_buffer_size(K_CONVFEAT_MAX_W + 1), 0u);
-    assert_true(k_convfeat_s16_get_buffer_size(K_CONVFEAT_MAX_W) > 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(25)), 20u * 6u * 5u * 2u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(512)), 20u * 6u * 126u * 2u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(512)), K_CONVFEAT_S16_BUFFER_SIZE(512));
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(24)), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(0)), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(-5)), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(DIMS(K_CONVFEAT_MAX_W + 1)), 0u);
+    assert_true(k_convfeat_s16_get_buffer_size(DIMS(K_CONVFEAT_MAX_W)) > 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(((k_dims_t){ 512, 11 })), 0u);
+    assert_int_equal(k_convfeat_s16_get_buffer_size(((k_dims_t){ 512, 0 })), 0u);
 }
 
 /* ---- a hand-computed case ------------------------------------------------------ */
@@ -303,7 +309,7 @@ static void test_convfeat_hand(void **state)
     qw.b2[0] = 5;
     qw.b1[3] = 3;                     /* map 3: 1.5 -> 2 everywhere; no tap reads it */
     yuv[0] = -3; yuv[1] = 3; yuv[2] = 1; yuv[3] = -5;
-    assert_int_equal(k_convfeat_s16(&qw, 25, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(25), yuv, feat, &n), LRV_OK);
     assert_int_equal(n, 1);
     assert_int_equal(feat[0], 7);
     for (o = 1; o < NF; o++)
@@ -311,11 +317,11 @@ static void test_convfeat_hand(void **state)
     /* the negative tie: -1 * 3 -> -1.5 -> -2 everywhere; max -2 */
     qw.w1[0][0][0] = -1;
     yuv[0] = 3; yuv[1] = 3; yuv[2] = 3; yuv[3] = 3;
-    assert_int_equal(k_convfeat_s16(&qw, 25, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(25), yuv, feat, &n), LRV_OK);
     assert_int_equal(feat[0], 3);
     /* shift2 = 2: (5 - 2) / 4 = 0.75 -> 1; b2[1] = -39 / 4 = -9.75 -> -10; -38/4 = -9.5 -> -10 */
     qw.w2_frac = 2;
-    assert_int_equal(k_convfeat_s16(&qw, 25, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(25), yuv, feat, &n), LRV_OK);
     assert_int_equal(feat[0], 1);
     assert_int_equal(feat[1], -10);
     assert_int_equal(feat[2], -10);
@@ -356,14 +362,14 @@ static void test_convfeat_row_vs_windows(void **state)
         int row_w = ws[s], n, n1, k, c, r;
         random_weights(&qw, -100, 100, 1 << 20, 8, 9);
         random_input(yuv, row_w, -12000, 12000);
-        assert_int_equal(k_convfeat_s16(&qw, row_w, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(row_w), yuv, feat, &n), LRV_OK);
         assert_int_equal(n, (row_w - 5) / 4 - 4);
         for (k = 0; k < n; k++) {
             for (c = 0; c < 3; c++)
                 for (r = 0; r < 12; r++)
                     memcpy(win + (c * 12 + r) * 25, yuv + (size_t)(c * 12 + r) * (size_t)row_w + 4 * k,
                            25 * sizeof win[0]);
-            assert_int_equal(k_convfeat_s16(&qw, 25, win, scratch, sizeof scratch, feat1, &n1), LRV_OK);
+            assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(25), win, feat1, &n1), LRV_OK);
             assert_int_equal(n1, 1);
             if (memcmp(feat1, feat + k * NF, sizeof feat1) != 0)
                 fail_msg("width %d: window %d differs from the row", row_w, k);
@@ -434,8 +440,8 @@ static void check_vs_ref(int row_w, double ein, double global_bound, const char 
     double bound[NF], worst = 0.0, worst_bound = 0.0;
     int n, nr, k, o, sat = 0, lin = 0;
     ref_bounds(ein, bound);
-    assert_int_equal(k_convfeat_s16(&qw, row_w, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
-    assert_int_equal(k_convfeat_s16_ref(&fw, row_w, yuv_f, feat_f, &nr), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(row_w), yuv, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16_ref(&g_rctx, &fw, DIMS(row_w), yuv_f, feat_f, &nr), LRV_OK);
     assert_int_equal(n, nr);
     for (o = 0; o < NF; o++)
         if (bound[o] > worst_bound)
@@ -515,7 +521,7 @@ static void fill_input(int16_t v, int row_w)
 static void expect_all(int16_t v, int row_w)
 {
     int n, i;
-    assert_int_equal(k_convfeat_s16(&qw, row_w, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(row_w), yuv, feat, &n), LRV_OK);
     for (i = 0; i < n * NF; i++)
         if (feat[i] != v)
             fail_msg("width %d feature %d: %d, want %d", row_w, i, feat[i], v);
@@ -569,48 +575,62 @@ static void test_convfeat_saturation(void **state)
 
 static void test_convfeat_bad_input(void **state)
 {
-    int n = 99;
-    const size_t need = k_convfeat_s16_get_buffer_size(64);
+    int32_t n = 99;
+    const size_t need = k_convfeat_s16_get_buffer_size(DIMS(64));
+    k_ctx_t c = { scratch, need, g_ctx.path };
     (void)state;
     rng = 77u;
     random_weights(&qw, -10, 10, 100, 8, 8);
     random_input(yuv, 64, -100, 100);
     memset(feat, 0x5a, sizeof feat);
-    assert_int_equal(k_convfeat_s16(NULL, 64, yuv, scratch, need, feat, &n), LRV_ERR_ARG);
-    assert_int_equal(n, 0);
-    n = 99;
-    assert_int_equal(k_convfeat_s16(&qw, 64, NULL, scratch, need, feat, &n), LRV_ERR_ARG);
-    assert_int_equal(n, 0);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, NULL, need, feat, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, NULL, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, (char *)scratch + 1, need, feat, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16(&qw, 24, yuv, scratch, sizeof scratch, feat, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16(&qw, 0, yuv, scratch, sizeof scratch, feat, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16(&qw, -25, yuv, scratch, sizeof scratch, feat, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16(&qw, K_CONVFEAT_MAX_W + 1, yuv, scratch, sizeof scratch, feat, &n),
-                     LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need - 1, feat, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, 0, feat, &n), LRV_ERR_SIZE);
+    /* ARG: a NULL pointer or a misaligned scratch */
+    assert_int_equal(k_convfeat_s16(NULL, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16(&c, NULL, DIMS(64), yuv, feat, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), NULL, feat, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, NULL, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, NULL), LRV_ERR_ARG);
+    c.buf = NULL;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_ARG);
+    c.buf = (char *)scratch + 1;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_ARG);
+    c.buf = scratch;
+    /* SIZE: dims, scratch */
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(24), yuv, feat, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(0), yuv, feat, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(-25), yuv, feat, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(K_CONVFEAT_MAX_W + 1), yuv, feat, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, ((k_dims_t){ 64, 11 }), yuv, feat, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, ((k_dims_t){ 64, 13 }), yuv, feat, &n), LRV_ERR_SIZE);
+    c.size = need - 1;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_SIZE);
+    c.size = 0;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_SIZE);
+    c.size = need;
+    /* SIZE comes before RANGE: a too small scratch with a bad fraction */
     qw.w1_frac = 3;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(24), yuv, feat, &n), LRV_ERR_SIZE);
+    /* RANGE: the path, fractions, biases */
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.w1_frac = 16;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.w1_frac = 8;
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
+    c.path = g_ctx.path;
     qw.w2_frac = -1;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.w2_frac = 16;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.w2_frac = 8;
     qw.b1[19] = K_CONVFEAT_BIAS_MAX + 1;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.b1[19] = -K_CONVFEAT_BIAS_MAX - 1;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
     qw.b1[19] = 0;
     qw.b2[99] = INT32_MIN;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_ERR_RANGE);
-    assert_int_equal(n, 0);
-    /* features untouched by every failed call */
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_ERR_RANGE);
+    /* outputs untouched by every failed call */
+    assert_int_equal(n, 99);
     {
         size_t i;
         for (i = 0; i < sizeof feat; i++)
@@ -618,16 +638,31 @@ static void test_convfeat_bad_input(void **state)
     }
     qw.b2[99] = -K_CONVFEAT_BIAS_MAX;  /* the bounds themselves are legal */
     qw.b1[0] = K_CONVFEAT_BIAS_MAX;
-    assert_int_equal(k_convfeat_s16(&qw, 64, yuv, scratch, need, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(64), yuv, feat, &n), LRV_OK);
     assert_int_equal(n, K_CONVFEAT_N_OUT(64));
     /* the twin */
-    assert_int_equal(k_convfeat_s16_ref(NULL, 64, yuv_f, feat_f, &n), LRV_ERR_ARG);
-    assert_int_equal(n, 0);
-    assert_int_equal(k_convfeat_s16_ref(&fw, 64, NULL, feat_f, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, NULL, &n), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, feat_f, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_convfeat_s16_ref(&fw, 24, yuv_f, feat_f, &n), LRV_ERR_SIZE);
-    assert_int_equal(k_convfeat_s16_ref(&fw, K_CONVFEAT_MAX_W + 1, yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    n = 99;
+    c.buf = rscratch;
+    c.size = sizeof rscratch;
+    assert_int_equal(k_convfeat_s16_ref(NULL, &fw, DIMS(64), yuv_f, feat_f, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&c, NULL, DIMS(64), yuv_f, feat_f, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), NULL, feat_f, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), yuv_f, NULL, &n), LRV_ERR_ARG);
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), yuv_f, feat_f, NULL), LRV_ERR_ARG);
+    c.buf = (char *)rscratch + 1;
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), yuv_f, feat_f, &n), LRV_ERR_ARG);
+    c.buf = rscratch;
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(24), yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(K_CONVFEAT_MAX_W + 1), yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, ((k_dims_t){ 64, 1 }), yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    c.size = K_CONVFEAT_S16_REF_BUFFER_SIZE - 1;
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), yuv_f, feat_f, &n), LRV_ERR_SIZE);
+    c.size = sizeof rscratch;
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_convfeat_s16_ref(&c, &fw, DIMS(64), yuv_f, feat_f, &n), LRV_ERR_RANGE);
+    assert_int_equal(n, 99);
+    assert_int_equal(k_convfeat_s16_ref_get_buffer_size(DIMS(64)), K_CONVFEAT_S16_REF_BUFFER_SIZE);
+    assert_int_equal(k_convfeat_s16_ref_get_buffer_size(DIMS(24)), 0u);
 }
 
 /* The kernel writes exactly n_out x 100 features and nothing past them. */
@@ -640,8 +675,10 @@ static void test_convfeat_output_extent(void **state)
     random_input(yuv, 93, -4000, 4000);
     for (i = 0; i < MAX_NOUT * NF; i++)
         feat[i] = 0x1234;
-    assert_int_equal(k_convfeat_s16(&qw, 93, yuv, scratch, k_convfeat_s16_get_buffer_size(93), feat, &n),
-                     LRV_OK);
+    {
+        const k_ctx_t c = { scratch, k_convfeat_s16_get_buffer_size(DIMS(93)), g_ctx.path };
+        assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(93), yuv, feat, &n), LRV_OK);
+    }
     assert_int_equal(n, 18);
     for (i = n * NF; i < MAX_NOUT * NF; i++)
         assert_int_equal(feat[i], 0x1234);
@@ -658,8 +695,8 @@ static void test_convfeat_no_heap(void **state)
     random_input(yuv, MAXW, -8000, 8000);
     trained_like();
     lrv_heap_guard_arm();
-    assert_int_equal(k_convfeat_s16(&qw, MAXW, yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
-    assert_int_equal(k_convfeat_s16_ref(&fw, 64, yuv_f, feat_f, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(MAXW), yuv, feat, &n), LRV_OK);
+    assert_int_equal(k_convfeat_s16_ref(&g_rctx, &fw, DIMS(64), yuv_f, feat_f, &n), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
@@ -680,7 +717,7 @@ static void test_convfeat_golden_hash(void **state)
         int n;
         uint32_t h;
         golden_setup(ws[s]);
-        assert_int_equal(k_convfeat_s16(&qw, ws[s], yuv, scratch, sizeof scratch, feat, &n), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&g_ctx, &qw, DIMS(ws[s]), yuv, feat, &n), LRV_OK);
         h = fnv1a(2166136261u, feat, (size_t)n * NF);
         {   /* a hash of mostly saturated or zero features would prove little */
             int i, sat = 0, zero = 0;
@@ -702,6 +739,9 @@ static void test_convfeat_golden_hash(void **state)
 
 int main(void)
 {
+    if (k_ctx_init(&g_ctx, scratch, sizeof scratch) != LRV_OK ||
+        k_ctx_init(&g_rctx, rscratch, sizeof rscratch) != LRV_OK)
+        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_convfeat_table),
         cmocka_unit_test(test_convfeat_sizes),

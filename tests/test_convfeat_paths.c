@@ -1,5 +1,8 @@
 /* test_convfeat_paths.c - every SIMD path of k_convfeat_s16
- * (k_convfeat_s16_paths.h) gives exactly the portable C's features: random
+ * (k_convfeat_s16_internal.h) gives exactly the portable C's features, and
+ * the kernel has every path it is expected to have here (SSE2 and AVX2 on
+ * x86, NEON on aarch64: the test fails when the build and CPU offer one of
+ * them and K_CONVFEAT_S16_PATHS lacks it).  Random
  * weights over the whole int8 range, both fraction extremes (shift 0 and
  * the largest), biases up to +-2^30, inputs over the whole int16 range and
  * in the pyramid's range, every width class (rows narrower than one SIMD
@@ -16,7 +19,7 @@
 #include <string.h>
 
 #include "k_convfeat_s16.h"
-#include "k_convfeat_s16_paths.h"
+#include "lrv_kernel.h"
 
 #define NF K_CONVFEAT_FEATURES
 #define NK K_CONVFEAT_KERNELS2
@@ -29,6 +32,11 @@ static k_convfeat_weights_t qw;
 static int16_t yuv[PLANE_LEN(MAXW)];
 static int16_t feat0[MAX_NOUT * NF], feat1[MAX_NOUT * NF];
 static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(MAXW) / 2];
+static k_ctx_t g_ctx;                     /* over scratch, made in main */
+static lrv_path_t g_paths[LRV_PATH_COUNT]; /* the paths compared, portable first */
+static int g_npaths;
+
+#define DIMS(w) ((k_dims_t){ (w), K_CONVFEAT_IN_H })
 
 static uint32_t rng;
 static uint32_t rnd32(void)
@@ -61,38 +69,51 @@ static void random_weights(k_convfeat_weights_t *w, int lo, int hi, int32_t bias
     w->w2_frac = f2;
 }
 
-static int n_simd_paths(void)
+/* The paths this kernel must have on this architecture. */
+static int expected(lrv_path_t p)
 {
-    int n = 0;
-    for (int pa = K_CONVFEAT_PATH_PORTABLE + 1; pa < K_CONVFEAT_PATH_COUNT; pa++)
-        n += k_convfeat_path_available((k_convfeat_path_t)pa);
-    return n;
+#if LRV_BUILD_X86
+    return p == LRV_PATH_SSE2 || p == LRV_PATH_AVX2;
+#elif LRV_BUILD_NEON
+    return p == LRV_PATH_NEON;
+#else
+    (void)p;
+    return 0;
+#endif
+}
+
+/* ctx on path p (offered here). */
+static k_ctx_t ctx_on(lrv_path_t p)
+{
+    k_ctx_t c = g_ctx;
+    assert_int_equal(k_ctx_set_path(&c, p), LRV_OK);
+    return c;
 }
 
 /* Features of every path against the portable ones at width row_w. */
 static void compare_paths(int row_w, int it)
 {
-    int n0 = 0, n1 = 0;
+    int32_t n0 = 0, n1 = 0;
     const size_t bytes = (size_t)K_CONVFEAT_N_OUT(row_w) * NF * sizeof feat0[0];
-    assert_int_equal(k_convfeat_s16_path(K_CONVFEAT_PATH_PORTABLE, &qw, row_w, yuv, scratch, sizeof scratch,
-                                         feat0, &n0), LRV_OK);
+    const k_ctx_t c0 = ctx_on(LRV_PATH_PORTABLE);
+    assert_int_equal(k_convfeat_s16(&c0, &qw, DIMS(row_w), yuv, feat0, &n0), LRV_OK);
     assert_int_equal(n0, K_CONVFEAT_N_OUT(row_w));
-    for (int pa = K_CONVFEAT_PATH_AUTO; pa < K_CONVFEAT_PATH_COUNT; pa++) {
-        if (!k_convfeat_path_available((k_convfeat_path_t)pa)) continue;
+    for (int k = 1; k < g_npaths; k++) {
+        const k_ctx_t c = ctx_on(g_paths[k]);
         memset(feat1, 0x5a, sizeof feat1);
         memset(scratch, 0xa5, sizeof scratch);
-        assert_int_equal(k_convfeat_s16_path((k_convfeat_path_t)pa, &qw, row_w, yuv, scratch, sizeof scratch,
-                                             feat1, &n1), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(row_w), yuv, feat1, &n1), LRV_OK);
         assert_int_equal(n1, n0);
         if (memcmp(feat0, feat1, bytes) != 0) {
             for (size_t i = 0; i < bytes / sizeof feat0[0]; i++)
                 if (feat0[i] != feat1[i])
-                    fail_msg("path %d, width %d (case %d): window %d feature %d = %d, portable %d", pa, row_w, it,
-                             (int)(i / NF), (int)(i % NF), feat1[i], feat0[i]);
+                    fail_msg("path %s, width %d (case %d): window %d feature %d = %d, portable %d",
+                             lrv_path_name(g_paths[k]), row_w, it, (int)(i / NF), (int)(i % NF), feat1[i],
+                             feat0[i]);
         }
         /* nothing written past the last window */
         for (size_t i = bytes / sizeof feat0[0]; i < MAX_NOUT * NF; i++)
-            if (feat1[i] != 0x5a5a) fail_msg("path %d, width %d: wrote past the end", pa, row_w);
+            if (feat1[i] != 0x5a5a) fail_msg("path %s, width %d: wrote past the end", lrv_path_name(g_paths[k]), row_w);
     }
 }
 
@@ -121,11 +142,10 @@ static void test_convfeat_paths_hand(void **state)
     for (size_t s = 0; s < sizeof ws / sizeof ws[0]; s++) {
         const int row_w = ws[s];
         for (size_t i = 0; i < PLANE_LEN(row_w); i++) yuv[i] = (int16_t)(i < (size_t)12 * (size_t)row_w ? 1024 : 0);
-        for (int pa = K_CONVFEAT_PATH_AUTO; pa < K_CONVFEAT_PATH_COUNT; pa++) {
-            int n = 0;
-            if (!k_convfeat_path_available((k_convfeat_path_t)pa)) continue;
-            assert_int_equal(k_convfeat_s16_path((k_convfeat_path_t)pa, &qw, row_w, yuv, scratch, sizeof scratch,
-                                                 feat1, &n), LRV_OK);
+        for (int q = 0; q < g_npaths; q++) {
+            int32_t n = 0;
+            const k_ctx_t c = ctx_on(g_paths[q]);
+            assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(row_w), yuv, feat1, &n), LRV_OK);
             assert_int_equal(n, K_CONVFEAT_N_OUT(row_w));
             for (int k = 0; k < n; k++)
                 for (int o = 0; o < NF; o++)
@@ -153,7 +173,6 @@ static void test_convfeat_paths_random(void **state)
             yuv[i] = (int16_t)(it % 3 == 0 ? rnd_int(-32768, 32767) : rnd_int(-2000, 3000));
         compare_paths(row_w, it);
     }
-    print_message("# %d SIMD path(s) here (auto: %d)\n", n_simd_paths(), (int)k_convfeat_path_auto());
 }
 
 /* Saturation: every layer-1 and layer-2 sum far past +-1, both signs, and
@@ -174,38 +193,50 @@ static void test_convfeat_paths_saturation_and_ties(void **state)
     }
 }
 
-static void test_convfeat_paths_bad_path(void **state)
+/* K_CONVFEAT_S16_PATHS is what this architecture's build must have, every
+ * path offered here that the kernel is expected to have is in it, and a
+ * path outside lrv_path_t is a RANGE error with the outputs untouched. */
+static void test_convfeat_paths_offered(void **state)
 {
-    int n = 7;
+    char names[64] = "";
+    int32_t n = 7;
+    k_ctx_t c = g_ctx;
     (void)state;
+    assert_true((K_CONVFEAT_S16_PATHS & LRV_PATH_BIT(LRV_PATH_PORTABLE)) != 0);
+    for (int p = 0; p < LRV_PATH_COUNT; p++) {
+        const int in_mask = (K_CONVFEAT_S16_PATHS & LRV_PATH_BIT(p)) != 0;
+        if (p != LRV_PATH_PORTABLE && in_mask != expected((lrv_path_t)p))
+            fail_msg("K_CONVFEAT_S16_PATHS: %s %s", lrv_path_name((lrv_path_t)p), in_mask ? "unexpected" : "missing");
+        if (lrv_path_offered((lrv_path_t)p) && expected((lrv_path_t)p))
+            assert_true(in_mask);
+    }
+    for (int k = 0; k < g_npaths; k++) {
+        strcat(names, k ? ", " : "");
+        strcat(names, lrv_path_name(g_paths[k]));
+    }
+    print_message("# k_convfeat_s16 paths compared here: %s%s\n", names,
+                  g_npaths == 1 ? " (only the portable C is offered: no SIMD path compared)" : "");
     memset(&qw, 0, sizeof qw);
     qw.w1_frac = 8;
-    assert_int_equal(k_convfeat_path_available(K_CONVFEAT_PATH_PORTABLE), 1);
-    assert_int_equal(k_convfeat_path_available(K_CONVFEAT_PATH_COUNT), 0);
-#if defined(__x86_64__)
-    assert_int_equal(k_convfeat_path_available(K_CONVFEAT_PATH_SSE2), 1);
-#endif
-#if defined(__aarch64__)
-    assert_int_equal(k_convfeat_path_available(K_CONVFEAT_PATH_NEON), 1);
-#else
-    assert_int_equal(k_convfeat_path_available(K_CONVFEAT_PATH_NEON), 0);
-#endif
-    assert_int_equal(k_convfeat_s16_path(K_CONVFEAT_PATH_COUNT, &qw, 100, yuv, scratch, sizeof scratch, feat1, &n),
-                     LRV_ERR_STATE);
-    assert_int_equal(n, 0);
-    for (int pa = K_CONVFEAT_PATH_AUTO; pa < K_CONVFEAT_PATH_COUNT; pa++)
-        if (!k_convfeat_path_available((k_convfeat_path_t)pa))
-            assert_int_equal(k_convfeat_s16_path((k_convfeat_path_t)pa, &qw, 100, yuv, scratch, sizeof scratch,
-                                                 feat1, &n), LRV_ERR_STATE);
+    memset(feat1, 0x5a, sizeof feat1);
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_convfeat_s16(&c, &qw, DIMS(100), yuv, feat1, &n), LRV_ERR_RANGE);
+    assert_int_equal(n, 7);
+    assert_int_equal((uint16_t)feat1[0], 0x5a5au);
 }
 
 int main(void)
 {
+    if (k_ctx_init(&g_ctx, scratch, sizeof scratch) != LRV_OK)
+        return 1;
+    for (int p = 0; p < LRV_PATH_COUNT; p++)
+        if (lrv_path_offered((lrv_path_t)p) && (K_CONVFEAT_S16_PATHS & LRV_PATH_BIT(p)) != 0)
+            g_paths[g_npaths++] = (lrv_path_t)p;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_convfeat_paths_offered),
         cmocka_unit_test(test_convfeat_paths_hand),
         cmocka_unit_test(test_convfeat_paths_random),
         cmocka_unit_test(test_convfeat_paths_saturation_and_ties),
-        cmocka_unit_test(test_convfeat_paths_bad_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

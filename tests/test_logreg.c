@@ -23,7 +23,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
 #include "lrv_math.h"
 #include "k_logreg_s16.h"
 #include "lrv_heap_guard.h"
@@ -34,6 +33,7 @@
 #define GOLDEN_HASH 0x51a0b0ddu
 
 static k_logreg_weights_t wa, wb, w0a;
+static k_ctx_t g_ctx;                               /* no scratch; made in main */
 
 /* ---- helpers -------------------------------------------------------------- */
 
@@ -182,7 +182,7 @@ static void test_logreg_sigmoid_nodes_golden(void **state)
     memset(x, 0, sizeof x);
     for (n = 0; n < sizeof node / sizeof node[0]; n++) {
         set_bias_z(&wa, node[n] * 65536);           /* b / 2^23 = i / 128 */
-        assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
         if (p[0] != pos[n] || p[1] != neg[n])
             fail_msg("z = %d/128: %u %u, want %u %u", node[n], p[0], p[1], pos[n], neg[n]);
         assert_int_equal(p[2], 32768);
@@ -203,7 +203,7 @@ static void test_logreg_sigmoid_table_and_error(void **state)
     for (i = 0; i <= 2048; i++) {
         uint32_t q = (model_sig_table(i) + 8192u) >> 14;
         set_bias_z(&wa, i * 65536);
-        assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
         assert_int_equal(p[0], q > 65535u ? 65535u : q);
         assert_int_equal(p[1], 65536u - q);
         /* the table itself against libm: within 2^-31 plus double noise */
@@ -215,7 +215,7 @@ static void test_logreg_sigmoid_table_and_error(void **state)
     for (b = -20LL * 8388608; b <= 20LL * 8388608; b += 8388 + (int64_t)(rnd() % 7u)) {
         double z = (double)b / 8388608.0, want = 65536.0 * sigmoid_libm(z), e;
         set_bias_z(&wa, (int32_t)b);
-        assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
         if (p[0] < prev)
             fail_msg("not monotonic at z = %f", z);
         prev = p[0];
@@ -252,7 +252,7 @@ static void test_logreg_forward_vs_model(void **state)
         if (it % 4 == 1)                            /* any int32 is safe in forward */
             wa.w[0][0] = INT32_MIN;
         rand_x(x, extreme);
-        assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
         model_forward(&wa, x, pm);
         assert_memory_equal(p, pm, sizeof p);
     }
@@ -260,12 +260,12 @@ static void test_logreg_forward_vs_model(void **state)
     for (k = 0; k < 4; k++)
         rand_x(x + k * NF, k & 1);
     rand_weights(&wa, 1 << 23);
-    assert_int_equal(k_logreg_forward_batch_s16(&wa, 4, x, pb), LRV_OK);
+    assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 4, x, pb), LRV_OK);
     for (k = 0; k < 4; k++) {
-        assert_int_equal(k_logreg_forward_s16(&wa, x + k * NF, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x + k * NF, p), LRV_OK);
         assert_memory_equal(p, pb + k * NC, sizeof p);
     }
-    assert_int_equal(k_logreg_forward_batch_s16(&wa, 0, x, pb), LRV_OK);
+    assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 0, x, pb), LRV_OK);
 }
 
 static void ref_from_fixed(const k_logreg_weights_t *w, k_logreg_weights_ref_t *r)
@@ -294,8 +294,8 @@ static void test_logreg_forward_vs_ref(void **state)
         for (j = 0; j < NF; j++)
             xd[j] = x[j] / 16384.0;
         ref_from_fixed(&wa, &ra);
-        assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pr), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, 1, xd, pr), LRV_OK);
         for (c = 0; c < NC; c++) {
             double e = fabs(p[c] - 65536.0 * pr[c]);
             if (e > worst)
@@ -323,7 +323,7 @@ static void test_logreg_x_from_q0_7(void **state)
  * decay step: w = 1.0, w0 = 0, decay 1/2, lr 0: w = 0.5 = 2^22. */
 static void test_logreg_sgd_hand_step(void **state)
 {
-    k_logreg_sgd_t cfg = { 1 << 27, 0 };
+    k_logreg_sgd_params_t cfg = { 1 << 27, 0 };
     int16_t x[NF];
     uint32_t t[NC] = { 65536u, 0u, 0u, 0u, 0u };
     uint16_t p[NC];
@@ -333,7 +333,7 @@ static void test_logreg_sgd_hand_step(void **state)
     memset(&w0a, 0, sizeof w0a);
     memset(x, 0, sizeof x);
     x[0] = 16384; x[1] = 8192; x[2] = -16384;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x05u, &wa, p), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0x05u, p, &wa), LRV_OK);
     for (c = 0; c < NC; c++)
         assert_int_equal(p[c], 32768);
     assert_int_equal(wa.w[0][0], 1 << 18);
@@ -354,7 +354,7 @@ static void test_logreg_sgd_hand_step(void **state)
     wa.b[3] = -(3 << 23);
     cfg.lr_q0_31 = 0;
     cfg.decay_q0_31 = 1 << 30;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
     assert_int_equal(wa.w[3][7], 1 << 22);
     assert_int_equal(wa.b[3], -(3 << 22));
 }
@@ -371,7 +371,7 @@ static void test_logreg_sgd_ties(void **state)
     static const int32_t want_g[6] = { -1, -2, 1, 2, 0, -1 };
     static const int32_t w_in[5] = { 1, -1, 3, -3, 2 };
     static const int32_t want_d[5] = { 0, 0, 1, -1, 1 };
-    k_logreg_sgd_t cfg = { 1 << 21, 0 };
+    k_logreg_sgd_params_t cfg = { 1 << 21, 0 };
     int16_t x[NF];
     uint32_t t[NC] = { 0u, 0u, 0u, 0u, 0u };
     int j;
@@ -381,7 +381,7 @@ static void test_logreg_sgd_ties(void **state)
     memset(x, 0, sizeof x);
     for (j = 0; j < 6; j++)
         x[j] = xs[j];
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x01u, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0x01u, NULL, &wa), LRV_OK);
     for (j = 0; j < 6; j++)
         if (wa.w[0][j] != want_g[j])
             fail_msg("x = %d: w = %d, want %d", xs[j], wa.w[0][j], want_g[j]);
@@ -391,7 +391,7 @@ static void test_logreg_sgd_ties(void **state)
         wa.w[2][j] = w_in[j];
     cfg.lr_q0_31 = 0;
     cfg.decay_q0_31 = 1 << 30;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x04u, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0x04u, NULL, &wa), LRV_OK);
     for (j = 0; j < 5; j++)
         if (wa.w[2][j] != want_d[j])
             fail_msg("decay of %d: %d, want %d", w_in[j], wa.w[2][j], want_d[j]);
@@ -409,7 +409,7 @@ static void test_logreg_sgd_vs_model(void **state)
     rand_weights(&w0a, 1 << 24);
     wb = wa;
     for (it = 0; it < 20000; it++) {
-        k_logreg_sgd_t cfg;
+        k_logreg_sgd_params_t cfg;
         unsigned mask = rnd() & K_LOGREG_ALL_MASK;
         int extreme = it % 7 == 0;
         if (it % 5000 == 4999) {                    /* any int32 weights: exact, clamped on output */
@@ -422,7 +422,7 @@ static void test_logreg_sgd_vs_model(void **state)
         rand_x(x, extreme);
         for (c = 0; c < NC; c++)
             t[c] = rnd() % 3u == 0 ? 65536u : (uint32_t)rnd_range(0, 65536);
-        assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, (uint8_t)mask, &wa, p), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, (uint8_t)mask, p, &wa), LRV_OK);
         model_sgd(cfg.lr_q0_31, cfg.decay_q0_31, &w0a, x, t, mask, &wb, pm);
         assert_memory_equal(p, pm, sizeof p);
         if (memcmp(&wa, &wb, sizeof wa) != 0)
@@ -433,8 +433,8 @@ static void test_logreg_sgd_vs_model(void **state)
 /* Float twin agreement over a short training run from the same start. */
 static void test_logreg_sgd_vs_ref(void **state)
 {
-    k_logreg_sgd_t cfg = { 1 << 24, 1 << 14 };       /* lr 2^-7, decay 2^-17 */
-    double lr = 1.0 / 128.0, decay = 1.0 / 131072.0;
+    k_logreg_sgd_params_t cfg = { 1 << 24, 1 << 14 };       /* lr 2^-7, decay 2^-17 */
+    const k_logreg_sgd_params_ref_t rp = { 1.0 / 128.0, 1.0 / 131072.0 };
     int16_t x[NF];
     double xd[NF], td[NC], pr[NC], worst_w = 0.0, worst_p = 0.0;
     uint32_t t[NC];
@@ -454,8 +454,8 @@ static void test_logreg_sgd_vs_ref(void **state)
         assert_int_equal(k_logreg_target((int)(rnd() % 5u), 65536u, t, &mask), LRV_OK);
         for (c = 0; c < NC; c++)
             td[c] = t[c] / 65536.0;
-        assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
-        assert_int_equal(k_logreg_sgd_s16_ref(lr, decay, &r0, xd, td, mask, &ra, pr), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, mask, pr, &ra), LRV_OK);
         for (c = 0; c < NC; c++)
             if (fabs(p[c] / 65536.0 - pr[c]) > worst_p)
                 worst_p = fabs(p[c] / 65536.0 - pr[c]);
@@ -473,7 +473,7 @@ static void test_logreg_sgd_vs_ref(void **state)
  * shrinks geometrically and stops for good at |d| <= 31 (< 2^30 / 2^25). */
 static void test_logreg_decay_to_w0(void **state)
 {
-    k_logreg_sgd_t cfg = { 0, 1 << 25 };
+    k_logreg_sgd_params_t cfg = { 0, 1 << 25 };
     int16_t x[NF];
     uint32_t t[NC] = { 0u, 65536u, 0u, 65536u, 0u };
     int64_t d0[NC][NF + 1];
@@ -490,7 +490,7 @@ static void test_logreg_decay_to_w0(void **state)
             d0[c][j] = j < NF ? (int64_t)wa.w[c][j] - w0a.w[c][j] : (int64_t)wa.b[c] - w0a.b[c];
     for (k = 1; k <= 1500; k++) {
         wb = wa;
-        assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
         for (c = 0; c < NC; c++)
             for (j = 0; j <= NF; j++) {
                 int64_t before = j < NF ? (int64_t)wb.w[c][j] - w0a.w[c][j] : (int64_t)wb.b[c] - w0a.b[c];
@@ -509,29 +509,29 @@ static void test_logreg_decay_to_w0(void **state)
             assert_true(d >= -31 && d <= 31);
         }
     wb = wa;                                        /* stationary */
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
     assert_memory_equal(&wa, &wb, sizeof wa);
 
     /* decay 1 - 2^-31: onto W0 in one step for |d| < 2^30, two at most */
     cfg.decay_q0_31 = INT32_MAX;
     rand_weights(&wa, WMAX);
     wa.w[0][0] = WMAX;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
     assert_true(wa.w[0][0] - w0a.w[0][0] <= 1);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
     assert_memory_equal(&wa, &w0a, sizeof wa);
 
     /* an empty mask touches nothing, decay included */
     rand_weights(&wa, WMAX);
     wb = wa;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0u, &wa, NULL), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0u, NULL, &wa), LRV_OK);
     assert_memory_equal(&wa, &wb, sizeof wa);
 }
 
 static void test_logreg_target_and_mask(void **state)
 {
     static const uint8_t want_mask[NC] = { 0x1du, 0x1eu, 0x1fu, 0x0fu, 0x17u };
-    k_logreg_sgd_t cfg = { 1 << 26, 0 };
+    k_logreg_sgd_params_t cfg = { 1 << 26, 0 };
     int16_t x[NF];
     uint32_t t[NC];
     uint16_t p[NC];
@@ -561,7 +561,7 @@ static void test_logreg_target_and_mask(void **state)
     memset(&wa, 0, sizeof wa);
     memset(&w0a, 0, sizeof w0a);
     assert_int_equal(k_logreg_target(K_LOGREG_SUPER_GROUND, 65536u, t, &mask), LRV_OK);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
     for (j = 0; j < NF; j++) {
         assert_true(wa.w[0][j] > 0);
         assert_int_equal(wa.w[1][j], 0);
@@ -571,7 +571,7 @@ static void test_logreg_target_and_mask(void **state)
     /* an obstacle sample afterwards: super-obstacle untouched, ground now a negative */
     wb = wa;
     assert_int_equal(k_logreg_target(K_LOGREG_OBSTACLE, 65536u, t, &mask), LRV_OK);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
     assert_memory_equal(wa.w[4], wb.w[4], sizeof wa.w[4]);
     assert_int_equal(wa.b[4], wb.b[4]);
     for (j = 0; j < NF; j++) {
@@ -590,7 +590,7 @@ static void test_logreg_target_and_mask(void **state)
  * fixed targets, then 300k with decay ~ 1 toward an out-of-bound W0. */
 static void test_logreg_saturation_million(void **state)
 {
-    k_logreg_sgd_t cfg = { INT32_MAX, 0 };
+    k_logreg_sgd_params_t cfg = { INT32_MAX, 0 };
     int16_t x[NF];
     uint32_t t[NC];
     uint16_t p[NC];
@@ -636,7 +636,7 @@ static void test_logreg_saturation_million(void **state)
             for (c = 0; c < NC; c++)
                 t[c] = c < 3 ? 65536u : 0u;
         }
-        if (k_logreg_sgd_s16(&cfg, &w0a, x, t, K_LOGREG_ALL_MASK, &wa, p) != LRV_OK)
+        if (k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, p, &wa) != LRV_OK)
             fail_msg("step %lld failed", (long long)it);
         for (c = 0; c < NC; c++) {
             for (j = 0; j < NF; j++)
@@ -712,8 +712,9 @@ static void test_logreg_learning(void **state)
 {
     static int16_t xs[LEARN_PER_FRAME][NF], xt[LEARN_TEST][NF];
     static int lt[LEARN_TEST], ls[LEARN_PER_FRAME];
-    k_logreg_sgd_t cfg = { 1 << 24, 1 << 17 };       /* lr 2^-7, decay 2^-14 */
-    double lr = 1.0 / 128.0, decay = 1.0 / 16384.0, xd[NF], td[NC], pd[NC];
+    k_logreg_sgd_params_t cfg = { 1 << 24, 1 << 17 };       /* lr 2^-7, decay 2^-14 */
+    const k_logreg_sgd_params_ref_t rp = { 1.0 / 128.0, 1.0 / 16384.0 };
+    double xd[NF], td[NC], pd[NC];
     uint32_t t[NC];
     uint16_t pf[NC];
     uint8_t mask;
@@ -737,8 +738,8 @@ static void test_logreg_learning(void **state)
         for (j = 0; j < NF; j++)
             xd[j] = xt[k][j] / 16384.0;
         assert_int_equal(k_logreg_target(lt[k], 65536u, t, &mask), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16(&wa, xt[k], pf), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pd), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, xt[k], pf), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, 1, xd, pd), LRV_OK);
         score(pf, pd, t, mask, &af0, &ad0);
     }
     for (fr = 0; fr < LEARN_FRAMES; fr++) {
@@ -753,16 +754,16 @@ static void test_logreg_learning(void **state)
             assert_int_equal(k_logreg_target(ls[s], 65536u, t, &mask), LRV_OK);
             for (c = 0; c < NC; c++)
                 td[c] = t[c] / 65536.0;
-            assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, xs[s], t, mask, &wa, NULL), LRV_OK);
-            assert_int_equal(k_logreg_sgd_s16_ref(lr, decay, &r0, xd, td, mask, &ra, NULL), LRV_OK);
+            assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, xs[s], t, mask, NULL, &wa), LRV_OK);
+            assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, mask, NULL, &ra), LRV_OK);
         }
     }
     for (k = 0; k < LEARN_TEST; k++) {
         for (j = 0; j < NF; j++)
             xd[j] = xt[k][j] / 16384.0;
         assert_int_equal(k_logreg_target(lt[k], 65536u, t, &mask), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16(&wa, xt[k], pf), LRV_OK);
-        assert_int_equal(k_logreg_forward_s16_ref(&ra, xd, pd), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, xt[k], pf), LRV_OK);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, 1, xd, pd), LRV_OK);
         score(pf, pd, t, mask, &af, &ad);
     }
     {
@@ -780,7 +781,7 @@ static void test_logreg_learning(void **state)
 
 static void test_logreg_golden_hash(void **state)
 {
-    k_logreg_sgd_t cfg = { 1 << 25, 1 << 12 };
+    k_logreg_sgd_params_t cfg = { 1 << 25, 1 << 12 };
     int16_t x[NF];
     uint32_t t[NC], h = 2166136261u;
     uint16_t p[NC];
@@ -797,7 +798,7 @@ static void test_logreg_golden_hash(void **state)
         label = (int)(rnd() % 5u);                  /* the draws in a fixed order */
         prob = (uint32_t)rnd_range(30000, 65536);
         assert_int_equal(k_logreg_target(label, prob, t, &mask), LRV_OK);
-        assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
         for (c = 0; c < NC; c++)
             h = fnv1a_u32(h, p[c]);
     }
@@ -812,54 +813,82 @@ static void test_logreg_golden_hash(void **state)
 
 static void test_logreg_bad_input(void **state)
 {
-    k_logreg_sgd_t cfg = { 1000, 1000 }, bad;
+    k_logreg_sgd_params_t cfg = { 1000, 1000 }, bad;
     int16_t x[NF];
-    uint32_t t[NC] = { 65536u, 0u, 0u, 0u, 0u };
-    uint16_t p[NC];
-    uint8_t mask = 0;
+    uint32_t t[NC] = { 65536u, 0u, 0u, 0u, 0u }, tt[NC] = { 7u, 7u, 7u, 7u, 7u };
+    uint16_t p[NC] = { 7u, 7u, 7u, 7u, 7u };
+    uint8_t mask = 0x77u;
+    k_ctx_t c = g_ctx;
     (void)state;
     memset(x, 0, sizeof x);
     rand_weights(&wa, 1 << 20);
     memset(&w0a, 0, sizeof w0a);
-    assert_int_equal(k_logreg_forward_s16(NULL, x, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_forward_s16(&wa, NULL, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_forward_s16(&wa, x, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_forward_batch_s16(NULL, 1, x, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_forward_batch_s16(&wa, -1, x, p), LRV_ERR_SIZE);
-    assert_int_equal(k_logreg_forward_batch_s16(&wa, K_LOGREG_MAX_BATCH + 1, x, p), LRV_ERR_SIZE);
+    /* forward: ARG, SIZE, RANGE (the path) */
+    assert_int_equal(k_logreg_forward_s16(NULL, &wa, 1, x, p), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_forward_s16(&c, NULL, 1, x, p), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, 1, NULL, p), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, 1, x, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, -1, x, p), LRV_ERR_SIZE);
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, K_LOGREG_MAX_BATCH + 1, x, p), LRV_ERR_SIZE);
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, 1, x, p), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_forward_s16(&c, &wa, -1, x, p), LRV_ERR_SIZE);   /* SIZE before RANGE */
+    assert_int_equal(p[0], 7u);
+    assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 0, x, p), LRV_OK);
+    assert_int_equal(p[0], 7u);
+    /* sgd: ARG, then RANGE */
     wb = wa;
-    assert_int_equal(k_logreg_sgd_s16(NULL, &w0a, x, t, 1, &wa, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, NULL, x, t, 1, &wa, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, NULL, t, 1, &wa, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, NULL, 1, &wa, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 1, NULL, p), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x20u, &wa, p), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(NULL, &cfg, &w0a, x, t, 1, p, &wa), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, NULL, &w0a, x, t, 1, p, &wa), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, NULL, x, t, 1, p, &wa), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, NULL, t, 1, p, &wa), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, NULL, 1, p, &wa), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 1, p, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_sgd_s16(&c, &cfg, &w0a, x, t, 1, p, &wa), LRV_ERR_RANGE);   /* the path */
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0x20u, p, &wa), LRV_ERR_RANGE);   /* the mask */
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, NULL, &w0a, x, t, 0x20u, p, &wa), LRV_ERR_ARG);   /* ARG first */
     bad = cfg; bad.lr_q0_31 = -1;
-    assert_int_equal(k_logreg_sgd_s16(&bad, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &bad, &w0a, x, t, 1, p, &wa), LRV_ERR_RANGE);
     bad = cfg; bad.decay_q0_31 = INT32_MIN;
-    assert_int_equal(k_logreg_sgd_s16(&bad, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &bad, &w0a, x, t, 1, p, &wa), LRV_ERR_RANGE);
     t[4] = 65537u;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 1, &wa, p), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 1, p, &wa), LRV_ERR_RANGE);
     assert_memory_equal(&wa, &wb, sizeof wa);        /* nothing written on an error */
+    assert_int_equal(p[0], 7u);
     t[4] = 65536u;
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, 0x1fu, &wa, NULL), LRV_OK);
-    assert_int_equal(k_logreg_target(-1, 0u, t, &mask), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_target(5, 0u, t, &mask), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_target(0, 65537u, t, &mask), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, 0x1fu, NULL, &wa), LRV_OK);
+    /* target: ARG, then RANGE (a label or probability outside its domain) */
+    assert_int_equal(k_logreg_target(-1, 0u, tt, &mask), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_target(5, 0u, tt, &mask), LRV_ERR_RANGE);
+    assert_int_equal(k_logreg_target(0, 65537u, tt, &mask), LRV_ERR_RANGE);
     assert_int_equal(k_logreg_target(0, 0u, NULL, &mask), LRV_ERR_ARG);
-    assert_int_equal(k_logreg_target(0, 0u, t, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_target(0, 0u, tt, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_logreg_target(5, 0u, NULL, &mask), LRV_ERR_ARG);   /* ARG first */
+    assert_int_equal(tt[0], 7u);
+    assert_int_equal(mask, 0x77u);
     {
-        double xd[NF] = { 0 }, td[NC] = { 0 }, pd[NC];
-        assert_int_equal(k_logreg_forward_s16_ref(NULL, xd, pd), LRV_ERR_ARG);
-        assert_int_equal(k_logreg_sgd_s16_ref(-1.0, 0.0, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
-        assert_int_equal(k_logreg_sgd_s16_ref(0.1, NAN, &r0, xd, td, 1, &ra, pd), LRV_ERR_RANGE);
-        assert_int_equal(k_logreg_sgd_s16_ref(0.1, 0.0, &r0, xd, td, 0x40u, &ra, pd), LRV_ERR_ARG);
+        double xd[NF] = { 0 }, td[NC] = { 0 }, pd[NC] = { 7.0 };
+        k_logreg_sgd_params_ref_t rp = { 0.1, 0.0 };
+        assert_int_equal(k_logreg_forward_s16_ref(NULL, 1, xd, pd), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, 1, NULL, pd), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, 1, xd, NULL), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_forward_s16_ref(&ra, -1, xd, pd), LRV_ERR_SIZE);
+        assert_int_equal(k_logreg_sgd_s16_ref(NULL, &r0, xd, td, 1, pd, &ra), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, NULL, xd, td, 1, pd, &ra), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, 1, pd, NULL), LRV_ERR_ARG);
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, 0x40u, pd, &ra), LRV_ERR_RANGE);
+        rp.lr = -1.0;
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, 1, pd, &ra), LRV_ERR_RANGE);
+        rp.lr = 0.1;
+        rp.decay = NAN;
+        assert_int_equal(k_logreg_sgd_s16_ref(&rp, &r0, xd, td, 1, pd, &ra), LRV_ERR_RANGE);
+        assert_true(pd[0] == 7.0);
     }
 }
 
 static void test_logreg_no_heap(void **state)
 {
-    k_logreg_sgd_t cfg = { 1 << 24, 1 << 14 };
+    k_logreg_sgd_params_t cfg = { 1 << 24, 1 << 14 };
     int16_t x[NF];
     uint32_t t[NC];
     uint16_t p[NC];
@@ -870,14 +899,15 @@ static void test_logreg_no_heap(void **state)
     rand_weights(&wa, 1 << 22);
     lrv_heap_guard_arm();
     assert_int_equal(k_logreg_target(K_LOGREG_FOOTLINE, 65536u, t, &mask), LRV_OK);
-    assert_int_equal(k_logreg_sgd_s16(&cfg, &w0a, x, t, mask, &wa, p), LRV_OK);
-    assert_int_equal(k_logreg_forward_s16(&wa, x, p), LRV_OK);
-    assert_int_equal(k_logreg_forward_batch_s16(&wa, 1, x, p), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
+    assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
 int main(void)
 {
+    if (k_ctx_init(&g_ctx, NULL, 0) != LRV_OK)
+        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_logreg_sigmoid_nodes_golden),
         cmocka_unit_test(test_logreg_sigmoid_table_and_error),

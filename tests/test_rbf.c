@@ -20,7 +20,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
 #include "lrv_math.h"
 #include "k_rbf_u8.h"
 #include "lrv_heap_guard.h"
@@ -36,6 +35,26 @@ static uint32_t betas[K_RBF_CENTRES];
 static uint8_t plane_y[IMG_H * IMG_STRIDE], plane_u[IMG_H * IMG_STRIDE], plane_v[IMG_H * IMG_STRIDE];
 static int16_t row_feat[IMG_W * K_RBF_CENTRES];
 static int cen_x[K_RBF_CENTRES], cen_y[K_RBF_CENTRES];   /* where centre j was copied from */
+static k_rbf_model_ref_t model_ref;
+static k_ctx_t g_ctx;                                    /* no scratch; made in main */
+
+/* k_rbf_u8 and k_rbf_row_u8 with the image as plain arguments. */
+static lrv_status_t rbf_win(const k_rbf_model_t *m, int w, int h, int stride, const uint8_t *py, const uint8_t *pu,
+                            const uint8_t *pv, int x0, int y0, int16_t *f)
+{
+    const k_rbf_planes_t img = { py, pu, pv, stride };
+    const k_rbf_window_t win = { x0, y0 };
+    return k_rbf_u8(&g_ctx, m, (k_dims_t){ w, h }, &img, win, f);
+}
+
+static lrv_status_t rbf_row(const k_rbf_model_t *m, int w, int h, int stride, const uint8_t *py,
+                            const uint8_t *pu, const uint8_t *pv, int y0, int x_step, int max_windows,
+                            int16_t *f, int32_t *n)
+{
+    const k_rbf_planes_t img = { py, pu, pv, stride };
+    const k_rbf_row_params_t rp = { y0, x_step };
+    return k_rbf_row_u8(&g_ctx, m, &rp, (k_dims_t){ w, h }, &img, max_windows, f, n);
+}
 
 /* ---- helpers -------------------------------------------------------------- */
 
@@ -183,14 +202,14 @@ static void test_rbf_identity_is_one(void **state)
     }
     centres[99][299] ^= 1u;                         /* d2 = 1 with the sharpest beta */
     assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
-    assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 37, 5, f),
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 37, 5, f),
                      LRV_OK);
     for (j = 0; j < 99; j++)
         assert_int_equal(f[j], K_RBF_ONE_Q1_14);
     /* z = (2^32 - 100) / 2^32 ~ 1: exp(-1) = 6027.3 LSB */
     assert_int_equal(f[99], 6027);
     /* beta 0: one anywhere */
-    assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 300, 30, f),
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 300, 30, f),
                      LRV_OK);
     assert_int_equal(f[0], K_RBF_ONE_Q1_14);
 }
@@ -220,7 +239,7 @@ static void test_rbf_table_nodes_golden(void **state)
     betas[21] = (uint32_t)1 << 28;                  /* z = 16: beyond the table */
     betas[22] = 0xffffffffu;
     assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
-    assert_int_equal(k_rbf_u8(&model, 10, 10, 10, py, pu, pv, 0, 0, f), LRV_OK);
+    assert_int_equal(rbf_win(&model, 10, 10, 10, py, pu, pv, 0, 0, f), LRV_OK);
     for (n = 0; n < sizeof node / sizeof node[0]; n++) {
         if (f[n] != want[n])
             fail_msg("node %d: %d, want %d", node[n], f[n], want[n]);
@@ -248,7 +267,7 @@ static void test_rbf_max_distance(void **state)
         betas[j] = 220u + (uint32_t)j;
     memset(centres[50], 255, K_RBF_DIM);
     assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
-    assert_int_equal(k_rbf_u8(&model, 11, 11, 12, py, pu, pv, 1, 1, f), LRV_OK);
+    assert_int_equal(rbf_win(&model, 11, 11, 12, py, pu, pv, 1, 1, f), LRV_OK);
     assert_int_equal(f[0], 6032);
     assert_int_equal(f[50], K_RBF_ONE_Q1_14);
     for (j = 0; j < K_RBF_CENTRES; j++)
@@ -270,7 +289,7 @@ static void test_rbf_vs_integer_model(void **state)
                 x0 = cen_x[w % K_RBF_CENTRES];
                 y0 = cen_y[w % K_RBF_CENTRES];
             }
-            assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
+            assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                       x0, y0, f), LRV_OK);
             for (j = 0; j < K_RBF_CENTRES; j++) {
                 int16_t m = model_feature(centres[j], betas[j], IMG_STRIDE, plane_y, plane_u, plane_v,
@@ -300,13 +319,18 @@ static void test_rbf_vs_ref(void **state)
         build(seed);
         for (j = 0; j < K_RBF_CENTRES; j++)
             beta_d[j] = (double)betas[j] / 4294967296.0;
+        memcpy(model_ref.centre, centres, sizeof model_ref.centre);
+        memcpy(model_ref.beta, beta_d, sizeof model_ref.beta);
         for (w = 0; w < 40; w++) {
             int x0 = (int)(hash32(seed * 77u + (uint32_t)w) % (IMG_W - 9));
             int y0 = (int)(hash32(seed * 77u + (uint32_t)w + 9u) % (IMG_H - 9));
-            assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
+            assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                       x0, y0, f), LRV_OK);
-            assert_int_equal(k_rbf_u8_ref((const uint8_t (*)[K_RBF_DIM])centres, beta_d, IMG_W, IMG_H,
-                                       IMG_STRIDE, plane_y, plane_u, plane_v, x0, y0, r), LRV_OK);
+            {
+                const k_rbf_planes_t img = { plane_y, plane_u, plane_v, IMG_STRIDE };
+                const k_rbf_window_t win = { x0, y0 };
+                assert_int_equal(k_rbf_u8_ref(&model_ref, (k_dims_t){ IMG_W, IMG_H }, &img, win, r), LRV_OK);
+            }
             for (j = 0; j < K_RBF_CENTRES; j++) {
                 double e = fabs((double)f[j] - 16384.0 * r[j]);
                 if (r[j] < 0.0 || r[j] > 1.0)
@@ -327,7 +351,8 @@ static void test_rbf_row_matches_windows(void **state)
     static const int steps[] = { 1, 4, 7, 10, 13 };
     int16_t f[K_RBF_CENTRES];
     size_t a, b;
-    int n, k;
+    int32_t n;
+    int k;
     (void)state;
     build(30u);
     for (a = 0; a < sizeof widths / sizeof widths[0]; a++)
@@ -335,21 +360,21 @@ static void test_rbf_row_matches_windows(void **state)
             int wd = widths[a], st = steps[b], y0 = (int)(a * 7u + b) % (IMG_H - 9);
             if (wd == IMG_W && st == 1)
                 continue;                           /* 503 windows: covered by the step-4 case */
-            assert_int_equal(k_rbf_row_u8(&model, wd, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
+            assert_int_equal(rbf_row(&model, wd, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                           y0, st, IMG_W, row_feat, &n), LRV_OK);
             assert_int_equal(n, (wd - 10) / st + 1);
             assert_int_equal(n, K_RBF_ROW_WINDOWS(wd, st));
             for (k = 0; k < n; k++) {
-                assert_int_equal(k_rbf_u8(&model, wd, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
+                assert_int_equal(rbf_win(&model, wd, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                           k * st, y0, f), LRV_OK);
                 assert_memory_equal(f, row_feat + (size_t)k * K_RBF_CENTRES, sizeof f);
             }
         }
     /* the last strip of the image */
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v,
                                   IMG_H - 10, 4, IMG_W, row_feat, &n), LRV_OK);
     assert_int_equal(n, 126);
-    assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 500,
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 500,
                               IMG_H - 10, f), LRV_OK);
     assert_memory_equal(f, row_feat + 125u * K_RBF_CENTRES, sizeof f);
 }
@@ -358,10 +383,11 @@ static void test_rbf_golden_hash(void **state)
 {
     uint32_t h = 2166136261u;
     uint8_t le[2];
-    int n, k;
+    int32_t n;
+    int k;
     (void)state;
     build(40u);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 13, 4,
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 13, 4,
                                   IMG_W, row_feat, &n), LRV_OK);
     assert_int_equal(n, 126);
     for (k = 0; k < n * K_RBF_CENTRES; k++) {
@@ -377,69 +403,119 @@ static void test_rbf_bad_input(void **state)
 {
     static k_rbf_model_t blank;
     int16_t f[K_RBF_CENTRES];
-    int n = -7;
+    int32_t n = -7;
+    double fd[K_RBF_CENTRES];
     const uint8_t (*cen)[K_RBF_DIM] = (const uint8_t (*)[K_RBF_DIM])centres;
+    const k_dims_t dims = { IMG_W, IMG_H };
+    const k_rbf_planes_t img = { plane_y, plane_u, plane_v, IMG_STRIDE };
+    k_rbf_planes_t bad = img;
+    const k_rbf_window_t w0 = { 0, 0 };
+    k_rbf_row_params_t rp = { 0, 4 };
+    k_ctx_t c = g_ctx;
     (void)state;
     build(50u);
     assert_int_equal(k_rbf_model_init(NULL, betas, &blank), LRV_ERR_ARG);
     assert_int_equal(k_rbf_model_init(cen, NULL, &blank), LRV_ERR_ARG);
     assert_int_equal(k_rbf_model_init(cen, betas, NULL), LRV_ERR_ARG);
-#define CALL(m, w, h, s, py, pu, pv, x, yy, out) k_rbf_u8(m, w, h, s, py, pu, pv, x, yy, out)
-    assert_int_equal(CALL(NULL, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_ARG);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, NULL, plane_u, plane_v, 0, 0, f), LRV_ERR_ARG);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, NULL, plane_v, 0, 0, f), LRV_ERR_ARG);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, NULL, 0, 0, f), LRV_ERR_ARG);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, NULL), LRV_ERR_ARG);
-    assert_int_equal(CALL(&blank, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_STATE);
-    assert_int_equal(CALL(&model, 9, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
-    assert_int_equal(CALL(&model, IMG_W, 9, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_W - 1, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
-    assert_int_equal(CALL(&model, 8193, IMG_H, 8193, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, -1, 0, f), LRV_ERR_RANGE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, -1, f), LRV_ERR_RANGE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_W - 9, 0, f),
+    memset(f, 0x5a, sizeof f);
+    /* ARG */
+    assert_int_equal(k_rbf_u8(NULL, &model, dims, &img, w0, f), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8(&c, NULL, dims, &img, w0, f), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8(&c, &model, dims, NULL, w0, f), LRV_ERR_ARG);
+    bad.y = NULL;
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &bad, w0, f), LRV_ERR_ARG);
+    bad = img; bad.u = NULL;
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &bad, w0, f), LRV_ERR_ARG);
+    bad = img; bad.v = NULL;
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &bad, w0, f), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &img, w0, NULL), LRV_ERR_ARG);
+    /* SIZE */
+    assert_int_equal(rbf_win(&model, 9, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
+    assert_int_equal(rbf_win(&model, IMG_W, 9, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_W - 1, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
+    assert_int_equal(rbf_win(&model, 8193, IMG_H, 8193, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_SIZE);
+    /* RANGE: the path, the window */
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &img, w0, f), LRV_ERR_RANGE);
+    c.path = g_ctx.path;
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, -1, 0, f), LRV_ERR_RANGE);
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, -1, f), LRV_ERR_RANGE);
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_W - 9, 0, f),
                      LRV_ERR_RANGE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, IMG_H - 9, f),
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, IMG_H - 9, f),
                      LRV_ERR_RANGE);
-    assert_int_equal(CALL(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_W - 10,
-                          IMG_H - 10, f), LRV_OK);
-#undef CALL
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0,
-                                  IMG_W, row_feat, &n), LRV_ERR_ARG);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
-                                  IMG_W, row_feat, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
-                                  IMG_W, NULL, &n), LRV_ERR_ARG);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_H - 9,
-                                  4, IMG_W, row_feat, &n), LRV_ERR_RANGE);
-    assert_int_equal(k_rbf_row_u8(&blank, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
-                                  IMG_W, row_feat, &n), LRV_ERR_STATE);
-    /* too small an output: nothing written, the count needed reported */
+    /* STATE, after the others: a bad window on an unbuilt model is RANGE */
+    assert_int_equal(rbf_win(&blank, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, f), LRV_ERR_STATE);
+    assert_int_equal(rbf_win(&blank, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, -1, 0, f), LRV_ERR_RANGE);
+    assert_int_equal((uint16_t)f[0], 0x5a5au);     /* nothing written on an error */
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_W - 10, IMG_H - 10, f),
+                     LRV_OK);
+    /* the row */
+    assert_int_equal(k_rbf_row_u8(&c, &model, NULL, dims, &img, IMG_W, row_feat, &n), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, &img, IMG_W, row_feat, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, &img, IMG_W, NULL, &n), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_row_u8(NULL, &model, &rp, dims, &img, IMG_W, row_feat, &n), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, NULL, IMG_W, row_feat, &n), LRV_ERR_ARG);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 0, IMG_W, row_feat, &n),
+                     LRV_ERR_RANGE);                /* x_step < 1 is a parameter value */
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, IMG_H - 9, 4, IMG_W,
+                             row_feat, &n), LRV_ERR_RANGE);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, -1, 4, IMG_W, row_feat,
+                             &n), LRV_ERR_RANGE);
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, &img, IMG_W, row_feat, &n), LRV_ERR_RANGE);
+    c.path = g_ctx.path;
+    assert_int_equal(rbf_row(&blank, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4, IMG_W, row_feat,
+                             &n), LRV_ERR_STATE);
+    assert_int_equal(rbf_row(&model, 9, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4, IMG_W, row_feat, &n),
+                     LRV_ERR_SIZE);
+    /* too small an output: SIZE (before the RANGE of y0), nothing written */
     memset(row_feat, 0x5a, sizeof row_feat);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
-                                  125, row_feat, &n), LRV_ERR_SIZE);
-    assert_int_equal(n, 126);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4, 125, row_feat, &n),
+                     LRV_ERR_SIZE);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, -1, 4, 125, row_feat, &n),
+                     LRV_ERR_SIZE);
+    assert_int_equal(n, -7);
     assert_int_equal((uint16_t)row_feat[0], 0x5a5au);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4, 126, row_feat, &n),
+                     LRV_OK);
+    assert_int_equal(n, 126);
     assert_int_equal(K_RBF_ROW_WINDOWS(9, 1), 0);
     assert_int_equal(K_RBF_ROW_WINDOWS(100, 0), 0);
     assert_int_equal(K_RBF_ROW_WINDOWS(10, 100), 1);
+    /* the twin */
+    memcpy(model_ref.centre, centres, sizeof model_ref.centre);
+    memset(model_ref.beta, 0, sizeof model_ref.beta);
+    assert_int_equal(k_rbf_u8_ref(NULL, dims, &img, w0, fd), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, NULL, w0, fd), LRV_ERR_ARG);
+    bad = img; bad.v = NULL;
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, &bad, w0, fd), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, &img, w0, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_rbf_u8_ref(&model_ref, (k_dims_t){ 9, IMG_H }, &img, w0, fd), LRV_ERR_SIZE);
+    bad = img; bad.stride = IMG_W - 1;
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, &bad, w0, fd), LRV_ERR_SIZE);
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, &img, (k_rbf_window_t){ IMG_W - 9, 0 }, fd), LRV_ERR_RANGE);
+    assert_int_equal(k_rbf_u8_ref(&model_ref, dims, &img, w0, fd), LRV_OK);
+    assert_true(fd[0] == 1.0);
 }
 
 static void test_rbf_no_heap(void **state)
 {
     int16_t f[K_RBF_CENTRES];
-    int n;
+    int32_t n;
     (void)state;
     lrv_heap_guard_arm();
     assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
-    assert_int_equal(k_rbf_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 3, 4, f), LRV_OK);
-    assert_int_equal(k_rbf_row_u8(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
+    assert_int_equal(rbf_win(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 3, 4, f), LRV_OK);
+    assert_int_equal(rbf_row(&model, IMG_W, IMG_H, IMG_STRIDE, plane_y, plane_u, plane_v, 0, 4,
                                   IMG_W, row_feat, &n), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
 int main(void)
 {
+    if (k_ctx_init(&g_ctx, NULL, 0) != LRV_OK)
+        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rbf_exp_table),
         cmocka_unit_test(test_rbf_identity_is_one),

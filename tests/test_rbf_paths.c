@@ -1,5 +1,8 @@
-/* test_rbf_paths.c - every SIMD path of k_rbf_u8 (k_rbf_u8_paths.h) gives
- * exactly the portable C's features and distances: random planes and
+/* test_rbf_paths.c - every SIMD path of k_rbf_u8 and k_rbf_row_u8
+ * (k_rbf_u8_internal.h) gives exactly the portable C's features and
+ * distances, and the kernels have every path they are expected to have here
+ * (AVX2 on x86, NEON on aarch64: the test fails when the build and CPU offer
+ * one and K_RBF_U8_PATHS lacks it).  Random planes and
  * centres over the whole byte range, the largest distances (0 against 255
  * in all 300 bytes), equal windows and centres (distance 0, feature 1.0),
  * widths in beta, single windows and rows at several steps.  A hand case
@@ -15,8 +18,8 @@
 #include <string.h>
 
 #include "k_rbf_u8.h"
-#include "k_rbf_u8_paths.h"
-#include "lrv_simd.h"
+#include "k_rbf_u8_internal.h"
+#include "lrv_kernel.h"
 
 #define W 300
 #define H 16
@@ -26,6 +29,32 @@ static uint8_t centres[K_RBF_CENTRES][K_RBF_DIM];
 static uint32_t betas[K_RBF_CENTRES];
 static uint8_t py[H * W], pu[H * W], pv[H * W];
 static int16_t f0[W * K_RBF_CENTRES], f1[W * K_RBF_CENTRES];
+static k_ctx_t g_ctx;                         /* no scratch; made in main */
+static lrv_path_t g_paths[LRV_PATH_COUNT];    /* the paths compared, portable first */
+static int g_npaths;
+static const k_dims_t dims = { W, H };
+static const k_rbf_planes_t img = { py, pu, pv, W };
+
+/* The paths these kernels must have on this architecture. */
+static int expected(lrv_path_t p)
+{
+#if LRV_BUILD_X86
+    return p == LRV_PATH_AVX2;
+#elif LRV_BUILD_NEON
+    return p == LRV_PATH_NEON;
+#else
+    (void)p;
+    return 0;
+#endif
+}
+
+/* ctx on path p (offered here). */
+static k_ctx_t ctx_on(lrv_path_t p)
+{
+    k_ctx_t c = g_ctx;
+    assert_int_equal(k_ctx_set_path(&c, p), LRV_OK);
+    return c;
+}
 
 static uint32_t rng;
 static uint32_t rnd32(void)
@@ -67,16 +96,15 @@ static void test_rbf_paths_hand_distances(void **state)
     assert_int_equal(k_rbf_model_init((const uint8_t (*)[K_RBF_DIM])centres, betas, &model), LRV_OK);
     memset(win, 0, sizeof win);
     memcpy(win, centres[0], K_RBF_DIM);
-    for (int pa = K_RBF_PATH_PORTABLE; pa < K_RBF_PATH_COUNT; pa++) {
+    for (int q = 0; q < g_npaths; q++) {
         uint32_t d2[K_RBF_CENTRES];
-        if (!k_rbf_path_available((k_rbf_path_t)pa)) continue;
         memset(d2, 0xff, sizeof d2);
-        switch (pa) {
+        switch (g_paths[q]) {
 #if LRV_BUILD_X86
-        case K_RBF_PATH_AVX2: k_rbf_dist_avx2(&model, win, d2); break;
+        case LRV_PATH_AVX2: k_rbf_dist_avx2(&model, win, d2); break;
 #endif
 #if LRV_BUILD_NEON
-        case K_RBF_PATH_NEON: k_rbf_dist_neon(&model, win, d2); break;
+        case LRV_PATH_NEON: k_rbf_dist_neon(&model, win, d2); break;
 #endif
         default: k_rbf_dist_portable(&model, win, d2); break;
         }
@@ -117,58 +145,78 @@ static void test_rbf_paths_random(void **state)
             pv[i] = (uint8_t)(it % 3 == 1 ? 128 + (int)((r >> 16) % 9u) - 4 : (int)(r >> 16));
         }
         random_model(it % 3);
-        for (int pa = K_RBF_PATH_AUTO; pa < K_RBF_PATH_COUNT; pa++) {
-            if (!k_rbf_path_available((k_rbf_path_t)pa)) continue;
+        for (int q = 1; q < g_npaths; q++) {
+            const k_ctx_t c0 = ctx_on(LRV_PATH_PORTABLE), c = ctx_on(g_paths[q]);
+            const char *name = lrv_path_name(g_paths[q]);
             /* single windows at every corner and scattered */
             for (int k = 0; k < 40; k++) {
                 const int x0 = k == 0 ? 0 : k == 1 ? W - 10 : (int)(rnd32() % (W - 9u));
                 const int y0 = k == 0 ? 0 : k == 1 ? H - 10 : (int)(rnd32() % (H - 9u));
-                assert_int_equal(k_rbf_u8_path(K_RBF_PATH_PORTABLE, &model, W, H, W, py, pu, pv, x0, y0, f0),
-                                 LRV_OK);
+                const k_rbf_window_t win = { x0, y0 };
+                assert_int_equal(k_rbf_u8(&c0, &model, dims, &img, win, f0), LRV_OK);
                 memset(f1, 0x5a, K_RBF_CENTRES * sizeof f1[0]);
-                assert_int_equal(k_rbf_u8_path((k_rbf_path_t)pa, &model, W, H, W, py, pu, pv, x0, y0, f1), LRV_OK);
+                assert_int_equal(k_rbf_u8(&c, &model, dims, &img, win, f1), LRV_OK);
                 if (memcmp(f0, f1, K_RBF_CENTRES * sizeof f0[0]) != 0)
-                    fail_msg("path %d, case %d, window (%d, %d) differs", pa, it, x0, y0);
+                    fail_msg("path %s, case %d, window (%d, %d) differs", name, it, x0, y0);
             }
             /* a row */
             {
-                const int step = 1 + it % 5, y0 = it % (H - 9);
-                int n0 = 0, n1 = 0;
-                assert_int_equal(k_rbf_row_u8_path(K_RBF_PATH_PORTABLE, &model, W, H, W, py, pu, pv, y0, step, W,
-                                                   f0, &n0), LRV_OK);
-                assert_int_equal(k_rbf_row_u8_path((k_rbf_path_t)pa, &model, W, H, W, py, pu, pv, y0, step, W,
-                                                   f1, &n1), LRV_OK);
+                const k_rbf_row_params_t rp = { it % (H - 9), 1 + it % 5 };
+                int32_t n0 = 0, n1 = 0;
+                assert_int_equal(k_rbf_row_u8(&c0, &model, &rp, dims, &img, W, f0, &n0), LRV_OK);
+                assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, &img, W, f1, &n1), LRV_OK);
                 assert_int_equal(n0, n1);
                 if (memcmp(f0, f1, (size_t)n0 * K_RBF_CENTRES * sizeof f0[0]) != 0)
-                    fail_msg("path %d, case %d: row at step %d differs", pa, it, step);
+                    fail_msg("path %s, case %d: row at step %d differs", name, it, (int)rp.x_step);
             }
         }
     }
 }
 
-static void test_rbf_paths_bad_path(void **state)
+/* K_RBF_U8_PATHS is what this architecture's build must have, every path
+ * offered here that the kernels are expected to have is in it, and a path
+ * outside lrv_path_t is a RANGE error with the outputs untouched. */
+static void test_rbf_paths_offered(void **state)
 {
-    int n = 0;
+    char names[64] = "";
+    int32_t n = 7;
+    k_ctx_t c = g_ctx;
+    const k_rbf_row_params_t rp = { 0, 1 };
     (void)state;
-    assert_int_equal(k_rbf_path_available(K_RBF_PATH_PORTABLE), 1);
-    assert_int_equal(k_rbf_path_available(K_RBF_PATH_COUNT), 0);
-#if defined(__aarch64__)
-    assert_int_equal(k_rbf_path_available(K_RBF_PATH_NEON), 1);
-#else
-    assert_int_equal(k_rbf_path_available(K_RBF_PATH_NEON), 0);
-#endif
-    assert_int_equal(k_rbf_u8_path(K_RBF_PATH_COUNT, &model, W, H, W, py, pu, pv, 0, 0, f1), LRV_ERR_STATE);
-    assert_int_equal(k_rbf_row_u8_path(K_RBF_PATH_COUNT, &model, W, H, W, py, pu, pv, 0, 1, W, f1, &n),
-                     LRV_ERR_STATE);
-    print_message("# auto path: %d\n", (int)k_rbf_path_auto());
+    assert_true((K_RBF_U8_PATHS & LRV_PATH_BIT(LRV_PATH_PORTABLE)) != 0);
+    for (int p = 0; p < LRV_PATH_COUNT; p++) {
+        const int in_mask = (K_RBF_U8_PATHS & LRV_PATH_BIT(p)) != 0;
+        if (p != LRV_PATH_PORTABLE && in_mask != expected((lrv_path_t)p))
+            fail_msg("K_RBF_U8_PATHS: %s %s", lrv_path_name((lrv_path_t)p), in_mask ? "unexpected" : "missing");
+        if (lrv_path_offered((lrv_path_t)p) && expected((lrv_path_t)p))
+            assert_true(in_mask);
+    }
+    for (int k = 0; k < g_npaths; k++) {
+        strcat(names, k ? ", " : "");
+        strcat(names, lrv_path_name(g_paths[k]));
+    }
+    print_message("# k_rbf_u8 / k_rbf_row_u8 paths compared here: %s%s\n", names,
+                  g_npaths == 1 ? " (only the portable C is offered: no SIMD path compared)" : "");
+    random_model(0);
+    memset(f1, 0x5a, sizeof f1);
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_rbf_u8(&c, &model, dims, &img, (k_rbf_window_t){ 0, 0 }, f1), LRV_ERR_RANGE);
+    assert_int_equal(k_rbf_row_u8(&c, &model, &rp, dims, &img, W, f1, &n), LRV_ERR_RANGE);
+    assert_int_equal(n, 7);
+    assert_int_equal((uint16_t)f1[0], 0x5a5au);
 }
 
 int main(void)
 {
+    if (k_ctx_init(&g_ctx, NULL, 0) != LRV_OK)
+        return 1;
+    for (int p = 0; p < LRV_PATH_COUNT; p++)
+        if (lrv_path_offered((lrv_path_t)p) && (K_RBF_U8_PATHS & LRV_PATH_BIT(p)) != 0)
+            g_paths[g_npaths++] = (lrv_path_t)p;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rbf_paths_offered),
         cmocka_unit_test(test_rbf_paths_hand_distances),
         cmocka_unit_test(test_rbf_paths_random),
-        cmocka_unit_test(test_rbf_paths_bad_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

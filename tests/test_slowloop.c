@@ -220,13 +220,16 @@ static void test_sl_samples_enter_buffers(void **state)
     assert_int_equal(sup_label_windows(&g_s.sup, rect, n_tab, lab), LRV_OK);
     /* the features of each window are the conv kernel's on its row */
     static int16_t feat[PYR_MAX_ROW_WINDOWS * 100];
-    static uint8_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W)];
+    static int16_t scratch[K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W) / sizeof(int16_t)];
+    k_ctx_t kctx;
+    assert_int_equal(k_ctx_init(&kctx, scratch, sizeof scratch), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
-        int w = 0, n_out = 0;
+        int w = 0;
+        int32_t n_out = 0;
         const int16_t *yuv = pyr_row_yuv(&g_s.pyr, k, &w);
         const pyr_row_t *row = pyr_row(&g_s.pyr, k);
         if (row->n_windows == 0) continue;
-        assert_int_equal(k_convfeat_s16(&g_conv, w, yuv, scratch, sizeof scratch, feat, &n_out), LRV_OK);
+        assert_int_equal(k_convfeat_s16(&kctx, &g_conv, (k_dims_t){ w, PYR_ROW_H }, yuv, feat, &n_out), LRV_OK);
         assert_int_equal(n_out, row->n_windows);
         assert_memory_equal(feat, g_s.feat[row->first_window], (size_t)n_out * 100 * sizeof(int16_t));
     }
@@ -442,7 +445,7 @@ static void test_sl_fixed_w0(void **state)
         /* likelihoods are W0's forward pass */
         for (int i = 0; i < g_out.n_points; i += 17) {
             uint16_t p[5];
-            assert_int_equal(k_logreg_forward_s16(&g_w0, g_s.feat[i], p), LRV_OK);
+            assert_int_equal(k_logreg_forward_s16(&g_s.ctx, &g_w0, 1, g_s.feat[i], p), LRV_OK);
             assert_memory_equal(p, g_out.pts[i].p_uq0_16, sizeof p);
         }
     }
@@ -463,6 +466,8 @@ static void test_sl_rbf_features(void **state)
     check_points();
     static uint8_t y[PYR_ROW_H * PYR_MAX_W], u[PYR_ROW_H * PYR_MAX_W], v[PYR_ROW_H * PYR_MAX_W];
     int checked = 0, distinct = 0;
+    k_ctx_t kctx;
+    assert_int_equal(k_ctx_init(&kctx, NULL, 0), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
         int w = 0;
         const int16_t *yuv = pyr_row_yuv(&g_s.pyr, k, &w);
@@ -478,7 +483,9 @@ static void test_sl_rbf_features(void **state)
         }
         for (int j = 0; j < row->n_windows; j += 5) {
             int16_t f[100];
-            assert_int_equal(k_rbf_u8(&g_rbf, w, 12, w, y, u, v, 4 * j + 7, 1, f), LRV_OK);
+            const k_rbf_planes_t img = { y, u, v, w };
+            assert_int_equal(k_rbf_u8(&kctx, &g_rbf, (k_dims_t){ w, 12 }, &img, (k_rbf_window_t){ 4 * j + 7, 1 }, f),
+                             LRV_OK);
             assert_memory_equal(f, g_s.feat[row->first_window + j], sizeof f);
             checked++;
             distinct += f[0] != g_s.feat[row->first_window][0];
