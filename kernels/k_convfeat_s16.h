@@ -57,10 +57,10 @@
  * with shift1 = 10 + w1_frac - 14 = w1_frac - 4, shift2 = w2_frac,
  * rounding to nearest with ties away from zero (lrv_rshift_round_s32); the
  * rounding error is <= 2^-15.  Activation: hardtanh, which is that clamp
- * (no saturation elsewhere).  Max pooling is applied to the layer-1
- * accumulators before requantisation: rounding and clamping are monotone
- * non-decreasing, so max(q(a_i)) == q(max(a_i)) exactly.  Why these formats
- * and this activation: docs/tuning/convfeat.md.
+ * (lrv_clamp_s32; no saturation elsewhere).  Max pooling is applied to the
+ * layer-1 accumulators before requantisation: rounding and clamping are
+ * monotone non-decreasing, so max(q(a_i)) == q(max(a_i)) exactly.  Why
+ * these formats and this activation: docs/tuning/convfeat.md.
  *
  * Cost per feature vector (window step 4): layer 1 4 columns x 20 maps x 6
  * rows x 42 taps = 20160 MACs, layer 2 369 x 30 = 11070 MACs.  SIMD paths:
