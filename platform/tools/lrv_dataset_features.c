@@ -56,13 +56,17 @@ static int rbf_write(const k_rbf_model_t *model, const lrv_npy_in_t *p, const ch
 {
     static const lrv_npy_type_t t_feat = { "<i2", 2, 1, { K_RBF_CENTRES, 0, 0 } };
     lrv_npy_t o;
+    k_ctx_t kctx;
+    if (k_ctx_init(&kctx, NULL, 0) != LRV_OK) return -1;
     if (lrv_npy_create(&o, opath, &t_feat)) return -1;
     for (long i = 0; i < p->shape[0]; i++) {
         const uint8_t *x = p->data + (size_t)i * K_RBF_DIM;
         int16_t feat[K_RBF_CENTRES];
         uint8_t row[2 * K_RBF_CENTRES];
         /* One patch is a 10x10 image of three planes, stride 10. */
-        lrv_status_t st = k_rbf_u8(model, K_RBF_WIN, K_RBF_WIN, K_RBF_WIN, x, x + 100, x + 200, 0, 0, feat);
+        const k_rbf_planes_t img = { x, x + 100, x + 200, K_RBF_WIN };
+        lrv_status_t st = k_rbf_u8(&kctx, model, (k_dims_t){ K_RBF_WIN, K_RBF_WIN }, &img, (k_rbf_window_t){ 0, 0 },
+                                   feat);
         if (st != LRV_OK) {
             fprintf(stderr, PROG ": k_rbf_u8 failed on patch %ld: %s\n", i, lrv_status_str(st));
             lrv_npy_close(&o);
@@ -130,14 +134,17 @@ static int conv_write(const k_convfeat_weights_t *wt, const lrv_npy_in_t *x, con
     static const lrv_npy_type_t t_feat = { "<i2", 2, 1, { K_CONVFEAT_FEATURES, 0, 0 } };
     const long per = K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W;
     lrv_npy_t o;
+    k_ctx_t kctx;
+    if (k_ctx_init(&kctx, scratch, sizeof scratch) != LRV_OK) return -1;
     if (lrv_npy_create(&o, opath, &t_feat)) return -1;
     for (long i = 0; i < x->shape[0]; i++) {
         const uint8_t *q = x->data + (size_t)i * (size_t)per * 2;
         int16_t feat[K_CONVFEAT_FEATURES];
         uint8_t row[2 * K_CONVFEAT_FEATURES];
-        int n_out = 0;
+        int32_t n_out = 0;
         for (long k = 0; k < per; k++) win[k] = lrv_le_get_s16(q + 2 * k);
-        lrv_status_t st = k_convfeat_s16(wt, K_CONVFEAT_WIN_W, win, scratch, sizeof scratch, feat, &n_out);
+        /* One window is a pyramid row of width 25: one feature vector. */
+        lrv_status_t st = k_convfeat_s16(&kctx, wt, (k_dims_t){ K_CONVFEAT_WIN_W, K_CONVFEAT_IN_H }, win, feat, &n_out);
         if (st != LRV_OK || n_out != 1) {
             fprintf(stderr, PROG ": k_convfeat_s16 failed on window %ld: %s\n", i, lrv_status_str(st));
             lrv_npy_close(&o);
