@@ -44,24 +44,24 @@ lrv_status_t k_ctx_init(k_ctx_t *ctx, void *buf, size_t size);
  * (ctx unchanged), LRV_ERR_ARG on NULL. */
 lrv_status_t k_ctx_set_path(k_ctx_t *ctx, lrv_path_t path);
 
-/* Checks shared by every kernel: NULL ctx -> LRV_ERR_ARG, a path outside the
- * enum -> LRV_ERR_RANGE, fewer than need bytes of scratch -> LRV_ERR_SIZE,
- * scratch not aligned to align bytes (a power of two; 1 for none) ->
- * LRV_ERR_ARG. */
+/* Checks shared by every kernel, in the status order of lrv_status.h: NULL
+ * ctx, or NULL scratch or scratch not aligned to align bytes (a power of
+ * two; 1 for none) when need > 0 -> LRV_ERR_ARG; fewer than need bytes ->
+ * LRV_ERR_SIZE; a path outside the enum -> LRV_ERR_RANGE. */
 static inline lrv_status_t k_ctx_check(const k_ctx_t *ctx, size_t need, size_t align)
 {
     if (!ctx)
         return LRV_ERR_ARG;
-    if ((unsigned)ctx->path >= (unsigned)LRV_PATH_COUNT)
-        return LRV_ERR_RANGE;
     if (need > 0u) {
         if (!ctx->buf)
             return LRV_ERR_ARG;
-        if (ctx->size < need)
-            return LRV_ERR_SIZE;
         if (align > 1u && ((uintptr_t)ctx->buf & (uintptr_t)(align - 1u)) != 0u)
             return LRV_ERR_ARG;
+        if (ctx->size < need)
+            return LRV_ERR_SIZE;
     }
+    if ((unsigned)ctx->path >= (unsigned)LRV_PATH_COUNT)
+        return LRV_ERR_RANGE;
     return LRV_OK;
 }
 
