@@ -52,7 +52,7 @@ uint32_t k_crc32_u8(uint32_t crc, const uint8_t *data, size_t len)
 {
     uint32_t c = crc ^ 0xffffffffu;
     size_t i;
-    if (!data)
+    if (!data)                     /* no bytes to read: crc unchanged (k_crc32_u8.h) */
         return crc;
     for (i = 0; i < len; i++)
         c = crc_table[(c ^ data[i]) & 0xffu] ^ (c >> 8);

@@ -12,6 +12,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The CRC of len bytes at data, continuing from crc (0 to start).  The one
+ * kernel that returns a value rather than an lrv_status_t: it has no
+ * failure mode, and the value chains (k_crc32_u8(k_crc32_u8(0, a, n), b, m)
+ * is the CRC of a then b).  len == 0 returns crc unchanged, and so does a
+ * NULL data with any len (no bytes are read: a defined result instead of a
+ * crash).  No scratch, no allocation, no SIMD paths. */
 uint32_t k_crc32_u8(uint32_t crc, const uint8_t *data, size_t len);
 
 #endif

@@ -36,16 +36,16 @@
  * rounding (tests/test_points.c measures the bound against the float twin).
  *
  * Output: points in raster order; xyz_mm interleaved x, y, z per point,
- * pixel_idx[i] = v * width + u.  If more than max_points pixels qualify the
- * first max_points are written, *n_points = max_points and LRV_ERR_SIZE is
- * returned.  Pure, no allocation, one pass over the map.
+ * pixel_idx[i] = v * dims.w + u.  If more than max_points pixels qualify,
+ * LRV_ERR_SIZE and nothing is written.  Pure, no allocation, one pass over
+ * the map (two when max_points < dims.w * dims.h: the first counts).
  */
 #ifndef K_DISP_TO_POINTS_S16_H
 #define K_DISP_TO_POINTS_S16_H
 
 #include <stdint.h>
 
-#include "lrv_status.h"
+#include "lrv_kernel.h"
 
 #define K_DISP_TO_POINTS_MAX_W 512
 #define K_DISP_TO_POINTS_MAX_H 384
@@ -54,8 +54,20 @@
 #define K_DISP_TO_POINTS_MAX_T_MM (1 << 20)         /* bound on |t_mm| (accumulator headroom) */
 #define K_DISP_TO_POINTS_MAX_POINTS (K_DISP_TO_POINTS_MAX_W * K_DISP_TO_POINTS_MAX_H)
 
+/* The rig's calibration (init-time input of k_disp_to_points_params_init):
+ * pinhole intrinsics of the left rectified camera in pixels, the stereo
+ * baseline and the camera -> body transform. */
 typedef struct {
-    int width, height;
+    float fx, fy, cx, cy;             /* px; fx, fy > 0 */
+    float baseline_m;                 /* > 0 */
+    float R_body_cam[9];              /* row-major, p_body = R p_cam + t; |R_ij| <= 1 */
+    float t_body_cam[3];              /* metres, |t_k| <= 1000 */
+} k_disp_to_points_rig_t;
+
+/* Tables built by k_disp_to_points_params_init; the image size is fixed
+ * with them (dims: the kernel takes no dims argument). */
+typedef struct {
+    k_dims_t dims;                                        /* disparity map size, <= MAX_W x MAX_H */
     int32_t z_lut_mm[K_DISP_TO_POINTS_MAX_DISP_Q11_4];   /* camera Z (mm) for each disparity value d_q11_4 >= 1, rounded */
     int32_t kx_q15_16[K_DISP_TO_POINTS_MAX_W];           /* (u - cx) / fx in Q16 */
     int32_t ky_q15_16[K_DISP_TO_POINTS_MAX_H];           /* (v - cy) / fy in Q16 */
@@ -63,32 +75,37 @@ typedef struct {
     int32_t t_mm[3];
     int32_t max_range_mm;                  /* points with camera Z beyond this are dropped (<= 32000) */
     int32_t min_disp_q11_4;                   /* disparities below this are dropped (>= 1) */
-    /* The calibration the tables came from, for the float twin only. */
-    float fx, fy, cx, cy, baseline_m;
-    float R_body_cam[9], t_body_cam[3];
+    k_disp_to_points_rig_t rig;            /* the calibration the tables came from, for the float twin only */
 } k_disp_to_points_params_t;
 
-/* Builds the tables.  width in 1..K_DISP_TO_POINTS_MAX_W, height in 1..K_DISP_TO_POINTS_MAX_H
+/* Builds the tables for a dims-sized disparity map from the rig calibration.
+ * dims.w in 1..K_DISP_TO_POINTS_MAX_W, dims.h in 1..K_DISP_TO_POINTS_MAX_H
  * (LRV_ERR_SIZE); fx, fy, baseline_m > 0, max_range_m in (0, 32] and every
  * |R| <= 1, |t| <= 1000 m, all finite (LRV_ERR_RANGE); NULL pointers
- * LRV_ERR_ARG.  Sets min_disp_q11_4 from max_range_m; a caller may raise it
- * afterwards to drop far points. */
-lrv_status_t k_disp_to_points_params_init(k_disp_to_points_params_t *p, int width, int height, float fx, float fy, float cx,
-                                  float cy, float baseline_m, const float R_body_cam[9],
-                                  const float t_body_cam[3], float max_range_m);
+ * LRV_ERR_ARG; p is untouched on error.  Sets min_disp_q11_4 from
+ * max_range_m; a caller may raise it afterwards to drop far points.
+ * Init-time (double arithmetic), no allocation. */
+lrv_status_t k_disp_to_points_params_init(k_disp_to_points_params_t *p, k_dims_t dims,
+                                          const k_disp_to_points_rig_t *rig, float max_range_m);
 
-/* The kernel; see the header comment.  max_points >= 0; LRV_ERR_ARG on NULL
- * or a negative max_points, LRV_ERR_SIZE on bad dimensions or overflow of
- * max_points, LRV_ERR_RANGE on parameters outside the bounds above. */
+/* The kernel; see the header comment.  xyz_mm gets 3 int16_t per point
+ * (interleaved x, y, z, body frame, mm) and pixel_idx one int32_t per point
+ * (v * dims.w + u), both with room for max_points points; *n_points the
+ * count.  LRV_ERR_ARG on NULL; LRV_ERR_SIZE on bad dimensions in p, a
+ * negative max_points or more qualifying pixels than max_points;
+ * LRV_ERR_RANGE on parameters outside the bounds above.  Nothing is written
+ * on error (with max_points below dims.w * dims.h the pixels are counted
+ * first).  No allocation. */
 lrv_status_t k_disp_to_points_s16(const k_disp_to_points_params_t *p, const int16_t *disp_q11_4,
-                                  int16_t *xyz_mm,     /* 3 per point, interleaved x,y,z, body frame, mm */
-                                  int32_t *pixel_idx,  /* per point: y*width + x */
-                                  int32_t max_points, int32_t *n_points);
+                                  int16_t *xyz_mm, int32_t *pixel_idx, int32_t max_points,
+                                  int32_t *n_points);
 
 /* Float twin: the same points (selected by the same integer rule on d) in
- * metres, from the float calibration in p: Z = fx B / (d / 16),
- * p_cam = ((u - cx) Z / fx, (v - cy) Z / fy, Z), p_body = R p_cam + t. */
-lrv_status_t k_disp_to_points_s16_ref(const k_disp_to_points_params_t *p, const int16_t *disp_q11_4, float *xyz_m,
-                                  int32_t *pixel_idx, int32_t max_points, int32_t *n_points);
+ * metres, from the float calibration p->rig: Z = fx B / (d / 16),
+ * p_cam = ((u - cx) Z / fx, (v - cy) Z / fy, Z), p_body = R p_cam + t.
+ * Same arguments (xyz_m in metres) and errors. */
+lrv_status_t k_disp_to_points_s16_ref(const k_disp_to_points_params_t *p, const int16_t *disp_q11_4,
+                                      float *xyz_m, int32_t *pixel_idx, int32_t max_points,
+                                      int32_t *n_points);
 
 #endif

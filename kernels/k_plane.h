@@ -14,17 +14,23 @@
  *   |n_q1_14 . p_mm| <= |n_q1_14| |p_mm| <= K_PLANE_NQ14_NORM_MAX * 32767 * sqrt(3)
  *                   = 16400 * 56755 < 9.31e8 < 2^30,
  *   |d_mm * 2^14|  <= K_PLANE_D_MM_MAX * 2^14 = 2^30,
- * so the sum stays below 2^31 - 1.  The conversion refuses (LRV_ERR_RANGE) a
+ * so |sum| < 2.01e9 stays below 2^31 - 2^13: within the domain of
+ * lrv_rshift_round_s32_bounded(e, 14), which the kernels use to round such a
+ * distance to whole millimetres (ties away from zero).  The conversion refuses (LRV_ERR_RANGE) a
  * plane whose components are not finite, whose |n_i| exceeds 1.001, whose
  * Q14 normal is longer than K_PLANE_NQ14_NORM_MAX, or whose |d| exceeds
  * 65.535 m.  It does not renormalise: a normal that is not unit scales every
  * distance by its length.
+ *
+ * Moments (k_moments3_t).  The exact integer sums over a set of int16_t mm
+ * points that k_plane_inliers_s16 accumulates and k_plane_refit reads.
  */
 #ifndef K_PLANE_H
 #define K_PLANE_H
 
 #include <stdint.h>
 
+#include "lrv_fixed.h"
 #include "lrv_status.h"
 
 typedef struct {
@@ -32,23 +38,17 @@ typedef struct {
     float d;      /* offset, metres: n . p + d = 0 on the plane */
 } k_plane_t;
 
+/* Exact integer sums over points: count, coordinates (mm) and their
+ * products (mm^2).  Each product is at most 2^30 in magnitude, so no sum can
+ * overflow before 2^33 points. */
+typedef struct {
+    int64_t n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz;
+} k_moments3_t;
+
+#define K_MOMENTS3_INIT { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 }
+
 #define K_PLANE_D_MM_MAX       65535       /* |d| <= 65.535 m in the fixed-point form */
 #define K_PLANE_NQ14_NORM_MAX  16400       /* |n_q1_14| (Euclidean) <= 16400 (1.00098) */
-
-/* round(x) to nearest, ties away from zero, for |x| < 2^30, using only
- * comparisons and + - (the C cast truncates toward zero; the fraction left is
- * exact in double for such x).  Shared by the plane kernels and the Hough
- * table so every conversion rounds the same way. */
-static inline int32_t k_plane_round_d(double x)
-{
-    int32_t r = (int32_t)x;          /* truncation toward zero */
-    double frac = x - (double)r;     /* exact: |x| < 2^30 */
-    if (frac >= 0.5)
-        r++;
-    else if (frac <= -0.5)
-        r--;
-    return r;
-}
 
 /* The fixed-point form of pl: n_q1_14[i] = round(n[i] * 16384), d_mm =
  * round(d * 1000), ties away from zero.  LRV_ERR_ARG on NULL, LRV_ERR_RANGE
@@ -65,7 +65,7 @@ static inline lrv_status_t k_plane_to_fixed(const k_plane_t *pl, int16_t n_q1_14
         double c = (double)pl->n[i];
         if (!(c >= -1.001 && c <= 1.001))          /* also false for NaN */
             return LRV_ERR_RANGE;
-        q[i] = k_plane_round_d(c * 16384.0);
+        q[i] = lrv_round_f64_s32(c * 16384.0);
     }
     norm2 = (int64_t)q[0] * q[0] + (int64_t)q[1] * q[1] + (int64_t)q[2] * q[2];
     if (norm2 > (int64_t)K_PLANE_NQ14_NORM_MAX * K_PLANE_NQ14_NORM_MAX)
@@ -73,24 +73,13 @@ static inline lrv_status_t k_plane_to_fixed(const k_plane_t *pl, int16_t n_q1_14
     d = (double)pl->d * 1000.0;
     if (!(d >= -(double)K_PLANE_D_MM_MAX - 0.5 && d < (double)K_PLANE_D_MM_MAX + 0.5))
         return LRV_ERR_RANGE;
-    dm = k_plane_round_d(d);
+    dm = lrv_round_f64_s32(d);
     if (dm > K_PLANE_D_MM_MAX || dm < -K_PLANE_D_MM_MAX)
         return LRV_ERR_RANGE;
     for (i = 0; i < 3; i++)
         n_q1_14[i] = (int16_t)q[i];
     *d_mm = dm;
     return LRV_OK;
-}
-
-/* round(v / 2^14) to nearest, ties away from zero, for |v| <= 2^31 - 2^14
- * (the plane kernels' Q14 distances stay below 2.01e9, see above).  Computed
- * as floor((v + 8191 + [v >= 0]) / 2^14) with a bias of 2^31 in uint32_t, so
- * no negative value is ever right-shifted:
- *   ((v + 2^31 + 8191 + [v >= 0]) >> 14) - 2^17. */
-static inline int32_t k_plane_round_q14(int32_t v)
-{
-    uint32_t t = (uint32_t)v + 0x80000000u + 8191u + (uint32_t)(v >= 0);
-    return (int32_t)(t >> 14) - 131072;
 }
 
 #endif

@@ -1,54 +1,9 @@
-/* k_plane_refit.c - inlier moments, symmetric 3x3 eigen-decomposition and
- * the PCA plane refit; see k_plane_refit.h. */
+/* k_plane_refit.c - symmetric 3x3 eigen-decomposition and the PCA plane
+ * refit; see k_plane_refit.h. */
 #include "k_plane_refit.h"
 
 #include <math.h>
 #include <stddef.h>
-
-#define INLIER_BLOCK 512
-
-lrv_status_t k_plane_inliers_s16(const k_plane_t *pl, int32_t thresh_mm, const int16_t *xyz_mm,
-                                 int n_points, k_moments3_t *acc)
-{
-    k_moments3_t m;
-    int16_t nq[3];
-    uint16_t idx[INLIER_BLOCK];
-    int32_t d_mm, dq, nx, ny, nz;
-    uint32_t thr;
-    lrv_status_t st;
-    int start;
-    if (!pl || !acc || n_points < 0 || (n_points > 0 && !xyz_mm) || thresh_mm < 0 ||
-        thresh_mm > K_PLANE_D_MM_MAX)
-        return LRV_ERR_ARG;
-    st = k_plane_to_fixed(pl, nq, &d_mm);
-    if (st != LRV_OK)
-        return st;
-    nx = nq[0]; ny = nq[1]; nz = nq[2];
-    dq = d_mm * 16384;                      /* |dq| <= 2^30 */
-    thr = (uint32_t)thresh_mm * 16384u;     /* <= 2^30 */
-    m = *acc;
-    for (start = 0; start < n_points; start += INLIER_BLOCK) {
-        const int16_t *b = xyz_mm + 3 * (size_t)start;
-        int nb = n_points - start < INLIER_BLOCK ? n_points - start : INLIER_BLOCK, p, k = 0;
-        /* branch-free selection: |dist| <= thr  <=>  dist + thr in [0, 2 thr],
-         * tested in uint32_t (dist in Q14 mm, |dist| < 2.01e9: a dist below
-         * -thr wraps above 2 thr, one above thr stays below 2^32) */
-        for (p = 0; p < nb; p++) {
-            int32_t dist = nx * b[3 * p] + ny * b[3 * p + 1] + nz * b[3 * p + 2] + dq;
-            idx[k] = (uint16_t)p;
-            k += (uint32_t)dist + thr <= 2u * thr;
-        }
-        for (p = 0; p < k; p++) {
-            int32_t x = b[3 * idx[p]], y = b[3 * idx[p] + 1], z = b[3 * idx[p] + 2];
-            m.sx += x; m.sy += y; m.sz += z;
-            m.sxx += (int64_t)(x * x); m.sxy += (int64_t)(x * y); m.sxz += (int64_t)(x * z);
-            m.syy += (int64_t)(y * y); m.syz += (int64_t)(y * z); m.szz += (int64_t)(z * z);
-        }
-        m.n += k;
-    }
-    *acc = m;
-    return LRV_OK;
-}
 
 /* One Jacobi rotation zeroing m[p][q] (p < q, r the third index); v gets the
  * same rotation on its columns.  Numerical Recipes' update with tau =
@@ -83,30 +38,15 @@ static void jacobi_rotate(double m[3][3], double v[3][3], int p, int q, int r)
     }
 }
 
-lrv_status_t k_sym3_eigen(const double a[9], double evals[3], double evecs[9])
+/* Cyclic Jacobi sweeps on m (symmetric), rotations accumulated in v; 1 when
+ * every off-diagonal element is zero within K_SYM3_MAX_SWEEPS sweeps. */
+static int jacobi_sweeps(double m[3][3], double v[3][3])
 {
     static const int pq[3][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 2, 0 } };  /* p, q, r */
-    double m[3][3], v[3][3], w[3];
-    int idx[3], i, j, sweep, converged = 0;
-    if (!a || !evals || !evecs)
-        return LRV_ERR_ARG;
-    for (i = 0; i < 3; i++)
-        for (j = i; j < 3; j++) {
-            double x = a[3 * i + j];
-            if (!(fabs(x) <= 1e150))                   /* NaN and inf too */
-                return LRV_ERR_ARG;
-            m[i][j] = m[j][i] = x;
-        }
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            v[i][j] = i == j ? 1.0 : 0.0;
-
+    int sweep, e;
     for (sweep = 0; sweep < K_SYM3_MAX_SWEEPS; sweep++) {
-        int e;
-        if (m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0) {
-            converged = 1;
-            break;
-        }
+        if (m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0)
+            return 1;
         for (e = 0; e < 3; e++) {
             int p = pq[e][0], q = pq[e][1], r = pq[e][2];
             double g = 100.0 * fabs(m[p][q]);
@@ -120,11 +60,15 @@ lrv_status_t k_sym3_eigen(const double a[9], double evals[3], double evecs[9])
             jacobi_rotate(m, v, p, q, r);
         }
     }
-    if (!converged && m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0)
-        converged = 1;
-    if (!converged)
-        return LRV_ERR_RANGE;
+    return m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0;
+}
 
+/* The diagonal of m ascending into evals, v's columns in the same order into
+ * evecs (row-major), the last column flipped if the basis is left-handed. */
+static void sort_store(const double m[3][3], const double v[3][3], double evals[3], double evecs[9])
+{
+    double w[3], det;
+    int idx[3], i, j;
     /* ascending order; stable insertion sort on three, ties keep Jacobi order */
     for (i = 0; i < 3; i++) {
         w[i] = m[i][i];
@@ -142,14 +86,33 @@ lrv_status_t k_sym3_eigen(const double a[9], double evals[3], double evecs[9])
             evecs[3 * i + j] = v[i][idx[j]];
     }
     /* right-handed: det = c0 . (c1 x c2); flip the last column if negative */
-    {
-        double det = evecs[0] * (evecs[4] * evecs[8] - evecs[7] * evecs[5]) -
-                     evecs[3] * (evecs[1] * evecs[8] - evecs[7] * evecs[2]) +
-                     evecs[6] * (evecs[1] * evecs[5] - evecs[4] * evecs[2]);
-        if (det < 0.0)
-            for (i = 0; i < 3; i++)
-                evecs[3 * i + 2] = -evecs[3 * i + 2];
-    }
+    det = evecs[0] * (evecs[4] * evecs[8] - evecs[7] * evecs[5]) -
+          evecs[3] * (evecs[1] * evecs[8] - evecs[7] * evecs[2]) +
+          evecs[6] * (evecs[1] * evecs[5] - evecs[4] * evecs[2]);
+    if (det < 0.0)
+        for (i = 0; i < 3; i++)
+            evecs[3 * i + 2] = -evecs[3 * i + 2];
+}
+
+lrv_status_t k_sym3_eigen(const double a[9], double evals[3], double evecs[9])
+{
+    double m[3][3], v[3][3];
+    int i, j;
+    if (!a || !evals || !evecs)
+        return LRV_ERR_ARG;
+    for (i = 0; i < 3; i++)
+        for (j = i; j < 3; j++) {
+            double x = a[3 * i + j];
+            if (!(fabs(x) <= 1e150))                   /* NaN and inf too */
+                return LRV_ERR_RANGE;
+            m[i][j] = m[j][i] = x;
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            v[i][j] = i == j ? 1.0 : 0.0;
+    if (!jacobi_sweeps(m, v))
+        return LRV_ERR_RANGE;
+    sort_store((const double (*)[3])m, (const double (*)[3])v, evals, evecs);
     return LRV_OK;
 }
 
@@ -176,9 +139,9 @@ lrv_status_t k_plane_refit(const k_moments3_t *acc, k_plane_t *out, double evals
     c[3] = c[1];
     c[6] = c[2];
     c[7] = c[5];
-    st = k_sym3_eigen(c, ev, vec);
+    st = k_sym3_eigen(c, ev, vec);              /* LRV_ERR_RANGE: not finite, huge or no convergence */
     if (st != LRV_OK)
-        return st == LRV_ERR_ARG ? LRV_ERR_RANGE : st;
+        return st;
     if (evals)
         for (i = 0; i < 3; i++)
             evals[i] = ev[i];

@@ -4,10 +4,14 @@
 #include <math.h>
 #include <string.h>
 
+#include "k_hough_peak_u16.h"
 #include "k_plane_dist_s16.h"
+#include "k_plane_inliers_s16.h"
 #include "k_plane_refit.h"
 
 #define GP_SEED_ZERO_SUBST 0x9e3779b9u
+
+_Static_assert(sizeof(gp_state_t) <= 1887436, "gp_state_t: at most the 1.8 MiB ground_planes.h quotes");
 #define GP_REMOVE_CHUNK 1024        /* points per k_plane_dist_s16 call in the removal */
 
 static uint32_t xorshift32(uint32_t *s)
@@ -42,6 +46,10 @@ lrv_status_t gp_init(gp_state_t *s, const gp_cfg_t *cfg)
         return LRV_ERR_ARG;
     s->cfg = *cfg;
     st = k_hough_table_init(&s->table, cfg->slope_max, cfg->off_min_mm, cfg->off_max_mm);
+    if (st == LRV_ERR_RANGE)
+        return LRV_ERR_ARG;                 /* an offset range outside the table's: a bad cfg field */
+    if (st == LRV_OK)
+        st = k_ctx_init(&s->vote_ctx, s->vote_scratch, sizeof s->vote_scratch);
     if (st != LRV_OK)
         return st;
     s->ready = 1;
@@ -72,8 +80,11 @@ static lrv_status_t refit_plane(const gp_state_t *s, const int16_t *src, int m,
     int pass;
     for (pass = 0; pass <= s->cfg.refine_passes; pass++) {
         k_moments3_t acc = K_MOMENTS3_INIT;
-        int32_t thresh = pass == 0 ? s->cfg.refit_thresh_mm : s->cfg.refine_thresh_mm;
-        lrv_status_t st = k_plane_inliers_s16(&p, thresh, src, m, &acc);
+        k_plane_inliers_params_t ip;
+        lrv_status_t st;
+        ip.plane = p;
+        ip.thresh_mm = pass == 0 ? s->cfg.refit_thresh_mm : s->cfg.refine_thresh_mm;
+        st = k_plane_inliers_s16(&ip, src, m, &acc);
         if (st != LRV_OK)
             return st;
         st = k_plane_refit(&acc, &p, NULL);
@@ -101,10 +112,11 @@ static int remove_near(gp_state_t *s, const int16_t *src, int m, const k_plane_t
 {
     int16_t dist[GP_REMOVE_CHUNK];
     uint8_t idx[GP_REMOVE_CHUNK];
+    const k_plane_dist_params_t dp = { pl, 1 };
     int kept = 0, start;
     for (start = 0; start < m; start += GP_REMOVE_CHUNK) {
         int nb = m - start < GP_REMOVE_CHUNK ? m - start : GP_REMOVE_CHUNK, p;
-        lrv_status_t st = k_plane_dist_s16(pl, 1, src + 3 * (size_t)start, nb, dist, idx);
+        lrv_status_t st = k_plane_dist_s16(&dp, src + 3 * (size_t)start, nb, dist, idx);
         if (st != LRV_OK)
             return (int)st;
         for (p = 0; p < nb; p++) {
@@ -152,10 +164,10 @@ lrv_status_t gp_fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_resul
             break;
         ns = pick_subset(s, src, m, &rng);
         memset(&s->votes, 0, sizeof s->votes);
-        st = k_hough_vote_s16(&s->table, s->subset_xyz, ns, &s->votes);
+        st = k_hough_vote_s16(&s->vote_ctx, &s->table, s->subset_xyz, ns, &s->votes);
         if (st != LRV_OK)
             return fail(out, st);
-        st = k_hough_peak(&s->table, &s->votes, &peak);
+        st = k_hough_peak_u16(&s->table, &s->votes, &peak);
         if (st != LRV_OK)
             return fail(out, st);
         if (peak.votes < (uint32_t)s->cfg.min_votes)

@@ -1,7 +1,7 @@
 /* ground_planes.h - multi-plane ground estimation (thesis 4.4.2, SPEC 4
  * "Ground planes"): up to GP_MAX_PLANES planes fitted one after another to a
  * stereo point cloud, each by Hough voting of a random subset of the points
- * still in play (k_hough_plane_s16) and a PCA refit of the Hough plane's
+ * still in play (k_hough_vote_s16) and a PCA refit of the Hough plane's
  * inliers (k_plane_refit); the points near each plane are removed before the
  * next is sought.
  *
@@ -16,7 +16,7 @@
  *     points in input order (the j-th of `subset` equal strata of ranks gives
  *     one point at a uniformly drawn rank), drawn from an xorshift32 PRNG
  *     seeded from cfg.seed at the start of every gp_fit call.
- *  3. Hough vote of the subset, peak (k_hough_peak).  Fewer than min_votes in
+ *  3. Hough vote of the subset, peak (k_hough_peak_u16).  Fewer than min_votes in
  *     the peak cell: stop (peak too weak; see the defaults for the scale).
  *  4. refit 1: PCA of the left points within refit_thresh_mm of the Hough
  *     plane (wide: the Hough plane is quantised, half a slope bin is about
@@ -55,8 +55,10 @@
 
 #include <stdint.h>
 
-#include "k_hough_plane_s16.h"
+#include "k_hough_table.h"
+#include "k_hough_vote_s16.h"
 #include "k_plane.h"
+#include "lrv_kernel.h"
 #include "lrv_status.h"
 
 #define GP_MAX_PLANES 3
@@ -87,7 +89,7 @@ typedef struct {
  *  the cost, since the refits, not the Hough cell, set the final plane);
  *  slope_max tan(20 deg) = 0.36397023, beyond what the robot drives;
  *  offsets -2.080..2.016 m: bins of exactly 64 mm (a power-of-two range
- *  makes the offset binning exact, k_hough_plane_s16.h) with d = 0, the
+ *  makes the offset binning exact, k_hough_vote_s16.h) with d = 0, the
  *  ground under the vehicle, at the centre of bin 32 rather than on a bin
  *  edge; a facet of up to 20 degrees starting up to about 5.5 m ahead
  *  (d = c cos(slope));
@@ -128,6 +130,8 @@ typedef struct {
     int ready;                                /* gp_init succeeded */
     k_hough_table_t table;
     k_hough_votes_t votes;
+    k_ctx_t vote_ctx;                         /* vote_scratch and the SIMD path, made in gp_init */
+    _Alignas(K_HOUGH_VOTE_S16_BUFFER_ALIGN) uint8_t vote_scratch[K_HOUGH_VOTE_S16_BUFFER_SIZE];
     int16_t work_xyz[GP_MAX_POINTS * 3];      /* the points left after a removal, compacted */
     int16_t subset_xyz[GP_MAX_SUBSET * 3];    /* the voting subset */
 } gp_state_t;

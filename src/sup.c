@@ -103,8 +103,11 @@ lrv_status_t sup_init(sup_state_t *s, const sup_cfg_t *cfg)
     if (k_sad_stereo_u8_get_buffer_size(&cfg->stereo, cfg->cam.width, cfg->cam.height) > sizeof s->stereo_scratch)
         return LRV_ERR_SIZE;
     const sup_cam_t *c = &cfg->cam;
-    lrv_status_t st = k_disp_to_points_params_init(&s->pts_params, c->width, c->height, c->fx, c->fy, c->cx, c->cy,
-                                           c->baseline_m, c->R_body_cam, c->t_body_cam, cfg->max_range_m);
+    k_disp_to_points_rig_t rig = { c->fx, c->fy, c->cx, c->cy, c->baseline_m, { 0 }, { 0 } };
+    memcpy(rig.R_body_cam, c->R_body_cam, sizeof rig.R_body_cam);
+    memcpy(rig.t_body_cam, c->t_body_cam, sizeof rig.t_body_cam);
+    lrv_status_t st = k_disp_to_points_params_init(&s->pts_params, (k_dims_t){ c->width, c->height }, &rig,
+                                                   cfg->max_range_m);
     if (st != LRV_OK) return st;
     st = gp_init(&s->gp, &cfg->planes);
     if (st != LRV_OK) return st;
@@ -173,7 +176,7 @@ static lrv_status_t moments_filter(sup_state_t *s, sup_out_t *out)
     const int w = s->cfg.cam.width, h = s->cfg.cam.height, r = s->cfg.region;
     const k_region_moments_params_t mp = { r, r };
     /* validity mask: flags are nonzero exactly where a pixel has a point */
-    lrv_status_t st = k_region_moments_s16(&mp, w, h, s->dist_px, s->flags, s->regions);
+    lrv_status_t st = k_region_moments_s16(&mp, (k_dims_t){ w, h }, s->dist_px, s->flags, s->regions);
     if (st != LRV_OK) return st;
     const int rw = (w + r - 1) / r, rh = (h + r - 1) / r;
     const sup_cfg_t *c = &s->cfg;
@@ -513,12 +516,14 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     planes_to_fixed(s);
 
     k_plane_t pl[GP_MAX_PLANES];
+    const k_plane_dist_params_t dp = { pl, s->planes.n_planes };
     for (int k = 0; k < s->planes.n_planes; k++) pl[k] = s->planes.planes[k].plane;
-    st = k_plane_dist_s16(pl, s->planes.n_planes, s->xyz, s->n_points, s->dist_pt, s->plane_pt);
+    st = k_plane_dist_s16(&dp, s->xyz, s->n_points, s->dist_pt, s->plane_pt);
     if (st != LRV_OK) return st;
     if (s->planes.n_planes > 1 && keep_facets(s) > 0) {
+        const k_plane_dist_params_t dp2 = { pl, s->planes.n_planes };
         for (int k = 0; k < s->planes.n_planes; k++) pl[k] = s->planes.planes[k].plane;
-        st = k_plane_dist_s16(pl, s->planes.n_planes, s->xyz, s->n_points, s->dist_pt, s->plane_pt);
+        st = k_plane_dist_s16(&dp2, s->xyz, s->n_points, s->dist_pt, s->plane_pt);
         if (st != LRV_OK) return st;
     }
     if (s->planes.n_planes > 1) plane_domains(s);

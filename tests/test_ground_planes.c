@@ -4,7 +4,7 @@
  * independently modelled golden values and analytic scenes.
  *
  * Golden Hough values were computed with Python 3 (floats are IEEE doubles,
- * as here) from the spec in k_hough_plane_s16.h, independently of the C code:
+ * as here) from the spec in k_hough_vote_s16.h, independently of the C code:
  *
  *   def rnd(x): r = int(x); f = x - r; return r + (f >= .5) - (f <= -.5)
  *   def nq(s, i, j):
@@ -33,10 +33,14 @@
 #include <string.h>
 
 #include "ground_planes.h"
-#include "k_hough_plane_s16.h"
+#include "k_hough_peak_u16.h"
+#include "k_hough_table.h"
+#include "k_hough_vote_s16.h"
 #include "k_plane.h"
 #include "k_plane_dist_s16.h"
+#include "k_plane_inliers_s16.h"
 #include "k_plane_refit.h"
+#include "lrv_fixed.h"
 #include "lrv_heap_guard.h"
 
 #define PI 3.14159265358979323846
@@ -46,6 +50,8 @@
 /* ---- shared fixtures ------------------------------------------------------ */
 
 static k_hough_table_t g_table;
+static k_ctx_t g_ctx;                  /* the vote scratch, the best path (made in main) */
+static _Alignas(K_HOUGH_VOTE_S16_BUFFER_ALIGN) uint8_t g_scratch[K_HOUGH_VOTE_S16_BUFFER_SIZE];
 static k_hough_votes_t g_votes, g_votes2;
 static uint32_t g_model[K_HOUGH_CELLS];
 static gp_state_t g_gp;
@@ -77,7 +83,7 @@ static int16_t mm(double metres)
     double v = metres * 1000.0;
     if (v > 32767.0) v = 32767.0;
     if (v < -32768.0) v = -32768.0;
-    return (int16_t)k_plane_round_d(v);
+    return (int16_t)lrv_round_f64_s32(v);
 }
 
 static void add_pt(double x, double y, double z)
@@ -135,7 +141,38 @@ static int init_table(float slope, int32_t lo, int32_t hi)
     return k_hough_table_init(&g_table, slope, lo, hi) == LRV_OK;
 }
 
-/* ---- shared rounding helpers (k_plane.h) ------------------------------------ */
+/* The kernels' Q14-to-mm rounding (k_plane.h). */
+static int32_t round_q14(int32_t v)
+{
+    return lrv_rshift_round_s32_bounded(v, 14);
+}
+
+static lrv_status_t inliers(const k_plane_t *pl, int32_t thresh_mm, const int16_t *xyz, int n,
+                            k_moments3_t *acc)
+{
+    k_plane_inliers_params_t ip;
+    if (!pl)
+        return k_plane_inliers_s16(NULL, xyz, n, acc);
+    ip.plane = *pl;
+    ip.thresh_mm = thresh_mm;
+    return k_plane_inliers_s16(&ip, xyz, n, acc);
+}
+
+static lrv_status_t plane_dist(const k_plane_t *pl, int n_planes, const int16_t *xyz, int n, int16_t *dist,
+                               uint8_t *idx)
+{
+    const k_plane_dist_params_t dp = { pl, n_planes };
+    return k_plane_dist_s16(&dp, xyz, n, dist, idx);
+}
+
+static lrv_status_t plane_dist_ref(const k_plane_t *pl, int n_planes, const int16_t *xyz, int n,
+                                   int16_t *dist, uint8_t *idx)
+{
+    const k_plane_dist_params_t dp = { pl, n_planes };
+    return k_plane_dist_s16_ref(&dp, xyz, n, dist, idx);
+}
+
+/* ---- the rounding the plane kernels use (lrv_fixed.h, k_plane.h) ------------- */
 
 static int64_t model_round14(int64_t v);
 
@@ -154,19 +191,41 @@ static void test_plane_rounding_helpers(void **state)
     int32_t v;
     (void)state;
     for (i = 0; i < sizeof vs / sizeof vs[0]; i++)
-        if (k_plane_round_q14(vs[i]) != model_round14(vs[i]))
-            fail_msg("round_q14(%d) = %d, want %lld", vs[i], k_plane_round_q14(vs[i]),
+        if (round_q14(vs[i]) != model_round14(vs[i]))
+            fail_msg("round_q14(%d) = %d, want %lld", vs[i], round_q14(vs[i]),
                      (long long)model_round14(vs[i]));
     g_rng = 17u;
     for (i = 0; i < 100000; i++) {
         v = (int32_t)rng_u32();
         if (v > 2147467264 || v < -2147467264)
             continue;                                     /* outside the documented domain */
-        if (k_plane_round_q14(v) != model_round14(v))
-            fail_msg("round_q14(%d) = %d", v, k_plane_round_q14(v));
+        if (round_q14(v) != model_round14(v))
+            fail_msg("round_q14(%d) = %d", v, round_q14(v));
     }
     for (i = 0; i < sizeof ds / sizeof ds[0]; i++)
-        assert_int_equal(k_plane_round_d(ds[i][0]), (int32_t)ds[i][1]);
+        assert_int_equal(lrv_round_f64_s32(ds[i][0]), (int32_t)ds[i][1]);
+    /* the same bits as the plane kernels' former own helpers on their
+     * domains: the biased-shift Q14 rounding (|v| <= 2^31 - 2^14) and the
+     * truncate-and-compare double rounding (|x| < 2^30) */
+    g_rng = 23u;
+    for (i = 0; i < 200000; i++) {
+        uint32_t r = rng_u32();
+        double x;
+        v = (int32_t)r;
+        if (v <= 2147467264 && v >= -2147467264) {
+            uint32_t t = (uint32_t)v + 0x80000000u + 8191u + (uint32_t)(v >= 0);
+            assert_int_equal(round_q14(v), (int32_t)(t >> 14) - 131072);
+        }
+        x = ((double)(int32_t)rng_u32() + urand()) * (i % 2 ? 0.5 : 1.0 / 65536.0);
+        if (i % 7 == 0)
+            x = (double)(v / 4) + 0.5;                     /* exact ties */
+        {
+            int32_t rt = (int32_t)x;
+            double fr = x - (double)rt;
+            rt += fr >= 0.5 ? 1 : fr <= -0.5 ? -1 : 0;
+            assert_int_equal(lrv_round_f64_s32(x), rt);
+        }
+    }
 }
 
 /* ---- Hough table ------------------------------------------------------------ */
@@ -239,33 +298,68 @@ static void test_hough_table_all_normals(void **state)
         }
 }
 
+static uint32_t votes_total(const k_hough_votes_t *v);
+
 static void test_hough_table_errors(void **state)
 {
+    k_hough_peak_t pk;
+    k_plane_t cell;
     (void)state;
     assert_int_equal(k_hough_table_init(NULL, 0.3f, -1000, 1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.0f, -1000, 1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, -0.1f, -1000, 1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 1.5f, -1000, 1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, NAN, -1000, 1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 1000, -1000), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 0, 63), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.3f, -70000, 0), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 0, 70000), LRV_ERR_ARG);
-    /* a failed init leaves the table unusable */
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, 0, &g_votes), LRV_ERR_ARG);
-    assert_int_equal(k_hough_table_init(&g_table, 0.3f, -8193, 8192), LRV_ERR_ARG);  /* 16385 */
+    assert_int_equal(k_hough_table_init(&g_table, 0.0f, -1000, 1000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, -0.1f, -1000, 1000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 1.5f, -1000, 1000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, NAN, -1000, 1000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 1000, -1000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 0, 63), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, -70000, 0), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 0, 70000), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, INT32_MAX, INT32_MIN), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, 1, INT32_MIN), LRV_ERR_RANGE);
+    /* a failed init leaves the table unusable: not built */
+    memset(&g_votes, 0, sizeof g_votes);
+    g_votes.v[5] = 9;
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, 0, &g_votes), LRV_ERR_STATE);
+    assert_int_equal(k_hough_vote_s16_ref(&g_table, g_pts, 0, &g_votes), LRV_ERR_STATE);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_ERR_STATE);
+    assert_int_equal(k_hough_cell_plane(&g_table, 0, 0, 0, &cell), LRV_ERR_STATE);
+    assert_int_equal(k_hough_table_init(&g_table, 0.3f, -8193, 8192), LRV_ERR_RANGE);  /* 16385 */
     assert_true(init_table(0.3f, 0, 64));                     /* the smallest range */
     assert_true(init_table(1.0f, -8192, 8192));               /* the largest */
     assert_true(init_table(1.0f, -65535, -49151));            /* the extreme offsets */
     assert_true(init_table(1.0f, 49151, 65535));
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, 0, &g_votes), LRV_OK);
-    assert_int_equal(k_hough_vote_s16(&g_table, NULL, 0, &g_votes), LRV_OK);
-    assert_int_equal(k_hough_vote_s16(&g_table, NULL, 1, &g_votes), LRV_ERR_ARG);
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, -1, &g_votes), LRV_ERR_ARG);
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, 1, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_hough_vote_s16(NULL, g_pts, 1, &g_votes), LRV_ERR_ARG);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, 0, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, NULL, 0, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, NULL, 1, &g_votes), LRV_ERR_ARG);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, -1, &g_votes), LRV_ERR_SIZE);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, 1, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, NULL, g_pts, 1, &g_votes), LRV_ERR_ARG);
+    assert_int_equal(k_hough_vote_s16(NULL, &g_table, g_pts, 1, &g_votes), LRV_ERR_ARG);
     assert_int_equal(k_hough_vote_s16_ref(&g_table, NULL, 1, &g_votes), LRV_ERR_ARG);
-    assert_int_equal(k_hough_peak(&g_table, NULL, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_hough_vote_s16_ref(&g_table, g_pts, -1, &g_votes), LRV_ERR_SIZE);
+    assert_int_equal(k_hough_peak_u16(&g_table, NULL, NULL), LRV_ERR_ARG);
+    /* the scratch: too small, misaligned, absent; a path outside the enum */
+    {
+        k_ctx_t c = g_ctx;
+        assert_int_equal(k_hough_vote_s16_get_buffer_size(), K_HOUGH_VOTE_S16_BUFFER_SIZE);
+        c.size = K_HOUGH_VOTE_S16_BUFFER_SIZE - 1;
+        assert_int_equal(k_hough_vote_s16(&c, &g_table, g_pts, 1, &g_votes), LRV_ERR_SIZE);
+        c = g_ctx;
+        c.buf = g_scratch + 8;
+        c.size = K_HOUGH_VOTE_S16_BUFFER_SIZE;
+        assert_int_equal(k_hough_vote_s16(&c, &g_table, g_pts, 1, &g_votes), LRV_ERR_ARG);
+        c = g_ctx;
+        c.buf = NULL;
+        assert_int_equal(k_hough_vote_s16(&c, &g_table, g_pts, 1, &g_votes), LRV_ERR_ARG);
+        c = g_ctx;
+        c.path = LRV_PATH_COUNT;
+        assert_int_equal(k_hough_vote_s16(&c, &g_table, g_pts, 1, &g_votes), LRV_ERR_RANGE);
+    }
+    /* errors leave the votes alone */
+    assert_int_equal(g_votes.v[5], 9);
+    assert_int_equal(votes_total(&g_votes), 9);
+    assert_int_equal(k_hough_cell_plane(&g_table, 64, 0, 0, &cell), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_cell_plane(NULL, 0, 0, 0, &cell), LRV_ERR_ARG);
 }
 
 /* ---- Hough vote: golden and integer model ------------------------------------ */
@@ -307,7 +401,7 @@ static void test_hough_vote_hand(void **state)
     (void)state;
     assert_true(init_table(0.25f, -2080, 2016));
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, origin, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, origin, 1, &g_votes), LRV_OK);
     assert_int_equal(votes_total(&g_votes), 4096);
     for (i = 0; i < 64; i++)
         for (j = 0; j < 64; j++) {
@@ -316,7 +410,7 @@ static void test_hough_vote_hand(void **state)
             assert_int_equal(counts[0], 1);
         }
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, px, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, px, 1, &g_votes), LRV_OK);
     assert_int_equal(votes_total(&g_votes), 4096);
     assert_int_equal(row_bins(&g_votes, 31, 31, bins, counts), 1);
     assert_int_equal(bins[0], 32);
@@ -330,11 +424,11 @@ static void test_hough_vote_hand(void **state)
     assert_int_equal(bins[0], 36);
     assert_true(init_table(0.25f, -2000, 2000));
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, origin, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, origin, 1, &g_votes), LRV_OK);
     assert_int_equal(row_bins(&g_votes, 17, 45, bins, counts), 1);
     assert_int_equal(bins[0], 32);
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, px, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, px, 1, &g_votes), LRV_OK);
     assert_int_equal(row_bins(&g_votes, 0, 0, bins, counts), 1);
     assert_int_equal(bins[0], 28);
 }
@@ -353,7 +447,7 @@ static void test_hough_vote_golden6(void **state)
     (void)state;
     assert_true(init_table(0.25f, -2000, 2000));
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, pts, 6, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, pts, 6, &g_votes), LRV_OK);
     for (i = 0; i < K_HOUGH_CELLS; i++)
         if (g_votes.v[i]) {
             cells++;
@@ -434,7 +528,7 @@ static void test_hough_vote_integer_model(void **state)
         }
         memset(&g_votes, 0, sizeof g_votes);
         memset(g_model, 0, sizeof g_model);
-        assert_int_equal(k_hough_vote_s16(&g_table, g_pts, n, &g_votes), LRV_OK);
+        assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, n, &g_votes), LRV_OK);
         model_vote(&g_table, g_pts, n, g_model);
         for (i = 0; i < K_HOUGH_CELLS; i++)
             if (g_votes.v[i] != g_model[i])
@@ -454,15 +548,15 @@ static void test_hough_vote_ties(void **state)
     (void)state;
     assert_true(init_table(0.25f, -1, 63));
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, neg, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, neg, 1, &g_votes), LRV_OK);
     assert_int_equal(row_bins(&g_votes, 31, 31, bins, counts), 1);
     assert_int_equal(bins[0], 0);
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, pos, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, pos, 1, &g_votes), LRV_OK);
     assert_int_equal(row_bins(&g_votes, 31, 31, bins, counts), 1);
     assert_int_equal(bins[0], 2);
     memset(&g_votes, 0, sizeof g_votes);   /* 8128 / 16384 = 0.496 -> 0 */
-    assert_int_equal(k_hough_vote_s16(&g_table, just, 1, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, just, 1, &g_votes), LRV_OK);
     assert_int_equal(row_bins(&g_votes, 31, 31, bins, counts), 1);
     assert_int_equal(bins[0], 1);
 }
@@ -484,12 +578,12 @@ static void test_hough_vote_blocks_and_order(void **state)
         g_pts[3 * q + 2] = (int16_t)((int)(rng_u32() % 1000) - 500);
     }
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, 3000, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, 3000, &g_votes), LRV_OK);
     assert_int_equal(votes_total(&g_votes) > 3000u * 3000u, 1);
     for (c = 0; c < sizeof cuts / sizeof cuts[0]; c++) {
         memset(&g_votes2, 0, sizeof g_votes2);
-        assert_int_equal(k_hough_vote_s16(&g_table, g_pts, cuts[c], &g_votes2), LRV_OK);
-        assert_int_equal(k_hough_vote_s16(&g_table, g_pts + 3 * cuts[c], 3000 - cuts[c], &g_votes2),
+        assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, cuts[c], &g_votes2), LRV_OK);
+        assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts + 3 * cuts[c], 3000 - cuts[c], &g_votes2),
                          LRV_OK);
         assert_memory_equal(g_votes.v, g_votes2.v, sizeof g_votes.v);
     }
@@ -498,8 +592,8 @@ static void test_hough_vote_blocks_and_order(void **state)
         memcpy(&rev[3 * q], &g_pts[3 * (63 - q)], 3 * sizeof(int16_t));
     memset(&g_votes, 0, sizeof g_votes);
     memset(&g_votes2, 0, sizeof g_votes2);
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, 64, &g_votes), LRV_OK);
-    assert_int_equal(k_hough_vote_s16(&g_table, rev, 64, &g_votes2), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, 64, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, rev, 64, &g_votes2), LRV_OK);
     assert_memory_equal(g_votes.v, g_votes2.v, sizeof g_votes.v);
 }
 
@@ -512,7 +606,7 @@ static void test_hough_vote_saturation(void **state)
     memset(origins, 0, sizeof origins);
     for (i = 0; i < K_HOUGH_CELLS; i++)
         g_votes.v[i] = 65530u;
-    assert_int_equal(k_hough_vote_s16(&g_table, origins, 10, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, origins, 10, &g_votes), LRV_OK);
     for (i = 0; i < K_HOUGH_CELLS; i++)
         assert_int_equal(g_votes.v[i], (i % 64) == 32 ? 65535u : 65530u);
     assert_int_equal(k_hough_vote_s16_ref(&g_table, origins, 10, &g_votes), LRV_OK);
@@ -536,7 +630,7 @@ static void test_hough_vote_vs_ref(void **state)
         p[2] = (int16_t)((int)(rng_u32() % 4000) - 2000);
         memset(&g_votes, 0, sizeof g_votes);
         memset(&g_votes2, 0, sizeof g_votes2);
-        assert_int_equal(k_hough_vote_s16(&g_table, p, 1, &g_votes), LRV_OK);
+        assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, p, 1, &g_votes), LRV_OK);
         assert_int_equal(k_hough_vote_s16_ref(&g_table, p, 1, &g_votes2), LRV_OK);
         for (i = 0; i < 64; i++)
             for (j = 0; j < 64; j++) {
@@ -573,23 +667,23 @@ static void test_hough_peak_tiebreak(void **state)
     (void)state;
     assert_true(init_table(TAN20, -2000, 2000));
     memset(&g_votes, 0, sizeof g_votes);
-    assert_int_equal(k_hough_peak(&g_table, &g_votes, &pk), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_OK);
     assert_int_equal(pk.votes, 0);
     assert_int_equal(pk.i_pitch, 0); assert_int_equal(pk.j_roll, 0); assert_int_equal(pk.k_off, 0);
     g_votes.v[200000] = 7;
     g_votes.v[12345] = 7;
     g_votes.v[262143] = 6;
-    assert_int_equal(k_hough_peak(&g_table, &g_votes, &pk), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_OK);
     assert_int_equal(pk.votes, 7);
     /* 12345 = (3 * 64 + 0) * 64 + 57 */
     assert_int_equal(pk.i_pitch, 3); assert_int_equal(pk.j_roll, 0); assert_int_equal(pk.k_off, 57);
     g_votes.v[262143] = 8;
-    assert_int_equal(k_hough_peak(&g_table, &g_votes, &pk), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_OK);
     assert_int_equal(pk.votes, 8);
     assert_int_equal(pk.i_pitch, 63); assert_int_equal(pk.j_roll, 63); assert_int_equal(pk.k_off, 63);
     g_votes.v[0] = 65535;
     g_votes.v[1] = 65535;
-    assert_int_equal(k_hough_peak(&g_table, &g_votes, &pk), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_OK);
     assert_int_equal(pk.votes, 65535);
     assert_int_equal(pk.k_off, 0);
     /* the peak's plane: bin (3, 0, 57): slopes from the centres, d the bin centre */
@@ -601,8 +695,8 @@ static void test_hough_peak_tiebreak(void **state)
     assert_true(fabs(cell.n[1] - (-b / s)) < 1e-7);
     assert_true(fabs(cell.n[2] - (1.0 / s)) < 1e-7);
     assert_true(fabs(cell.d - (-2.0 + 57.5 * 4.0 / 64.0)) < 1e-6);   /* 1.59375 m */
-    assert_int_equal(k_hough_cell_plane(&g_table, 64, 0, 0, &cell), LRV_ERR_ARG);
-    assert_int_equal(k_hough_cell_plane(&g_table, 0, -1, 0, &cell), LRV_ERR_ARG);
+    assert_int_equal(k_hough_cell_plane(&g_table, 64, 0, 0, &cell), LRV_ERR_RANGE);
+    assert_int_equal(k_hough_cell_plane(&g_table, 0, -1, 0, &cell), LRV_ERR_RANGE);
 }
 
 /* A clean plane: the peak is the cell of its slopes and offset. */
@@ -625,10 +719,10 @@ static void test_hough_peak_plane(void **state)
     }
     memset(&g_votes, 0, sizeof g_votes);
     memset(&g_votes2, 0, sizeof g_votes2);
-    assert_int_equal(k_hough_vote_s16(&g_table, g_pts, g_n, &g_votes), LRV_OK);
+    assert_int_equal(k_hough_vote_s16(&g_ctx, &g_table, g_pts, g_n, &g_votes), LRV_OK);
     assert_int_equal(k_hough_vote_s16_ref(&g_table, g_pts, g_n, &g_votes2), LRV_OK);
-    assert_int_equal(k_hough_peak(&g_table, &g_votes, &pk), LRV_OK);
-    assert_int_equal(k_hough_peak(&g_table, &g_votes2, &pr), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes, &pk), LRV_OK);
+    assert_int_equal(k_hough_peak_u16(&g_table, &g_votes2, &pr), LRV_OK);
     assert_int_equal(pk.i_pitch, 40);
     assert_int_equal(pk.j_roll, 20);
     /* d = -c / s = 0.2975 m -> bin (297.5 + 2000) * 64 / 4000 = 36.8 -> 36 */
@@ -827,11 +921,11 @@ static void test_sym3_eigen_errors(void **state)
     assert_int_equal(k_sym3_eigen(a, NULL, v), LRV_ERR_ARG);
     assert_int_equal(k_sym3_eigen(a, ev, NULL), LRV_ERR_ARG);
     a[4] = NAN;
-    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_ARG);
+    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_RANGE);
     a[4] = INFINITY;
-    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_ARG);
+    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_RANGE);
     a[4] = 1.0; a[2] = 1e151;
-    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_ARG);
+    assert_int_equal(k_sym3_eigen(a, ev, v), LRV_ERR_RANGE);
     assert_true(ev[0] == 7.0);               /* untouched */
 }
 
@@ -845,7 +939,7 @@ static void test_plane_inliers_exact(void **state)
     k_plane_t pl = { { 0.0f, 0.0f, 1.0f }, 0.0f };
     k_moments3_t acc = K_MOMENTS3_INIT;
     (void)state;
-    assert_int_equal(k_plane_inliers_s16(&pl, 10, pts, 5, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 10, pts, 5, &acc), LRV_OK);
     assert_int_equal(acc.n, 3);
     assert_int_equal(acc.sx, 1100); assert_int_equal(acc.sy, -1800); assert_int_equal(acc.sz, 0);
     assert_int_equal(acc.sxx, 1000000 + 10000); assert_int_equal(acc.syy, 4000000 + 40000);
@@ -853,17 +947,21 @@ static void test_plane_inliers_exact(void **state)
     assert_int_equal(acc.sxz, -10000); assert_int_equal(acc.syz, 20000);
     /* accumulates; plane z = 0.011 m moves the band: 0..22 mm */
     pl.d = -0.011f;
-    assert_int_equal(k_plane_inliers_s16(&pl, 11, pts, 5, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 11, pts, 5, &acc), LRV_OK);
     assert_int_equal(acc.n, 3 + 3);          /* z = 10, 11, 0 */
     /* errors leave acc alone */
     pl.n[2] = NAN;
-    assert_int_equal(k_plane_inliers_s16(&pl, 10, pts, 5, &acc), LRV_ERR_RANGE);
+    assert_int_equal(inliers(&pl, 10, pts, 5, &acc), LRV_ERR_RANGE);
     pl.n[2] = 1.0f; pl.d = 70.0f;
-    assert_int_equal(k_plane_inliers_s16(&pl, 10, pts, 5, &acc), LRV_ERR_RANGE);
+    assert_int_equal(inliers(&pl, 10, pts, 5, &acc), LRV_ERR_RANGE);
     pl.d = 0.0f;
-    assert_int_equal(k_plane_inliers_s16(&pl, -1, pts, 5, &acc), LRV_ERR_ARG);
-    assert_int_equal(k_plane_inliers_s16(&pl, 10, NULL, 5, &acc), LRV_ERR_ARG);
-    assert_int_equal(k_plane_inliers_s16(&pl, 10, NULL, 0, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, -1, pts, 5, &acc), LRV_ERR_RANGE);
+    assert_int_equal(inliers(&pl, K_PLANE_D_MM_MAX + 1, pts, 5, &acc), LRV_ERR_RANGE);
+    assert_int_equal(inliers(&pl, 10, NULL, 5, &acc), LRV_ERR_ARG);
+    assert_int_equal(inliers(NULL, 10, pts, 5, &acc), LRV_ERR_ARG);
+    assert_int_equal(inliers(&pl, 10, pts, 5, NULL), LRV_ERR_ARG);
+    assert_int_equal(inliers(&pl, 10, pts, -1, &acc), LRV_ERR_SIZE);
+    assert_int_equal(inliers(&pl, 10, NULL, 0, &acc), LRV_OK);
     assert_int_equal(acc.n, 6);
 }
 
@@ -898,7 +996,7 @@ static void test_plane_inliers_model(void **state)
             szz += (int64_t)p[2] * p[2];
         }
     }
-    assert_int_equal(k_plane_inliers_s16(&pl, 50, g_pts, 20000, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 50, g_pts, 20000, &acc), LRV_OK);
     assert_int_equal(acc.n, n);
     assert_int_equal(acc.sx, sx);
     assert_int_equal(acc.szz, szz);
@@ -922,7 +1020,7 @@ static void test_plane_refit_exact(void **state)
             q++;
         }
     pl.d = 0.0f;
-    assert_int_equal(k_plane_inliers_s16(&pl, 30000, g_pts, q, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 30000, g_pts, q, &acc), LRV_OK);
     assert_int_equal(acc.n, 441);
     assert_int_equal(k_plane_refit(&acc, &out, ev), LRV_OK);
     {
@@ -949,21 +1047,21 @@ static void test_plane_refit_degenerate(void **state)
     for (q = 0; q < 2; q++) {
         g_pts[3 * q] = (int16_t)(1000 * q); g_pts[3 * q + 1] = 0; g_pts[3 * q + 2] = 0;
     }
-    assert_int_equal(k_plane_inliers_s16(&pl, 100, g_pts, 2, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 100, g_pts, 2, &acc), LRV_OK);
     assert_int_equal(k_plane_refit(&acc, &out, ev), LRV_ERR_RANGE);        /* two */
     /* a line (x = 2y, z = 0) and a single repeated point */
     memset(&acc, 0, sizeof acc);
     for (q = 0; q < 50; q++) {
         g_pts[3 * q] = (int16_t)(40 * q); g_pts[3 * q + 1] = (int16_t)(20 * q); g_pts[3 * q + 2] = 0;
     }
-    assert_int_equal(k_plane_inliers_s16(&pl, 100, g_pts, 50, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 100, g_pts, 50, &acc), LRV_OK);
     assert_int_equal(k_plane_refit(&acc, &out, ev), LRV_ERR_RANGE);
     assert_true(ev[1] < 1.0 && ev[2] > 1e5);
     memset(&acc, 0, sizeof acc);
     for (q = 0; q < 50; q++) {
         g_pts[3 * q] = 1234; g_pts[3 * q + 1] = -55; g_pts[3 * q + 2] = 7;
     }
-    assert_int_equal(k_plane_inliers_s16(&pl, 100, g_pts, 50, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 100, g_pts, 50, &acc), LRV_OK);
     assert_int_equal(k_plane_refit(&acc, &out, NULL), LRV_ERR_RANGE);
     assert_true(out.n[0] == 9.0f && out.d == 9.0f);                         /* untouched */
     /* a vertical plane x = 5 m is a fine refit (the module rejects it): normal +x */
@@ -972,7 +1070,7 @@ static void test_plane_refit_degenerate(void **state)
         g_pts[3 * q] = 5000; g_pts[3 * q + 1] = (int16_t)(100 * (q % 10)); g_pts[3 * q + 2] = (int16_t)(50 * (q / 10));
     }
     pl.n[0] = 1.0f; pl.n[2] = 0.0f; pl.d = -5.0f;
-    assert_int_equal(k_plane_inliers_s16(&pl, 100, g_pts, 100, &acc), LRV_OK);
+    assert_int_equal(inliers(&pl, 100, g_pts, 100, &acc), LRV_OK);
     assert_int_equal(k_plane_refit(&acc, &out, ev), LRV_OK);
     assert_true(out.n[0] == 1.0f && out.n[1] == 0.0f && out.n[2] == 0.0f);
     assert_true(out.d == -5.0f);
@@ -991,12 +1089,12 @@ static void test_plane_dist_exact(void **state)
     int16_t dist[8];
     uint8_t idx[8];
     (void)state;
-    assert_int_equal(k_plane_dist_s16(pl, 1, pts, 8, dist, idx), LRV_OK);
+    assert_int_equal(plane_dist(pl, 1, pts, 8, dist, idx), LRV_OK);
     assert_int_equal(dist[0], 0); assert_int_equal(dist[1], 123);
     assert_int_equal(dist[2], -32768); assert_int_equal(dist[3], 32767);
     assert_int_equal(dist[4], 0); assert_int_equal(dist[5], 600);
     assert_int_equal(idx[3], 0);
-    assert_int_equal(k_plane_dist_s16(pl, 2, pts, 8, dist, idx), LRV_OK);
+    assert_int_equal(plane_dist(pl, 2, pts, 8, dist, idx), LRV_OK);
     /* origin: 0 vs -250: plane 0 */
     assert_int_equal(dist[0], 0); assert_int_equal(idx[0], 0);
     /* (0,0,123): 123 vs (13107*123 - 250*16384)/16384 = -151.6 -> -152: plane 0 */
@@ -1011,7 +1109,7 @@ static void test_plane_dist_exact(void **state)
     assert_int_equal(dist[2], -26464); assert_int_equal(idx[2], 1);
     /* equal |distance| to two planes: the lower index */
     pl[1] = pl[0];
-    assert_int_equal(k_plane_dist_s16(pl, 2, pts, 8, dist, idx), LRV_OK);
+    assert_int_equal(plane_dist(pl, 2, pts, 8, dist, idx), LRV_OK);
     assert_int_equal(idx[1], 0);
     assert_int_equal(idx[5], 0);
     /* rounding ties: n = (0.5, 0, 0.8660254) is (8192, 0, 14189) in Q14; x = +-1
@@ -1021,11 +1119,11 @@ static void test_plane_dist_exact(void **state)
     {
         static const int16_t half[] = { 1, 0, 0, -1, 0, 0, 3, 0, 0, -3, 0, 0 };
         k_plane_t h = { { 0.5f, 0.0f, 0.8660254f }, 0.0f };
-        assert_int_equal(k_plane_dist_s16(&h, 1, half, 4, dist, idx), LRV_OK);
+        assert_int_equal(plane_dist(&h, 1, half, 4, dist, idx), LRV_OK);
         assert_int_equal(dist[0], 1); assert_int_equal(dist[1], -1);
         assert_int_equal(dist[2], 2); assert_int_equal(dist[3], -2);
         h.d = 0.0005f;
-        assert_int_equal(k_plane_dist_s16(&h, 1, half, 4, dist, idx), LRV_OK);
+        assert_int_equal(plane_dist(&h, 1, half, 4, dist, idx), LRV_OK);
         assert_int_equal(dist[0], 2); assert_int_equal(dist[1], 1);
         assert_int_equal(dist[2], 3); assert_int_equal(dist[3], -1);
     }
@@ -1049,8 +1147,8 @@ static void test_plane_dist_model_and_ref(void **state)
         g_pts[3 * q + 1] = (int16_t)((int)(rng_u32() % 15000) - 7500);
         g_pts[3 * q + 2] = (int16_t)((int)(rng_u32() % 6000) - 3000);
     }
-    assert_int_equal(k_plane_dist_s16(pl, 3, g_pts, 4000, dist, idx), LRV_OK);
-    assert_int_equal(k_plane_dist_s16_ref(pl, 3, g_pts, 4000, dref, iref), LRV_OK);
+    assert_int_equal(plane_dist(pl, 3, g_pts, 4000, dist, idx), LRV_OK);
+    assert_int_equal(plane_dist_ref(pl, 3, g_pts, 4000, dref, iref), LRV_OK);
     for (q = 0; q < 4000; q++) {
         int64_t best = 0, bmag = -1;
         int bi = 0;
@@ -1093,25 +1191,28 @@ static void test_plane_dist_errors(void **state)
     (void)state;
     for (i = 0; i < 9; i++)
         pl[i] = (k_plane_t){ { 0.0f, 0.0f, 1.0f }, 0.0f };
-    assert_int_equal(k_plane_dist_s16(pl, 0, p, 1, d, ix), LRV_ERR_ARG);
-    assert_int_equal(k_plane_dist_s16(pl, 9, p, 1, d, ix), LRV_ERR_ARG);
-    assert_int_equal(k_plane_dist_s16(pl, 8, p, 1, d, ix), LRV_OK);
-    assert_int_equal(k_plane_dist_s16(NULL, 1, p, 1, d, ix), LRV_ERR_ARG);
-    assert_int_equal(k_plane_dist_s16(pl, 1, p, 1, NULL, ix), LRV_ERR_ARG);
-    assert_int_equal(k_plane_dist_s16(pl, 1, p, -1, d, ix), LRV_ERR_ARG);
-    assert_int_equal(k_plane_dist_s16(pl, 1, NULL, 0, NULL, NULL), LRV_OK);
+    assert_int_equal(plane_dist(pl, 0, p, 1, d, ix), LRV_ERR_SIZE);
+    assert_int_equal(plane_dist(pl, 9, p, 1, d, ix), LRV_ERR_SIZE);
+    assert_int_equal(plane_dist(pl, 8, p, 1, d, ix), LRV_OK);
+    assert_int_equal(plane_dist(NULL, 1, p, 1, d, ix), LRV_ERR_ARG);
+    assert_int_equal(plane_dist(pl, 1, p, 1, NULL, ix), LRV_ERR_ARG);
+    assert_int_equal(plane_dist(pl, 1, p, -1, d, ix), LRV_ERR_SIZE);
+    assert_int_equal(plane_dist_ref(pl, 9, p, 1, d, ix), LRV_ERR_SIZE);
+    assert_int_equal(k_plane_dist_s16(NULL, p, 1, d, ix), LRV_ERR_ARG);
+    assert_int_equal(k_plane_dist_s16_ref(NULL, p, 1, d, ix), LRV_ERR_ARG);
+    assert_int_equal(plane_dist(pl, 1, NULL, 0, NULL, NULL), LRV_OK);
     d[0] = 77;
     pl[1].n[2] = 2.0f;                                  /* not unit */
-    assert_int_equal(k_plane_dist_s16(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
+    assert_int_equal(plane_dist(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
     pl[1].n[2] = 1.0f; pl[1].n[0] = 0.2f;               /* |n| = 1.02 > 1.001 */
-    assert_int_equal(k_plane_dist_s16(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
+    assert_int_equal(plane_dist(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
     pl[1].n[0] = 0.0f; pl[1].d = -65.6f;
-    assert_int_equal(k_plane_dist_s16(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
+    assert_int_equal(plane_dist(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
     pl[1].d = INFINITY;
-    assert_int_equal(k_plane_dist_s16_ref(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
+    assert_int_equal(plane_dist_ref(pl, 2, p, 1, d, ix), LRV_ERR_RANGE);
     assert_int_equal(d[0], 77);
     pl[1].d = -65.5f;                                   /* the largest offset */
-    assert_int_equal(k_plane_dist_s16(pl, 2, p, 1, d, ix), LRV_OK);
+    assert_int_equal(plane_dist(pl, 2, p, 1, d, ix), LRV_OK);
 }
 
 /* ---- the multi-plane module: scenes --------------------------------------- */
@@ -1267,7 +1368,7 @@ static double coverage(const gp_result_t *res, int n, int thresh_mm)
     int i, q, in = 0;
     for (i = 0; i < n; i++)
         pl[i] = res->planes[i].plane;
-    assert_int_equal(k_plane_dist_s16(pl, n, g_pts, g_n, dist, idx), LRV_OK);
+    assert_int_equal(plane_dist(pl, n, g_pts, g_n, dist, idx), LRV_OK);
     for (q = 0; q < g_n; q++)
         in += abs(dist[q]) <= thresh_mm;
     return (double)in / g_n;
@@ -1530,5 +1631,7 @@ int main(void)
         cmocka_unit_test(test_gp_bad_input),
         cmocka_unit_test(test_gp_determinism_golden),
     };
+    if (k_ctx_init(&g_ctx, g_scratch, sizeof g_scratch) != LRV_OK)
+        return 1;
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

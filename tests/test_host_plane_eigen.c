@@ -32,6 +32,7 @@
 #include "eigen/lrv_eigen_ref.h"
 #include "k_plane.h"
 #include "k_plane_refit.h"
+#include "lrv_fixed.h"
 
 #define EPS DBL_EPSILON
 
@@ -223,8 +224,8 @@ static void cov_of_patch(double c[9], k_moments3_t *acc, double nx, double ny, d
     for (q = 0; q < n; q++) {
         double x = cx + urange(-len, len), y = urange(-len, len);
         double z = 1000.0 * (nx * x + ny * y) + sig_mm * grand();
-        int32_t xi = k_plane_round_d(1000.0 * x), yi = k_plane_round_d(1000.0 * y);
-        int32_t zi = k_plane_round_d(z);
+        int32_t xi = lrv_round_f64_s32(1000.0 * x), yi = lrv_round_f64_s32(1000.0 * y);
+        int32_t zi = lrv_round_f64_s32(z);
         acc->n++;
         acc->sx += xi; acc->sy += yi; acc->sz += zi;
         acc->sxx += (int64_t)xi * xi; acc->sxy += (int64_t)xi * yi; acc->sxz += (int64_t)xi * zi;

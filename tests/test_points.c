@@ -87,6 +87,21 @@ static void model_point(const k_disp_to_points_params_t *p, int u, int v, int d,
     }
 }
 
+/* k_disp_to_points_params_init from the calibration as separate values;
+ * NULL R or t stand for a NULL rig. */
+static lrv_status_t params_init(k_disp_to_points_params_t *p, int w, int h, float fx, float fy, float cx, float cy,
+                                float baseline_m, const float *R, const float *t, float max_range_m)
+{
+    k_disp_to_points_rig_t rig;
+    const k_dims_t dims = { w, h };
+    if (!R || !t)
+        return k_disp_to_points_params_init(p, dims, NULL, max_range_m);
+    rig.fx = fx; rig.fy = fy; rig.cx = cx; rig.cy = cy; rig.baseline_m = baseline_m;
+    memcpy(rig.R_body_cam, R, sizeof rig.R_body_cam);
+    memcpy(rig.t_body_cam, t, sizeof rig.t_body_cam);
+    return k_disp_to_points_params_init(p, dims, &rig, max_range_m);
+}
+
 static int model_takes(const k_disp_to_points_params_t *p, int d)
 {
     return d >= 1 && d >= p->min_disp_q11_4 && d < K_DISP_TO_POINTS_MAX_DISP_Q11_4 && p->z_lut_mm[d] <= p->max_range_mm;
@@ -107,7 +122,7 @@ static void test_points_golden(void **state)
     int32_t n = -1;
     (void)state;
     /* fx = fy = 100, c = (4, 3), B = 0.1 m: Z = 160000 / d mm; 32 m -> d >= 5 */
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t, 32.0f),
+    assert_int_equal(params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t, 32.0f),
                      LRV_OK);
     assert_int_equal(prm.z_lut_mm[160], 1000);
     assert_int_equal(prm.z_lut_mm[2000], 80);
@@ -143,7 +158,7 @@ static void test_points_rounding_and_saturation(void **state)
     static const float t0[3] = { 0.0f, 0.0f, 0.0f }, t1[3] = { 1.0f, 0.0f, -0.5f };
     int32_t n;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t0, 32.0f),
+    assert_int_equal(params_init(&prm, 8, 6, 100.0f, 100.0f, 4.0f, 3.0f, 0.1f, level_R, t0, 32.0f),
                      LRV_OK);
     /* hand-set tables: Z 16384, kx 2 -> cam X 0.5 -> body y -0.5 -> -1 (ties away);
      * ky -6 -> cam Y -1.5 -> body z 1.5 -> 2; kx 6 -> X 1.5 -> y -2; kx 1 -> 0.25 -> 0 */
@@ -158,7 +173,7 @@ static void test_points_rounding_and_saturation(void **state)
     expect_point(1, 16384, -2, 2);
     expect_point(2, 16384, 0, 2);
     /* saturation: Z 32000 + t 1 m forward = 33000 -> 32767; far off-axis to the left */
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 1.0f, 100.0f, 4.0f, 3.0f, 3.2f, level_R, t1, 32.0f),
+    assert_int_equal(params_init(&prm, 8, 6, 1.0f, 100.0f, 4.0f, 3.0f, 3.2f, level_R, t1, 32.0f),
                      LRV_OK);
     /* fx 1, B 3.2: Z(d) = 51200 / d: d = 2 -> 25600, d = 1 -> 51200 (out of range) */
     assert_int_equal(prm.min_disp_q11_4, 2);
@@ -202,7 +217,7 @@ static void test_points_full_map_vs_model_and_ref(void **state)
     double worst = 0.0;
     int saturated = 0;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           30.0f), LRV_OK);
     /* Z(d) = 748800 / d mm, 30 m -> d >= 25 (748800 / 25 = 29952) */
     assert_int_equal(prm.min_disp_q11_4, 25);
@@ -274,7 +289,7 @@ static void test_points_flat_ground_exact_depth(void **state)
     double worst_z = 0.0, worst_xy = 0.0;
     (void)state;
     (void)flat_setup(R, t);
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
                      LRV_OK);
     for (v = 0; v < H; v++) {
         double ky = ((double)v - 191.5) / 390.0, z = ground_depth(R, ky);
@@ -324,7 +339,7 @@ static void test_points_flat_ground_quantized(void **state)
     double worst_near = 0.0, worst_ratio = 0.0;
     (void)state;
     (void)flat_setup(R, t);
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, R, t, 32.0f),
                      LRV_OK);
     for (v = 0; v < H; v++) {
         double z = ground_depth(R, ((double)v - 191.5) / 390.0);
@@ -364,7 +379,7 @@ static void test_points_invalid_skipped(void **state)
     int32_t n, j = 0;
     size_t i;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(&prm, 11, 1, 390.0f, 390.0f, 5.0f, 0.0f, 0.12f, rig_R, rig_t, 30.0f),
+    assert_int_equal(params_init(&prm, 11, 1, 390.0f, 390.0f, 5.0f, 0.0f, 0.12f, rig_R, rig_t, 30.0f),
                      LRV_OK);
     for (i = 0; i < sizeof codes / sizeof codes[0]; i++)
         disp[i] = codes[i];
@@ -392,41 +407,61 @@ static void test_points_bad_input(void **state)
     int32_t n;
     int i;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(NULL, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_ARG);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, NULL, t, 32), LRV_ERR_ARG);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, NULL, 32), LRV_ERR_ARG);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 0, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 0, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 513, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 385, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 0, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, NAN, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, -0.1f, level_R, t, 32), LRV_ERR_RANGE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 33), LRV_ERR_RANGE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 0), LRV_ERR_RANGE);
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, badR, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(params_init(NULL, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_ARG);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, NULL, t, 32), LRV_ERR_ARG);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, NULL, 32), LRV_ERR_ARG);
+    assert_int_equal(params_init(&prm, 0, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(params_init(&prm, 8, 0, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(params_init(&prm, 513, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(params_init(&prm, 8, 385, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+    assert_int_equal(params_init(&prm, 8, 6, 0, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(params_init(&prm, 8, 6, 100, NAN, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, -0.1f, level_R, t, 32), LRV_ERR_RANGE);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 33), LRV_ERR_RANGE);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 0), LRV_ERR_RANGE);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, badR, t, 32), LRV_ERR_RANGE);
+    {                                                    /* a failed init leaves p as it was */
+        static k_disp_to_points_params_t before;
+        assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_OK);
+        before = prm;
+        assert_int_equal(params_init(&prm, 9, 6, 100, 100, 4, 3, 0.1f, badR, t, 32), LRV_ERR_RANGE);
+        assert_int_equal(params_init(&prm, 9, 0, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_ERR_SIZE);
+        assert_memory_equal(&before, &prm, sizeof prm);
+    }
 
-    assert_int_equal(k_disp_to_points_params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_OK);
+    assert_int_equal(params_init(&prm, 8, 6, 100, 100, 4, 3, 0.1f, level_R, t, 32), LRV_OK);
     for (i = 0; i < 48; i++) disp[i] = 160;              /* 48 valid points */
     assert_int_equal(k_disp_to_points_s16(NULL, disp, xyz, idx, 48, &n), LRV_ERR_ARG);
     assert_int_equal(k_disp_to_points_s16(&prm, NULL, xyz, idx, 48, &n), LRV_ERR_ARG);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, NULL, idx, 48, &n), LRV_ERR_ARG);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, NULL, 48, &n), LRV_ERR_ARG);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, -1, &n), LRV_ERR_ARG);
-    /* max_points too small: the first max_points written and counted */
+    assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, -1, &n), LRV_ERR_SIZE);
+    assert_int_equal(k_disp_to_points_s16_ref(&prm, disp, xyzf, idxf, -1, &n), LRV_ERR_SIZE);
+    /* max_points too small: LRV_ERR_SIZE and nothing written */
     n = -1;
     memset(idx, 0xff, 48 * sizeof idx[0]);
+    memset(xyz, 0x55, 3 * 48 * sizeof xyz[0]);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 20, &n), LRV_ERR_SIZE);
-    assert_int_equal(n, 20);
-    assert_int_equal(idx[19], 19);
-    assert_int_equal(idx[20], -1);                       /* nothing written past max_points */
+    assert_int_equal(n, -1);
+    assert_int_equal(idx[0], -1);
+    assert_int_equal(xyz[0], 0x5555);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 0, &n), LRV_ERR_SIZE);
-    assert_int_equal(n, 0);
+    assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 47, &n), LRV_ERR_SIZE);
+    assert_int_equal(n, -1);
+    assert_int_equal(idx[0], -1);
+    /* exactly enough room, below the map's 48 pixels and at it */
+    for (i = 40; i < 48; i++) disp[i] = -16;             /* 40 valid points */
+    assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 40, &n), LRV_OK);
+    assert_int_equal(n, 40);
+    assert_int_equal(idx[39], 39);
+    assert_int_equal(idx[40], -1);                       /* nothing written past the points */
+    for (i = 40; i < 48; i++) disp[i] = 160;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_OK);
     assert_int_equal(n, 48);
+    n = -1;
     assert_int_equal(k_disp_to_points_s16_ref(&prm, disp, xyzf, idxf, 47, &n), LRV_ERR_SIZE);
-    assert_int_equal(n, 47);
+    assert_int_equal(n, -1);
     /* damaged parameters are refused, not trusted */
     prm.R_q1_14[4] = 16385;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
@@ -440,8 +475,15 @@ static void test_points_bad_input(void **state)
     prm.t_mm[2] = K_DISP_TO_POINTS_MAX_T_MM + 1;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_RANGE);
     prm.t_mm[2] = 1000;
-    prm.width = 0;
+    prm.dims.w = 0;
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, 48, &n), LRV_ERR_SIZE);
+    prm.dims.w = 8;
+    prm.dims.h = K_DISP_TO_POINTS_MAX_H + 1;
+    assert_int_equal(k_disp_to_points_s16_ref(&prm, disp, xyzf, idxf, 48, &n), LRV_ERR_SIZE);
+    /* ARG before SIZE before RANGE */
+    prm.R_q1_14[4] = 16385;
+    assert_int_equal(k_disp_to_points_s16(&prm, NULL, xyz, idx, -1, &n), LRV_ERR_ARG);
+    assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, -1, &n), LRV_ERR_SIZE);
 }
 
 /* ---- bit identity and heap ------------------------------------------------ */
@@ -453,7 +495,7 @@ static void test_points_golden_hash(void **state)
     uint32_t h = 2166136261u;
     int32_t n = 0, i;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     random_map(0x600dcafeu);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
@@ -481,11 +523,11 @@ static void test_points_no_heap(void **state)
 {
     int32_t n;
     (void)state;
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     random_map(1u);
     lrv_heap_guard_arm();
-    assert_int_equal(k_disp_to_points_params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
+    assert_int_equal(params_init(&prm, W, H, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t,
                                           32.0f), LRV_OK);
     assert_int_equal(k_disp_to_points_s16(&prm, disp, xyz, idx, NPIX, &n), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);

@@ -125,7 +125,7 @@ static void test_moments_golden(void **state)
             for (x = 20; x < 30; x++)
                 set_px(30, x, y, (int16_t)((y - 10) * 10 + (x - 20)));
     }
-    assert_int_equal(k_region_moments_s16(&p, 30, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 30, 20 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 4, 3, 1);
     expect_stat(1, &st[1], 4, -3, 1);
     expect_stat(2, &st[2], 4, -2, 2);
@@ -143,7 +143,7 @@ static void test_moments_edges_and_empty(void **state)
     clear_maps();
     for (i = 0; i < 25 * 13; i++) { dist[i] = 7; valid[i] = 1; }
     assert_int_equal(K_REGION_MOMENTS_COUNT(25, 13, 10, 10), 6);
-    assert_int_equal(k_region_moments_s16(&p, 25, 13, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 25, 13 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 100, 7, 0);
     expect_stat(1, &st[1], 100, 7, 0);
     expect_stat(2, &st[2], 50, 7, 0);
@@ -154,23 +154,23 @@ static void test_moments_edges_and_empty(void **state)
     for (y = 10; y < 13; y++)
         for (x = 20; x < 25; x++)
             dist[y * 25 + x] = (int16_t)(x + 100 * y);
-    assert_int_equal(k_region_moments_s16(&p, 25, 13, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 25, 13 }, dist, valid, st), LRV_OK);
     /* x mean 22, y mean 11: mean 1122; var = var_x + 10^4 var_y = 2 + 10^4 * 2/3 = 6668.67 -> 6669 */
     expect_stat(5, &st[5], 15, 1122, 6669);
     expect_stat(4, &st[4], 30, 7, 0);
     /* empty regions: nothing valid (dist is garbage) */
     clear_maps();
-    assert_int_equal(k_region_moments_s16(&p, 25, 13, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 25, 13 }, dist, valid, st), LRV_OK);
     for (i = 0; i < 6; i++)
         expect_stat(i, &st[i], 0, 0, 0);
     /* a 1 x 1 image, regions larger than the image, non-square regions */
     dist[0] = -5; valid[0] = 9;                     /* any non-zero byte is valid */
-    assert_int_equal(k_region_moments_s16(&p, 1, 1, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 1, 1 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 1, -5, 0);
     p.region_w = 3; p.region_h = 1;
     clear_maps();
     for (i = 0; i < 7; i++) set_px(7, i, 0, (int16_t)(i * i));
-    assert_int_equal(k_region_moments_s16(&p, 7, 1, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 7, 1 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 3, 2, 3);                /* 0 1 4: mean 5/3 -> 2, var (3*17 - 25)/9 = 2.89 -> 3 */
     expect_stat(1, &st[1], 3, 17, 43);              /* 9 16 25: mean 16.67 -> 17, var 42.89 -> 43 */
     expect_stat(2, &st[2], 1, 36, 0);               /* the 1-px edge region */
@@ -183,27 +183,27 @@ static void test_moments_extremes(void **state)
     (void)state;
     clear_maps();
     for (i = 0; i < 40 * 20; i++) { dist[i] = 32767; valid[i] = 1; }
-    assert_int_equal(k_region_moments_s16(&p, 40, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 40, 20 }, dist, valid, st), LRV_OK);
     for (i = 0; i < 8; i++)
         expect_stat(i, &st[i], 100, 32767, 0);
     for (i = 0; i < 40 * 20; i++) dist[i] = -32767;
-    assert_int_equal(k_region_moments_s16(&p, 40, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 40, 20 }, dist, valid, st), LRV_OK);
     for (i = 0; i < 8; i++)
         expect_stat(i, &st[i], 100, -32767, 0);
     for (i = 0; i < 40 * 20; i++) dist[i] = INT16_MIN;
-    assert_int_equal(k_region_moments_s16(&p, 40, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 40, 20 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 100, -32768, 0);
     /* checkerboard of +32767 / -32767: mean 0, var 32767^2 = 1073676289 */
     for (y = 0; y < 20; y++)
         for (x = 0; x < 40; x++)
             dist[y * 40 + x] = (int16_t)(((x + y) & 1) ? 32767 : -32767);
-    assert_int_equal(k_region_moments_s16(&p, 40, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 40, 20 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 100, 0, 1073676289L);
     /* +32767 / -32768: mean -0.5 -> -1 (tie away), var 32767.5^2 = 1073709056.25 -> ...56 */
     for (y = 0; y < 20; y++)
         for (x = 0; x < 40; x++)
             dist[y * 40 + x] = (int16_t)(((x + y) & 1) ? 32767 : -32768);
-    assert_int_equal(k_region_moments_s16(&p, 40, 20, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 40, 20 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 100, -1, 1073709056L);   /* 32767.5^2 = 1073709056.25 */
     /* the largest region, 255 x 257 = 65535 pixels alternating -32768, +32767 */
     p.region_w = 255; p.region_h = 257;
@@ -211,7 +211,7 @@ static void test_moments_extremes(void **state)
         dist[i] = (int16_t)((i & 1) ? 32767 : -32768);
         valid[i] = 1;
     }
-    assert_int_equal(k_region_moments_s16(&p, 255, 257, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 255, 257 }, dist, valid, st), LRV_OK);
     {
         /* n = 65535, 32768 at -32768 and 32767 at +32767:
          * sx = -32768^2 + 32767^2 = -65535 -> mean -1 exactly;
@@ -223,7 +223,7 @@ static void test_moments_extremes(void **state)
     }
     /* everything at -32768 in the largest region: sx = -2^31 + 32768, mean -32768 */
     for (i = 0; i < 255 * 257; i++) dist[i] = INT16_MIN;
-    assert_int_equal(k_region_moments_s16(&p, 255, 257, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 255, 257 }, dist, valid, st), LRV_OK);
     expect_stat(0, &st[0], 65535, -32768, 0);
 }
 
@@ -252,8 +252,8 @@ static void test_moments_random_vs_model_and_ref(void **state)
     int r, empty = 0;
     (void)state;
     fill_random(0xc0ffee11u);
-    assert_int_equal(k_region_moments_s16(&p, W, H, dist, valid, st), LRV_OK);
-    assert_int_equal(k_region_moments_s16_ref(&p, W, H, dist, valid, rf), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ W, H }, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16_ref(&p, (k_dims_t){ W, H }, dist, valid, rf), LRV_OK);
     for (r = 0; r < NR; r++) {
         int rx = r % 52, ry = r / 52;
         k_region_stat_t m;
@@ -291,7 +291,7 @@ static void test_moments_golden_hash(void **state)
         p.region_w = pass ? 7 : 10;
         p.region_h = pass ? 13 : 10;
         n = K_REGION_MOMENTS_COUNT(W, H, p.region_w, p.region_h);
-        assert_int_equal(k_region_moments_s16(&p, W, H, dist, valid, st), LRV_OK);
+        assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ W, H }, dist, valid, st), LRV_OK);
         for (r = 0; r < n; r++) {
             uint8_t b[8];
             uint32_t v = (uint32_t)st[r].var_mm2;
@@ -310,25 +310,26 @@ static void test_moments_bad_input(void **state)
     k_region_moments_params_t p = K_REGION_MOMENTS_PARAMS_DEFAULT;
     k_region_stat_ref_t r1;
     (void)state;
-    assert_int_equal(k_region_moments_s16(NULL, 10, 10, dist, valid, st), LRV_ERR_ARG);
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, NULL, valid, st), LRV_ERR_ARG);
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, NULL, st), LRV_ERR_ARG);
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_region_moments_s16(&p, 0, 10, dist, valid, st), LRV_ERR_SIZE);
-    assert_int_equal(k_region_moments_s16(&p, 10, 0, dist, valid, st), LRV_ERR_SIZE);
-    assert_int_equal(k_region_moments_s16(&p, K_MOMENTS_MAX_DIM + 1, 1, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(NULL, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, NULL, valid, st), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, NULL, st), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 0, 10 }, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 0 }, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ K_REGION_MOMENTS_MAX_DIM + 1, 1 }, dist, valid, st),
+                     LRV_ERR_SIZE);
     p.region_w = 0;
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_ERR_SIZE);
     p.region_w = 256; p.region_h = 256;                     /* 65536 > 65535 */
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_ERR_SIZE);
     p.region_w = 65536; p.region_h = 1;
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_ERR_SIZE);
     p.region_w = 1 << 16; p.region_h = 1 << 16;             /* product overflows int */
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_ERR_SIZE);
-    assert_int_equal(k_region_moments_s16_ref(&p, 10, 10, dist, valid, &r1), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_ERR_SIZE);
+    assert_int_equal(k_region_moments_s16_ref(&p, (k_dims_t){ 10, 10 }, dist, valid, &r1), LRV_ERR_SIZE);
     p.region_w = 65535; p.region_h = 1;
-    assert_int_equal(k_region_moments_s16(&p, 10, 10, dist, valid, st), LRV_OK);
-    assert_int_equal(k_region_moments_s16_ref(NULL, 10, 10, dist, valid, &r1), LRV_ERR_ARG);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ 10, 10 }, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16_ref(NULL, (k_dims_t){ 10, 10 }, dist, valid, &r1), LRV_ERR_ARG);
 }
 
 static void test_moments_no_heap(void **state)
@@ -336,7 +337,7 @@ static void test_moments_no_heap(void **state)
     k_region_moments_params_t p = K_REGION_MOMENTS_PARAMS_DEFAULT;
     (void)state;
     lrv_heap_guard_arm();
-    assert_int_equal(k_region_moments_s16(&p, W, H, dist, valid, st), LRV_OK);
+    assert_int_equal(k_region_moments_s16(&p, (k_dims_t){ W, H }, dist, valid, st), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 

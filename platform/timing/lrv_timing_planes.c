@@ -8,7 +8,8 @@
 #include <string.h>
 
 #include "ground_planes.h"
-#include "k_hough_plane_s16.h"
+#include "k_hough_table.h"
+#include "k_hough_vote_s16.h"
 #include "k_plane_dist_s16.h"
 
 #define SCENE_W 512
@@ -142,6 +143,8 @@ typedef struct {
     k_hough_table_t table;
     k_hough_votes_t votes;
     int16_t xyz[VOTE_POINTS * 3];
+    k_ctx_t kctx;                     /* scratch below, the best path */
+    _Alignas(K_HOUGH_VOTE_S16_BUFFER_ALIGN) uint8_t scratch[K_HOUGH_VOTE_S16_BUFFER_SIZE];
 } vote_ctx_t;
 
 lrv_status_t lrv_tm_hough_vote_setup(void **ctx)
@@ -165,6 +168,8 @@ lrv_status_t lrv_tm_hough_vote_setup(void **ctx)
         memcpy(&c->xyz[3 * i], &all[3 * (size_t)((int64_t)i * n / VOTE_POINTS)], 3 * sizeof(int16_t));
     free(all);
     st = k_hough_table_init(&c->table, cfg.slope_max, cfg.off_min_mm, cfg.off_max_mm);
+    if (st == LRV_OK)
+        st = k_ctx_init(&c->kctx, c->scratch, sizeof c->scratch);
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -177,7 +182,7 @@ lrv_status_t lrv_tm_hough_vote_step(void *ctx)
 {
     vote_ctx_t *c = ctx;
     memset(&c->votes, 0, sizeof c->votes);
-    return k_hough_vote_s16(&c->table, c->xyz, VOTE_POINTS, &c->votes);
+    return k_hough_vote_s16(&c->kctx, &c->table, c->xyz, VOTE_POINTS, &c->votes);
 }
 
 void lrv_tm_hough_vote_teardown(void *ctx)
@@ -225,7 +230,8 @@ lrv_status_t lrv_tm_plane_dist_setup(void **ctx)
 lrv_status_t lrv_tm_plane_dist_step(void *ctx)
 {
     dist_ctx_t *c = ctx;
-    return k_plane_dist_s16(c->planes, c->n_planes, c->xyz, c->n, c->dist, c->idx);
+    const k_plane_dist_params_t p = { c->planes, c->n_planes };
+    return k_plane_dist_s16(&p, c->xyz, c->n, c->dist, c->idx);
 }
 
 void lrv_tm_plane_dist_teardown(void *ctx)

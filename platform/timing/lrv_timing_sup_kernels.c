@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define TW 512
 #define TH 384
@@ -42,7 +43,13 @@ lrv_status_t lrv_tm_points_setup(void **ctx)
     c = calloc(1, sizeof *c);
     if (!c)
         return LRV_ERR_SIZE;
-    st = k_disp_to_points_params_init(&c->p, TW, TH, 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, rig_R, rig_t, 32.0f);
+    {
+        k_disp_to_points_rig_t rig = { 390.0f, 390.0f, 255.5f, 191.5f, 0.12f, { 0 }, { 0 } };
+        const k_dims_t dims = { TW, TH };
+        memcpy(rig.R_body_cam, rig_R, sizeof rig.R_body_cam);
+        memcpy(rig.t_body_cam, rig_t, sizeof rig.t_body_cam);
+        st = k_disp_to_points_params_init(&c->p, dims, &rig, 32.0f);
+    }
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -99,7 +106,8 @@ lrv_status_t lrv_tm_moments_step(void *ctx)
 {
     moments_ctx_t *c = ctx;
     const k_region_moments_params_t p = K_REGION_MOMENTS_PARAMS_DEFAULT;
-    return k_region_moments_s16(&p, TW, TH, c->dist, c->valid, c->out);
+    const k_dims_t dims = { TW, TH };
+    return k_region_moments_s16(&p, dims, c->dist, c->valid, c->out);
 }
 
 void lrv_tm_moments_teardown(void *ctx)
