@@ -65,7 +65,8 @@ size_t k_hough_vote_s16_get_buffer_size(void);
  * then be NULL).  LRV_ERR_ARG on a NULL pointer or NULL / misaligned scratch,
  * LRV_ERR_SIZE on scratch too small or n_points < 0, LRV_ERR_RANGE on a
  * ctx->path outside lrv_path_t, LRV_ERR_STATE on a table not built; votes is
- * untouched on error.  No allocation; stack under 1 KiB. */
+ * untouched on error.  No allocation; on the stack only the tally's small
+ * histograms. */
 lrv_status_t k_hough_vote_s16(const k_ctx_t *ctx, const k_hough_table_t *t, const int16_t *xyz_mm,
                               int32_t n_points, k_hough_votes_t *votes);
 

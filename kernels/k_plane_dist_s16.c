@@ -7,6 +7,8 @@
 
 #include "lrv_fixed.h"
 
+#define DIST_CHUNK 128         /* points per chunk of the loops */
+
 /* The checks of the kernel and its twin (ARG, SIZE, then RANGE from the
  * planes' fixed-point forms): n[i] and dq[i] = d_mm * 2^14 of each plane. */
 static lrv_status_t check_args(const k_plane_dist_params_t *p, const int16_t *xyz_mm, int32_t n_points,
@@ -33,11 +35,11 @@ static lrv_status_t check_args(const k_plane_dist_params_t *p, const int16_t *xy
 /* One chunk's buffers: coordinates widened to int32, the nearest plane's
  * Q14 distance, its magnitude and its index. */
 typedef struct {
-    int32_t x[K_PLANE_DIST_CHUNK], y[K_PLANE_DIST_CHUNK], z[K_PLANE_DIST_CHUNK];
-    int32_t e[K_PLANE_DIST_CHUNK];
-    uint32_t mag[K_PLANE_DIST_CHUNK];
-    int16_t d[K_PLANE_DIST_CHUNK];
-    uint8_t idx[K_PLANE_DIST_CHUNK];
+    int32_t x[DIST_CHUNK], y[DIST_CHUNK], z[DIST_CHUNK];
+    int32_t e[DIST_CHUNK];
+    uint32_t mag[DIST_CHUNK];
+    int16_t d[DIST_CHUNK];
+    uint8_t idx[DIST_CHUNK];
 } dist_chunk_t;
 
 /* on the kernel's stack with the planes' fixed-point forms: under 4 KiB */
@@ -49,7 +51,7 @@ static void chunk_nearest(dist_chunk_t *b, const int32_t (*n)[3], const int32_t 
 {
     int p;
     int32_t i;
-    for (p = 0; p < K_PLANE_DIST_CHUNK; p++) {
+    for (p = 0; p < DIST_CHUNK; p++) {
         int32_t e = n[0][0] * b->x[p] + n[0][1] * b->y[p] + n[0][2] * b->z[p] + dq[0];
         b->e[p] = e;
         b->mag[p] = e < 0 ? (uint32_t)0 - (uint32_t)e : (uint32_t)e;
@@ -57,7 +59,7 @@ static void chunk_nearest(dist_chunk_t *b, const int32_t (*n)[3], const int32_t 
     }
     for (i = 1; i < n_planes; i++) {
         int32_t nx = n[i][0], ny = n[i][1], nz = n[i][2], d = dq[i];
-        for (p = 0; p < K_PLANE_DIST_CHUNK; p++) {
+        for (p = 0; p < DIST_CHUNK; p++) {
             int32_t e = nx * b->x[p] + ny * b->y[p] + nz * b->z[p] + d;
             uint32_t mag = e < 0 ? (uint32_t)0 - (uint32_t)e : (uint32_t)e;
             int take = mag < b->mag[p];          /* strict: ties keep the lower index */
@@ -66,7 +68,7 @@ static void chunk_nearest(dist_chunk_t *b, const int32_t (*n)[3], const int32_t 
             b->idx[p] = take ? (uint8_t)i : b->idx[p];
         }
     }
-    for (p = 0; p < K_PLANE_DIST_CHUNK; p++)     /* |e| < 2.01e9: the bounded domain */
+    for (p = 0; p < DIST_CHUNK; p++)     /* |e| < 2.01e9: the bounded domain */
         b->d[p] = lrv_sat_s32_to_s16(lrv_rshift_round_s32_bounded(b->e[p], 14));
 }
 
@@ -79,15 +81,15 @@ lrv_status_t k_plane_dist_s16(const k_plane_dist_params_t *p, const int16_t *xyz
     lrv_status_t st = check_args(p, xyz_mm, n_points, dist_mm, plane_idx, n, dq);
     if (st != LRV_OK)
         return st;
-    for (start = 0; start < n_points; start += K_PLANE_DIST_CHUNK) {
+    for (start = 0; start < n_points; start += DIST_CHUNK) {
         const int16_t *q = xyz_mm + 3 * (size_t)start;
-        int nb = n_points - start < K_PLANE_DIST_CHUNK ? (int)(n_points - start) : K_PLANE_DIST_CHUNK, k;
+        int nb = n_points - start < DIST_CHUNK ? (int)(n_points - start) : DIST_CHUNK, k;
         for (k = 0; k < nb; k++) {
             b.x[k] = q[3 * k];
             b.y[k] = q[3 * k + 1];
             b.z[k] = q[3 * k + 2];
         }
-        for (; k < K_PLANE_DIST_CHUNK; k++)
+        for (; k < DIST_CHUNK; k++)
             b.x[k] = b.y[k] = b.z[k] = 0;
         chunk_nearest(&b, (const int32_t (*)[3])n, dq, p->n_planes);
         memcpy(dist_mm + start, b.d, (size_t)nb * sizeof b.d[0]);

@@ -16,9 +16,10 @@
  * 0.5 mm (offset) + |p| * 0.5 * sqrt(3) / 16384 (normal) + 0.5 mm (output
  * rounding): under 4 mm anywhere in the int16 cube, 1.8 mm within 15 m.
  *
- * Method: chunks of K_PLANE_DIST_CHUNK points, planes outer and points
- * inner, branch-free loops of a fixed trip count (the compiler may
- * vectorise them).  Stack: under 4 KiB (the chunk's buffers).
+ * Method: chunks of points, planes outer and points inner, branch-free
+ * loops of a fixed trip count (the compiler may vectorise them); the chunk's
+ * buffers are on the stack, within lrv's 4096-byte limit per function
+ * (docs/tuning/plane_dist.md).
  */
 #ifndef K_PLANE_DIST_S16_H
 #define K_PLANE_DIST_S16_H
@@ -29,7 +30,6 @@
 #include "lrv_status.h"
 
 #define K_PLANE_DIST_MAX_PLANES 8
-#define K_PLANE_DIST_CHUNK 128         /* points per chunk of the kernel's loops */
 
 /* The planes to measure against (caller-owned, read only during the call). */
 typedef struct {

@@ -4,6 +4,8 @@
 
 #include <stddef.h>
 
+#define INLIER_BLOCK 512      /* points per selection block: uint16_t indices */
+
 /* Adds the points of b[idx[0..k-1]] to m. */
 static void add_moments(k_moments3_t *m, const int16_t *b, const uint16_t *idx, int k)
 {
@@ -22,7 +24,7 @@ lrv_status_t k_plane_inliers_s16(const k_plane_inliers_params_t *p, const int16_
 {
     k_moments3_t m;
     int16_t nq[3];
-    uint16_t idx[K_PLANE_INLIERS_BLOCK];
+    uint16_t idx[INLIER_BLOCK];
     int32_t d_mm, dq, nx, ny, nz, start;
     uint32_t thr;
     lrv_status_t st;
@@ -39,9 +41,9 @@ lrv_status_t k_plane_inliers_s16(const k_plane_inliers_params_t *p, const int16_
     dq = d_mm * 16384;                      /* |dq| <= 2^30 */
     thr = (uint32_t)p->thresh_mm * 16384u;  /* <= 2^30 */
     m = *acc;
-    for (start = 0; start < n_points; start += K_PLANE_INLIERS_BLOCK) {
+    for (start = 0; start < n_points; start += INLIER_BLOCK) {
         const int16_t *b = xyz_mm + 3 * (size_t)start;
-        int nb = n_points - start < K_PLANE_INLIERS_BLOCK ? (int)(n_points - start) : K_PLANE_INLIERS_BLOCK;
+        int nb = n_points - start < INLIER_BLOCK ? (int)(n_points - start) : INLIER_BLOCK;
         int q, k = 0;
         /* branch-free selection: |dist| <= thr  <=>  dist + thr in [0, 2 thr],
          * tested in uint32_t (dist in Q14 mm, |dist| < 2.01e9: a dist below

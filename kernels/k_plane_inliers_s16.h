@@ -10,8 +10,8 @@
  * the distance itself.  The inliers' count, coordinate sums and product sums
  * are added to a k_moments3_t in int64_t, exactly (k_plane.h: no overflow
  * before 2^33 points, far beyond any int32_t n_points).  No rounding, no
- * saturation.  Method: blocks of K_PLANE_INLIERS_BLOCK points, a branch-free
- * selection pass then the sums over the selected.
+ * saturation.  Method: blocks of points, a branch-free selection pass into
+ * an index list on the stack, then the sums over the selected.
  */
 #ifndef K_PLANE_INLIERS_S16_H
 #define K_PLANE_INLIERS_S16_H
@@ -20,8 +20,6 @@
 
 #include "k_plane.h"
 #include "lrv_status.h"
-
-#define K_PLANE_INLIERS_BLOCK 512      /* points per selection block (1 KiB of stack) */
 
 typedef struct {
     k_plane_t plane;                   /* the plane (must have a fixed-point form) */

@@ -130,7 +130,8 @@ typedef struct {
     int ready;                                /* gp_init succeeded */
     k_hough_table_t table;
     k_hough_votes_t votes;
-    k_ctx_t vote_ctx;                         /* vote_scratch and the SIMD path, made in gp_init */
+    k_ctx_t vote_ctx;                         /* vote_scratch and the SIMD path, made in gp_init
+                                               * (points into this state: init a state in place) */
     _Alignas(K_HOUGH_VOTE_S16_BUFFER_ALIGN) uint8_t vote_scratch[K_HOUGH_VOTE_S16_BUFFER_SIZE];
     int16_t work_xyz[GP_MAX_POINTS * 3];      /* the points left after a removal, compacted */
     int16_t subset_xyz[GP_MAX_SUBSET * 3];    /* the voting subset */
