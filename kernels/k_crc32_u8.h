@@ -4,7 +4,7 @@
  * k_crc32_u8(0, "123456789", 9) == 0xCBF43926 and the result equals zlib's
  * crc32().  Chaining: pass the previous result as crc to continue a running
  * checksum over several buffers.  Table-driven, one byte per step; pure, no
- * state, the table is const.
+ * state, the table is const.  Notes: docs/tuning/crc32.md.
  */
 #ifndef K_CRC32_U8_H
 #define K_CRC32_U8_H

@@ -33,7 +33,8 @@
  * Error against exact geometry from the tables' quantization: Z to 0.5 mm,
  * kx, ky to 2^-17 (0.25 mm at 32 m), R to 2^-15 per entry (about 1 mm per
  * 32 m of the camera coordinate it multiplies), plus 0.5 mm of output
- * rounding (tests/test_points.c measures the bound against the float twin).
+ * rounding (tests/test_points.c checks it against the float twin; notes:
+ * docs/tuning/disp_to_points.md).
  *
  * Output: points in raster order; xyz_mm interleaved x, y, z per point,
  * pixel_idx[i] = v * dims.w + u.  If more than max_points pixels qualify,

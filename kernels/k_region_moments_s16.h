@@ -18,6 +18,7 @@
  * -32768 itself reaches the bound), var to int32 (never reached).  An empty
  * region gets count 0, mean 0, var 0.  region_w * region_h <= 65535 so the
  * count fits uint16.  Pure, no allocation, loops bounded by the image.
+ * Notes: docs/tuning/region_moments.md.
  */
 #ifndef K_REGION_MOMENTS_S16_H
 #define K_REGION_MOMENTS_S16_H

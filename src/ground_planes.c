@@ -10,9 +10,9 @@
 #include "k_plane_refit.h"
 
 #define GP_SEED_ZERO_SUBST 0x9e3779b9u
+#define GP_REMOVE_CHUNK 1024        /* points per k_plane_dist_s16 call in the removal */
 
 _Static_assert(sizeof(gp_state_t) <= 1887436, "gp_state_t: at most the 1.8 MiB ground_planes.h quotes");
-#define GP_REMOVE_CHUNK 1024        /* points per k_plane_dist_s16 call in the removal */
 
 static uint32_t xorshift32(uint32_t *s)
 {
