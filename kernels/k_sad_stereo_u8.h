@@ -7,8 +7,9 @@
  *        s = (I[y-1][x+1] - I[y-1][x-1]) + 2 (I[y][x+1] - I[y][x-1])
  *            + (I[y+1][x+1] - I[y+1][x-1]),
  *      rows outside the image reflected (row -1 is row 1, row H is row
- *      H-2, as StereoBM does), s = 0 on columns 0 and W-1; clipped to [-cap, cap] and stored as u8 s + cap in
- *      [0, 2 cap] (cap = prefilter_cap, 1..63).
+ *      H-2, as StereoBM does), s = 0 on columns 0 and W-1; clipped to
+ *      [-cap, cap] and stored as u8 s + cap in [0, 2 cap] (cap =
+ *      prefilter_cap, 1..63).  s needs 11 bits (|s| <= 4 * 255): int, exact.
  *   2. Cost.  SAD(x, d) = sum over the block x block window centred on (x, y)
  *      of |PL(x+i, y+j) - PR(x+i-d, y+j)|, for d = 0 .. num_disp-1.
  *      Accumulator: u16.  The largest SAD is block^2 * 2 cap
@@ -38,49 +39,58 @@
  *      c0 = SAD(d*-1), c1 = SAD(d*), c2 = SAD(d*+1) has its vertex at
  *      d* + (c0 - c2) / (2 (c0 + c2 - 2 c1)); the offset, which is in
  *      [-1/2, 1/2] since c1 is the least, is rounded to 1/16 px to nearest
- *      with ties away from zero (lrv_fixed.h's rule), in integer arithmetic:
- *      q = (2 |n| + m) / (2 m) with n = 16 (c0 - c2), m = 2 (c0 + c2 - 2 c1),
- *      sign of n; m = 0 (a flat minimum) gives offset 0.  At d* = 0 and
- *      d* = num_disp-1 there is no refinement.
- *
+ *      with ties away from zero (lrv_fixed.h's rule): q = sign(c0 - c2)
+ *      round(8 |c0 - c2| / b) with b = c0 + c2 - 2 c1 > 0 (int32: b <=
+ *      2 * 55566), by lrv_udiv_round_u64; b = 0 (a flat minimum) gives
+ *      offset 0.  At d* = 0 and d* = num_disp-1 there is no refinement.
  *   8. Speckle filter (speckle_size > 0): k_speckle_s16 with max_size =
  *      speckle_size, max_diff_q11_4 = speckle_diff_q11_4 on the finished map
- *      (cv::filterSpeckles' definition, 4-connected blobs), run once by the
- *      driver after any path, so every path stays bit-identical.
+ *      (cv::filterSpeckles' definition, 4-connected blobs), run once after
+ *      any path, so every path stays bit-identical.
  *
  * Output: disp_q11_4[y*W + x] = 16 d* + q (disparity x 16, 0 .. 16 num_disp
- * - 8), or K_DISP_INVALID.  Invalid where any check fails and on the
- * borders: rows y < block/2 and y >= H - block/2 (the window does not fit),
- * columns x < num_disp - 1 + block/2 (not the full search range: the right
- * window at d = num_disp-1 would leave the image) and x >= W - block/2.
- * These are exactly cv::StereoBM's (OpenCV 4) valid-disparity borders.
- * The "computed range" of the left-right check is the same rectangle.
+ * - 8), or K_DISP_INVALID (k_speckle_s16.h).  Invalid where any check fails
+ * and on the borders: rows y < block/2 and y >= H - block/2 (the window
+ * does not fit), columns x < num_disp - 1 + block/2 (not the full search
+ * range: the right window at d = num_disp-1 would leave the image) and
+ * x >= W - block/2.  These are exactly cv::StereoBM's (OpenCV 4)
+ * valid-disparity borders.  The "computed range" of the left-right check is
+ * the same rectangle.
  *
- * Scratch: caller-owned, K_SAD_STEREO_U8_BUFFER_SIZE(w, h, nd, blk) bytes (what
- * k_sad_stereo_u8_get_buffer_size returns when the speckle filter is on; with
- * speckle_size 0 it returns, and the kernel needs, only the matching part);
- * no alignment needed.  Matching: block + 1 prefiltered rows of each image
- * (a ring: the images are never prefiltered whole), the column sums
- * ((W - nd + 2) x nd u16), one row of window sums (W x nd u16) and a few
- * rows of W: for 512x384, 64 disparities, block 9: 139584 bytes; 160x120,
- * 32, 9: 25408 bytes.  The speckle filter then reuses the same bytes
- * (K_SPECKLE_S16_BUFFER_SIZE(w, h): 212996 for 512x384, 35588 for 160x120),
- * so the total is the larger of the two: 212996 and 35588 bytes.
+ * Scratch (ctx->buf, ctx->size): caller-owned, any alignment (the kernel
+ * aligns its rows to 64 bytes inside it), at least
+ * k_sad_stereo_u8_get_buffer_size(p, dims) bytes; K_SAD_STEREO_U8_BUFFER_SIZE
+ * is that with the speckle filter on, for static arrays.  Matching: block +
+ * 1 prefiltered rows of each image (a ring: the images are never
+ * prefiltered whole), the column sums ((W - nd + 2) x nd u16), one row of
+ * window sums (W x nd u16) and a few rows of W: 139584 bytes for 512x384,
+ * 64 disparities, block 9; 25408 bytes for 160x120, 32, 9.  The speckle
+ * filter then reuses the same bytes (K_SPECKLE_S16_BUFFER_SIZE: 212996 and
+ * 35588 bytes for those sizes), so the total is the larger of the two:
+ * 212996 and 35588 bytes.  Its contents afterwards are unspecified.
  *
- * Speed: on x86 (x86-64, and i686 built with SSE2) the prefilter, the cost
- * sweep and the per-pixel minimum search run with AVX2 when the CPU has it
- * (runtime check), SSE2 otherwise; aarch64 with NEON; elsewhere portable C.
- * Every path is bit-identical to the portable C one (tests/test_sad_stereo.c).
+ * Paths (K_SAD_STEREO_U8_PATHS): the prefilter, the cost sweep and the
+ * per-pixel minimum search have SSE2 and AVX2 twins on x86 (x86-64, and
+ * i686 built with SSE2) and a NEON twin on aarch64.  The kernel runs its
+ * best path not above ctx->path (AVX2 > SSE2 > portable on x86, NEON >
+ * portable on aarch64; a path of another architecture runs the portable C),
+ * chosen by a switch per call: no CPU query.  Every path is bit-identical to
+ * the portable C (tests/test_sad_stereo_paths.c).
  *
- * Errors (disp_q11_4 is not written): LRV_ERR_ARG for a NULL pointer;
- * LRV_ERR_RANGE for num_disp outside 16..128 or not a multiple of 16, block
- * even or outside 5..21, prefilter_cap outside 1..63, texture_threshold
- * outside 0..65535, uniqueness_pct > 1000, lr_max_diff >= num_disp,
- * speckle_size outside 0..K_SPECKLE_MAX_SIZE or speckle_diff_q11_4 outside
- * 0..65535;
- * LRV_ERR_SIZE when width <= num_disp + block, height <= block, either is
- * above K_SAD_STEREO_MAX_DIM, or scratch_bytes is too small.  left, right,
- * scratch and disp_q11_4 must not overlap.  Pure: no state, no I/O, no heap.
+ * Errors (disp_q11_4 is not written), in this order: LRV_ERR_ARG for a NULL
+ * ctx, params, image, map or ctx->buf; LRV_ERR_SIZE for a width or height
+ * outside 1..K_SAD_STEREO_MAX_DIM; LRV_ERR_ARG when the map overlaps an
+ * image or the scratch overlaps an image or the map; with valid parameters,
+ * LRV_ERR_SIZE for width <= num_disp + block, height <= block or ctx->size
+ * below k_sad_stereo_u8_get_buffer_size; LRV_ERR_RANGE for ctx->path
+ * outside lrv_path_t, num_disp outside 16..128 or not a multiple of 16,
+ * block even or outside 5..21, prefilter_cap outside 1..63,
+ * texture_threshold outside 0..65535, uniqueness_pct > 1000, lr_max_diff
+ * >= num_disp, speckle_size outside 0..K_SPECKLE_MAX_SIZE or
+ * speckle_diff_q11_4 outside 0..65535.  left and right may be the same
+ * image.  Pure: no state, no I/O, no heap.
+ *
+ * How the defaults below were chosen: docs/tuning/sad_stereo.md.
  */
 #ifndef K_SAD_STEREO_U8_H
 #define K_SAD_STEREO_U8_H
@@ -89,10 +99,9 @@
 #include <stdint.h>
 
 #include "k_speckle_s16.h"
-#include "lrv_status.h"
+#include "lrv_kernel.h"
 
 #define K_DISP_FRAC_BITS 4                 /* disp_q11_4: disparity * 16 */
-#define K_DISP_INVALID   ((int16_t)-16)    /* any negative value means invalid */
 
 #define K_SAD_STEREO_MAX_DIM 4096          /* width and height limit */
 
@@ -100,43 +109,19 @@ typedef struct {
     int num_disp;          /* disparities searched 0..num_disp-1; 16..128, multiple of 16 */
     int block;             /* odd SAD window side, 5..21 */
     int prefilter_cap;     /* x-Sobel prefilter clipped to +-cap, 1..63 (StereoBM: 31) */
-    int texture_threshold; /* min sum over the window of |prefiltered left|, else invalid */
-    int uniqueness_pct;    /* best SAD * (100 + pct) must be < second best outside d-1..d+1; <0 off */
-    int lr_max_diff;       /* left-right check tolerance, pixels; < 0 disables */
+    int texture_threshold; /* min sum over the window of |prefiltered left|, else invalid; 0..65535 */
+    int uniqueness_pct;    /* best SAD * (100 + pct) must be < second best outside d-1..d+1; <0 off; <= 1000 */
+    int lr_max_diff;       /* left-right check tolerance, pixels, < num_disp; < 0 disables */
     int speckle_size;      /* step 8: blobs of at most this many pixels invalidated; 0 off, 0..K_SPECKLE_MAX_SIZE */
-    int speckle_diff_q11_4;   /* step 8: neighbours within this (Q12.4, 0..65535) are one blob */
+    int speckle_diff_q11_4;   /* step 8: neighbours within this (0..65535) are one blob */
 } k_sad_stereo_params_t;
 
-/* Defaults chosen on simulator frames with ground truth, never on the
- * Middlebury test pairs.  Tuning set: the views lrv-simcheck samples (every
- * biome, its three courses, four frames 30 m apart, both eyes) for world
- * seeds 1001 and 7, at 512x384 with 64 disparities and 160x120 with 32;
- * ground truth f*B/Z.  Rule: the issue's acceptance applied to the
- * simulator - of texture thresholds {10, 100} and uniqueness ratios 4..12 %
- * (lr_max_diff 1), the pair with the largest smaller-of-the-two-resolutions
- * density gain over cv::StereoBM (block 9, OpenCV's defaults) whose bad-2
- * is no worse than StereoBM's at both resolutions.  Result: texture 100,
- * uniqueness 7 % (each seed alone gives the same).  On that set: 512x384
- * density 80.22% / bad-1 1.33% / bad-2 0.536% against StereoBM's 79.54% /
- * 1.26% / 0.546%; 160x120 62.48% / 0.354% / 0.120% against 62.33% / 0.375% /
- * 0.137%.  The texture threshold 100 (a mean |x-Sobel| of 1.2 over a 9x9
- * window) rejects the sky's sensor noise that StereoBM's 10 lets through. */
+/* Texture threshold and uniqueness ratio chosen on simulator frames with
+ * ground truth (never on the Middlebury pairs). */
 #define K_SAD_STEREO_TEXTURE_DEFAULT    100
 #define K_SAD_STEREO_UNIQUENESS_DEFAULT 7
-/* Speckle filter defaults, chosen on the same simulator set after the
- * matching's defaults were fixed.  Grid: sizes 0..400 px, tolerances 8..32
- * (Q12.4) at both resolutions; rule: of the sizes 50..200 px at 512x384
- * (OpenCV's usual range; larger blobs would start to be real objects, which
- * the pixel scores cannot see, and the bad-2 gain flattens: 100 -> 200 px
- * gains 0.007 points, 200 -> 400 px 0.002) and tolerances of 1..2 px, the
- * one with the least bad-2 whose density stays at least StereoBM's at both
- * resolutions and for each seed alone.  Result: 200 px, 1 px (16); the
- * 160x120 loop (num_disp 32) gets the size scaled by the pixel count,
- * 200 * 19200 / 196608 = 19.5 -> 20 px, same tolerance.  On that set:
- * 512x384 density 79.92% / bad-1 1.07% / bad-2 0.313% (speckle off: 80.22%
- * / 1.33% / 0.536%; StereoBM 79.54% / 1.26% / 0.546%); 160x120 62.45% /
- * 0.312% / 0.081% (off: 62.48% / 0.354% / 0.120%; StereoBM 62.33% / 0.375%
- * / 0.137%).  Sizes are by num_disp: >= 64 -> 200, below -> 20. */
+/* Speckle filter: 200 px at num_disp >= 64 (512x384), 20 px below (160x120:
+ * scaled by the pixel count), tolerance 1 px (16 in disp_q11_4). */
 #define K_SAD_STEREO__SPK_HI 200
 #define K_SAD_STEREO__SPK_LO 20
 #define K_SAD_STEREO__SPK_DIFF 16
@@ -146,9 +131,10 @@ typedef struct {
     { (nd), (blk), 31, K_SAD_STEREO_TEXTURE_DEFAULT, K_SAD_STEREO_UNIQUENESS_DEFAULT, 1, \
       K_SAD_STEREO_SPECKLE_SIZE_DEFAULT(nd), K_SAD_STEREO_SPECKLE_DIFF_DEFAULT }
 
-/* Scratch bytes for width w, height h, nd disparities and block blk, the
- * speckle filter on or off; valid arguments only.  A constant
- * expression, usable for static arrays. */
+/* Scratch bytes for width w, height h, nd disparities and block blk with the
+ * speckle filter on (enough with it off too); valid arguments only.  A
+ * constant expression, usable for static arrays.  __MATCH_BYTES is the
+ * matching's part alone (what the kernel needs with speckle_size 0). */
 #define K_SAD_STEREO__AL(n) ((((size_t)(n)) + 63u) / 64u * 64u)
 #define K_SAD_STEREO__MATCH_BYTES(w, nd, blk)                              \
     ((size_t)64u                                                       \
@@ -163,88 +149,31 @@ typedef struct {
 #define K_SAD_STEREO_U8_BUFFER_SIZE(w, h, nd, blk) \
     K_SAD_STEREO__MAX(K_SAD_STEREO__MATCH_BYTES(w, nd, blk), K_SPECKLE_S16_BUFFER_SIZE(w, h))
 
-size_t k_sad_stereo_u8_get_buffer_size(const k_sad_stereo_params_t *p, int width, int height);
+/* The paths compiled into this build (lrv_simd.h's LRV_PATH_BIT mask). */
+#define K_SAD_STEREO_U8_PATHS                                                                    \
+    (LRV_PATH_BIT(LRV_PATH_PORTABLE) |                                                           \
+     (LRV_BUILD_X86 ? LRV_PATH_BIT(LRV_PATH_SSE2) | LRV_PATH_BIT(LRV_PATH_AVX2) : 0u) |          \
+     (LRV_BUILD_NEON ? LRV_PATH_BIT(LRV_PATH_NEON) : 0u))
 
-lrv_status_t k_sad_stereo_u8(const k_sad_stereo_params_t *p, int width, int height,
-                             const uint8_t *left, const uint8_t *right,
-                             void *scratch, size_t scratch_bytes,
-                             int16_t *disp_q11_4);
+/* The scratch bytes k_sad_stereo_u8 (and _ref) needs for p and dims: the
+ * matching's, or with speckle_size > 0 the larger of it and the speckle
+ * filter's.  0 for a NULL p, a parameter out of its range or a size out of
+ * bounds (the kernel's LRV_ERR_SIZE and LRV_ERR_RANGE cases). */
+size_t k_sad_stereo_u8_get_buffer_size(const k_sad_stereo_params_t *p, k_dims_t dims);
+
+/* Matches left against right (dims.w x dims.h grey, packed rows) and writes
+ * the whole left-view map disp_q11_4 (dims.w x dims.h), steps 1-8 above. */
+lrv_status_t k_sad_stereo_u8(const k_ctx_t *ctx, const k_sad_stereo_params_t *p, k_dims_t dims,
+                             const uint8_t *left, const uint8_t *right, int16_t *disp_q11_4);
 
 /* Float twin: the same definition computed directly (every window summed
- * in float, no running sums, no SIMD); slow, for tests.  Its output equals
- * the kernel's exactly (all intermediate values are integers below 2^24,
- * exact in float, and the sub-pixel offset is rounded from a double
- * quotient whose ties are exact).  Same arguments; the scratch is used
- * only by step 8 (the same k_speckle_s16 call: blobs are integer data). */
-lrv_status_t k_sad_stereo_u8_ref(const k_sad_stereo_params_t *p, int width, int height,
-                                 const uint8_t *left, const uint8_t *right,
-                                 void *scratch, size_t scratch_bytes,
-                                 int16_t *disp_q11_4);
-
-/* ---- internal: the SIMD paths, for k_sad_stereo_u8*.c and the tests ------ */
-
-typedef enum {
-    K_SAD_STEREO_PATH_AUTO = 0,       /* the fastest available (what k_sad_stereo_u8 uses) */
-    K_SAD_STEREO_PATH_PORTABLE,
-    K_SAD_STEREO_PATH_SSE2,
-    K_SAD_STEREO_PATH_AVX2,
-    K_SAD_STEREO_PATH_NEON,
-    K_SAD_STEREO_PATH_COUNT
-} k_sad_stereo_path_t;
-
-/* 1 if this build and CPU can run the path. */
-int k_sad_stereo_path_available(k_sad_stereo_path_t path);
-/* Which path AUTO resolves to here. */
-k_sad_stereo_path_t k_sad_stereo_path_auto(void);
-/* k_sad_stereo_u8 on a chosen path; LRV_ERR_STATE if it is not available. */
-lrv_status_t k_sad_stereo_u8_path(k_sad_stereo_path_t path, const k_sad_stereo_params_t *p,
-                                  int width, int height, const uint8_t *left, const uint8_t *right,
-                                  void *scratch, size_t scratch_bytes, int16_t *disp_q11_4);
-
-/* One row of the cost sweep.  Column sums of x live at
- * col + (x - (nd - 2)) * nd for x in nd-2 .. w-1 (column nd-2 is all zero);
- * each column x in nd-1 .. w-1 gets |l_in[x] - r_in[w-1-x+d]| added and
- * |l_out[x] - r_out[w-1-x+d]| subtracted (r_* are prefiltered right rows
- * stored reversed, so d runs forward in memory), and texcol[x] gets
- * |l_in[x] - cap| - |l_out[x] - cap|.  With sad == NULL that is all.
- * Otherwise the window sums of x in x0..x1 go to sad + (x - x0) * nd, the
- * window texture to tex[x], and the right view's least cost of xr in
- * x0-nd .. x1 to rmin[xr], through rm (nd + 16 lanes: 16 lanes of 0xffff,
- * then the running minima of xr = x - d at lane 16 + d).  All buffers
- * 32-byte aligned, rows readable 64 bytes past w. */
-typedef struct {
-    int nd, r, w, x0, x1, cap;
-    const uint8_t *l_in, *l_out, *r_in, *r_out;
-    uint16_t *col, *sad, *rm, *rmin, *texcol, *tex;
-} k_sad_stereo_sweep_t;
-
-/* One row of the choice: for x in x0..x1, dsel[x] = the best disparity, or
- * -1 if tex[x] < tex_thr or the uniqueness test fails (uniq_pct < 0: off). */
-typedef struct {
-    int nd, x0, x1, tex_thr, uniq_pct;
-    const uint16_t *sad, *tex;
-    int16_t *dsel;
-} k_sad_stereo_select_t;
-
-/* One row of the prefilter (see the top of this file) from the grey rows
- * above, at and below it: out[x], or out[w-1-x] if reversed. */
-typedef struct {
-    int w, cap, reversed;
-    const uint8_t *above, *row, *below;
-    uint8_t *out;
-} k_sad_stereo_prefilter_t;
-
-void k_sad_stereo_sweep_portable(const k_sad_stereo_sweep_t *a);
-void k_sad_stereo_select_portable(const k_sad_stereo_select_t *a);
-void k_sad_stereo_prefilter_portable(const k_sad_stereo_prefilter_t *a);
-void k_sad_stereo_sweep_sse2(const k_sad_stereo_sweep_t *a);
-void k_sad_stereo_select_sse2(const k_sad_stereo_select_t *a);
-void k_sad_stereo_prefilter_sse2(const k_sad_stereo_prefilter_t *a);
-void k_sad_stereo_sweep_avx2(const k_sad_stereo_sweep_t *a);
-void k_sad_stereo_select_avx2(const k_sad_stereo_select_t *a);
-void k_sad_stereo_prefilter_avx2(const k_sad_stereo_prefilter_t *a);
-void k_sad_stereo_sweep_neon(const k_sad_stereo_sweep_t *a);
-void k_sad_stereo_select_neon(const k_sad_stereo_select_t *a);
-void k_sad_stereo_prefilter_neon(const k_sad_stereo_prefilter_t *a);
+ * in float, no running sums, no SIMD; ctx->path is not used); slow, for
+ * tests.  Its output equals the kernel's exactly (all intermediate values
+ * are integers below 2^24, exact in float, and the sub-pixel offset is
+ * rounded from a double quotient whose ties are exact).  The same
+ * arguments, scratch size and errors; the scratch is used only by step 8
+ * (the same k_speckle_s16 call: blobs are integer data). */
+lrv_status_t k_sad_stereo_u8_ref(const k_ctx_t *ctx, const k_sad_stereo_params_t *p, k_dims_t dims,
+                                 const uint8_t *left, const uint8_t *right, int16_t *disp_q11_4);
 
 #endif

@@ -1,12 +1,13 @@
-/* k_sad_stereo_u8_avx2.c - the AVX2 path of k_sad_stereo_u8's inner loops
- * (see k_sad_stereo_u8.h): 16 disparities per 256-bit register, u16 lanes,
- * the same modulo-2^16 sums as the portable C, so bit-identical.  The sweep
- * and the choice are compiled once per register count nd / 16 (1..8), so
- * the window sums and the right view's minima of a column stay in
- * registers.  Compiled for x86 only, with target("avx2"); chosen at run time
- * by __builtin_cpu_supports("avx2").  Elsewhere the entry points fall back
- * to the portable C (never called: the path is reported unavailable). */
-#include "k_sad_stereo_u8.h"
+/* k_sad_stereo_u8_avx2.c - the AVX2 path of k_sad_stereo_u8's prefilter,
+ * cost sweep and choice (k_sad_stereo_u8_internal.h): 16 disparities per
+ * 256-bit register, u16 lanes, the same modulo-2^16 sums as the portable
+ * C, so bit-identical.  The sweep and the choice are compiled once per
+ * register count nd / 16 (1..8), so the window sums and the right view's
+ * minima of a column stay in registers.  Built for x86 only, each function
+ * with target("avx2"); the dispatcher runs it for ctx->path ==
+ * LRV_PATH_AVX2, which k_ctx_init / k_ctx_set_path give only on a CPU with
+ * AVX2. */
+#include "k_sad_stereo_u8_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_X86
@@ -30,11 +31,6 @@ INL __m256i absdiff16(__m256i lv, const uint8_t *r)
 INL __m256i shift_up1(__m256i v, __m256i below)
 {
     return _mm256_alignr_epi8(v, _mm256_permute2x128_si256(v, below, 0x03), 14);
-}
-
-INL int tex_of(int v, int cap)
-{
-    return v > cap ? v - cap : cap - v;
 }
 
 /* ---- prefilter ----------------------------------------------------------- */
@@ -62,11 +58,7 @@ TGT void k_sad_stereo_prefilter_avx2(const k_sad_stereo_prefilter_t *a)
         else
             _mm_storeu_si128((__m128i *)(void *)(a->out + x), b);
     }
-    for (; x < w - 1; x++) {
-        int s = (u[x + 1] - u[x - 1]) + 2 * (m[x + 1] - m[x - 1]) + (v[x + 1] - v[x - 1]);
-        s = s < -cap ? -cap : s > cap ? cap : s;
-        a->out[a->reversed ? w - 1 - x : x] = (uint8_t)(s + cap);
-    }
+    k_sad_stereo_prefilter_tail(a, x);
 }
 
 /* ---- sweep ----------------------------------------------------------------- */
@@ -79,7 +71,8 @@ INL void col_update(const k_sad_stereo_sweep_t *a, int x, uint16_t *c)
     int j;
     for (j = 0; j < a->nd; j += 16)
         ST(c + j, _mm256_sub_epi16(_mm256_add_epi16(LD(c + j), absdiff16(li, ri + j)), absdiff16(lo, ro + j)));
-    a->texcol[x] = (uint16_t)(a->texcol[x] + tex_of(li8, a->cap) - tex_of(lo8, a->cap));
+    a->texcol[x] = (uint16_t)(a->texcol[x] + k_sad_stereo_tex_of(li8, a->cap) -
+                              k_sad_stereo_tex_of(lo8, a->cap));
 }
 
 INL void sweep_nb(const k_sad_stereo_sweep_t *a, const int nb)
@@ -119,7 +112,7 @@ INL void sweep_nb(const k_sad_stereo_sweep_t *a, const int nb)
             S[j] = _mm256_sub_epi16(_mm256_add_epi16(S[j], c), LD(cout + 16 * j));
             ST(s + 16 * j, S[j]);
         }
-        tc = (uint16_t)(a->texcol[xc] + tex_of(li8, cap) - tex_of(lo8, cap));
+        tc = (uint16_t)(a->texcol[xc] + k_sad_stereo_tex_of(li8, cap) - k_sad_stereo_tex_of(lo8, cap));
         a->texcol[xc] = tc;
         t += tc;
         a->tex[x] = (uint16_t)t;

@@ -1,20 +1,16 @@
-/* k_sad_stereo_u8_neon.c - the NEON path of k_sad_stereo_u8's two inner
- * loops (see k_sad_stereo_u8.h) for aarch64: 16 disparities per step as two
- * registers of 8 u16 lanes, byte absolute differences widened on the add;
- * the same modulo-2^16 sums as the portable C, so bit-identical.
- * Elsewhere the entry points fall back to the portable C (never called). */
-#include "k_sad_stereo_u8.h"
+/* k_sad_stereo_u8_neon.c - the NEON path of k_sad_stereo_u8's prefilter,
+ * cost sweep and choice (k_sad_stereo_u8_internal.h) for aarch64: 16
+ * disparities per step as two registers of 8 u16 lanes, byte absolute
+ * differences widened on the add; the same modulo-2^16 sums as the
+ * portable C, so bit-identical.  Built for aarch64 only; the dispatcher
+ * runs it for ctx->path == LRV_PATH_NEON. */
+#include "k_sad_stereo_u8_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_NEON
 #error "k_sad_stereo_u8_neon.c is built for aarch64 only (Makefile: FLIGHT_SRC)"
 #endif
 #include <arm_neon.h>
-
-static inline int tex_of(int v, int cap)
-{
-    return v > cap ? v - cap : cap - v;
-}
 
 static inline int16x8_t sobel8(uint8x8_t u1, uint8x8_t u0, uint8x8_t m1, uint8x8_t m0, uint8x8_t v1,
                                uint8x8_t v0, int16x8_t hi, int16x8_t lo)
@@ -49,11 +45,7 @@ void k_sad_stereo_prefilter_neon(const k_sad_stereo_prefilter_t *a)
             vst1q_u8(a->out + x, b);
         }
     }
-    for (; x < w - 1; x++) {
-        int s = (u[x + 1] - u[x - 1]) + 2 * (m[x + 1] - m[x - 1]) + (v[x + 1] - v[x - 1]);
-        s = s < -cap ? -cap : s > cap ? cap : s;
-        a->out[a->reversed ? w - 1 - x : x] = (uint8_t)(s + cap);
-    }
+    k_sad_stereo_prefilter_tail(a, x);
 }
 
 static inline void col_update(const k_sad_stereo_sweep_t *a, int x, uint16_t *c)
@@ -70,7 +62,8 @@ static inline void col_update(const k_sad_stereo_sweep_t *a, int x, uint16_t *c)
         vst1q_u16(c + j, c0);
         vst1q_u16(c + j + 8, c1);
     }
-    a->texcol[x] = (uint16_t)(a->texcol[x] + tex_of(li8, a->cap) - tex_of(lo8, a->cap));
+    a->texcol[x] = (uint16_t)(a->texcol[x] + k_sad_stereo_tex_of(li8, a->cap) -
+                              k_sad_stereo_tex_of(lo8, a->cap));
 }
 
 void k_sad_stereo_sweep_neon(const k_sad_stereo_sweep_t *a)
@@ -104,7 +97,7 @@ void k_sad_stereo_sweep_neon(const k_sad_stereo_sweep_t *a)
         const int xc = x + r, li8 = a->l_in[xc], lo8 = a->l_out[xc];
         const uint8x16_t li = vdupq_n_u8((uint8_t)li8), lo = vdupq_n_u8((uint8_t)lo8);
         const uint8_t *ri = a->r_in + (a->w - 1 - xc), *ro = a->r_out + (a->w - 1 - xc);
-        uint16_t tc = (uint16_t)(a->texcol[xc] + tex_of(li8, cap) - tex_of(lo8, cap));
+        uint16_t tc = (uint16_t)(a->texcol[xc] + k_sad_stereo_tex_of(li8, cap) - k_sad_stereo_tex_of(lo8, cap));
         a->texcol[xc] = tc;
         t += tc;
         a->tex[x] = (uint16_t)t;

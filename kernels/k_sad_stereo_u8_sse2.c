@@ -1,10 +1,11 @@
-/* k_sad_stereo_u8_sse2.c - the SSE2 path of k_sad_stereo_u8's inner loops
- * (see k_sad_stereo_u8.h): the x86-64 baseline, and i686 built with -msse2.
- * 16 disparities per step as two registers of 8 u16 lanes; the same
- * modulo-2^16 sums as the portable C, so bit-identical.  SSE2 has no
- * unsigned 16-bit minimum: min(a, b) = a - sat(a - b).  Elsewhere the entry
- * points fall back to the portable C (never called). */
-#include "k_sad_stereo_u8.h"
+/* k_sad_stereo_u8_sse2.c - the SSE2 path of k_sad_stereo_u8's prefilter,
+ * cost sweep and choice (k_sad_stereo_u8_internal.h): the x86-64 baseline,
+ * and i686 built with -msse2.  16 disparities per step as two registers of
+ * 8 u16 lanes; the same modulo-2^16 sums as the portable C, so
+ * bit-identical.  SSE2 has no unsigned 16-bit minimum: min(a, b) =
+ * a - sat(a - b).  Built for x86 only; the dispatcher runs it for
+ * ctx->path == LRV_PATH_SSE2. */
+#include "k_sad_stereo_u8_internal.h"
 
 #include "lrv_simd.h"
 #if !LRV_BUILD_X86
@@ -32,11 +33,6 @@ INL __m128i absdiff8(__m128i lv, const uint8_t *r)
 INL __m128i shift_up1(__m128i v, __m128i below)
 {
     return _mm_or_si128(_mm_slli_si128(v, 2), _mm_srli_si128(below, 14));
-}
-
-INL int tex_of(int v, int cap)
-{
-    return v > cap ? v - cap : cap - v;
 }
 
 /* ---- prefilter ----------------------------------------------------------- */
@@ -72,11 +68,7 @@ void k_sad_stereo_prefilter_sse2(const k_sad_stereo_prefilter_t *a)
             _mm_storeu_si128((__m128i *)(void *)(a->out + x), b);
         }
     }
-    for (; x < w - 1; x++) {
-        int s = (u[x + 1] - u[x - 1]) + 2 * (m[x + 1] - m[x - 1]) + (v[x + 1] - v[x - 1]);
-        s = s < -cap ? -cap : s > cap ? cap : s;
-        a->out[a->reversed ? w - 1 - x : x] = (uint8_t)(s + cap);
-    }
+    k_sad_stereo_prefilter_tail(a, x);
 }
 
 /* ---- sweep ----------------------------------------------------------------- */
@@ -103,7 +95,8 @@ INL void col_update(const k_sad_stereo_sweep_t *a, int x, uint16_t *c)
     int j;
     for (j = 0; j < a->nd; j += 16)
         add_diff(c + j, absdiff8(li, ri + j), absdiff8(lo, ro + j), &t0, &t1);
-    a->texcol[x] = (uint16_t)(a->texcol[x] + tex_of(li8, a->cap) - tex_of(lo8, a->cap));
+    a->texcol[x] = (uint16_t)(a->texcol[x] + k_sad_stereo_tex_of(li8, a->cap) -
+                              k_sad_stereo_tex_of(lo8, a->cap));
 }
 
 INL void sweep_nb(const k_sad_stereo_sweep_t *a, const int nb)
@@ -147,7 +140,7 @@ INL void sweep_nb(const k_sad_stereo_sweep_t *a, const int nb)
             ST(rm + 16 + j + 8, minu16(shift_up1(o_hi, o_lo), v_hi));
             ST(rm + 16 + j, minu16(shift_up1(o_lo, LD(rm + 8 + j)), v_lo));
         }
-        tc = (uint16_t)(a->texcol[xc] + tex_of(li8, cap) - tex_of(lo8, cap));
+        tc = (uint16_t)(a->texcol[xc] + k_sad_stereo_tex_of(li8, cap) - k_sad_stereo_tex_of(lo8, cap));
         a->texcol[xc] = tc;
         t += tc;
         a->tex[x] = (uint16_t)t;

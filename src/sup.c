@@ -100,8 +100,11 @@ lrv_status_t sup_init(sup_state_t *s, const sup_cfg_t *cfg)
     if (sup_cfg_check(cfg)) return LRV_ERR_RANGE;
     s->ready = 0;
     s->cfg = *cfg;
-    if (k_sad_stereo_u8_get_buffer_size(&cfg->stereo, cfg->cam.width, cfg->cam.height) > sizeof s->stereo_scratch)
+    const k_dims_t stereo_dims = { cfg->cam.width, cfg->cam.height };
+    if (k_sad_stereo_u8_get_buffer_size(&cfg->stereo, stereo_dims) > sizeof s->stereo_scratch)
         return LRV_ERR_SIZE;
+    if (k_ctx_init(&s->stereo_ctx, s->stereo_scratch, sizeof s->stereo_scratch) != LRV_OK)
+        return LRV_ERR_ARG;
     const sup_cam_t *c = &cfg->cam;
     lrv_status_t st = k_disp_to_points_params_init(&s->pts_params, c->width, c->height, c->fx, c->fy, c->cx, c->cy,
                                            c->baseline_m, c->R_body_cam, c->t_body_cam, cfg->max_range_m);
@@ -482,8 +485,8 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     lrv_status_t st = k_gray_u8(w, h, in->left_rgb, s->gray_l);
     if (st == LRV_OK) st = k_gray_u8(w, h, in->right_rgb, s->gray_r);
     if (st != LRV_OK) return st;
-    st = k_sad_stereo_u8(&s->cfg.stereo, w, h, s->gray_l, s->gray_r, s->stereo_scratch,
-                         sizeof s->stereo_scratch, s->disp);
+    const k_dims_t stereo_dims = { w, h };
+    st = k_sad_stereo_u8(&s->stereo_ctx, &s->cfg.stereo, stereo_dims, s->gray_l, s->gray_r, s->disp);
     if (st != LRV_OK) return st;
     int32_t nvalid = 0;
     for (int i = 0; i < w * h; i++) nvalid += s->disp[i] >= 0;

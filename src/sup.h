@@ -196,6 +196,7 @@ typedef struct {
     int64_t fx_q15_8, fy_q15_8, cx_q15_8, cy_q15_8;
     sup_taps_cache_t taps;
     uint8_t stereo_scratch[K_SAD_STEREO_U8_BUFFER_SIZE(SUP_MAX_W, SUP_MAX_H, SUP_MAX_DISP, SUP_MAX_BLOCK)];
+    k_ctx_t stereo_ctx;                     /* over stereo_scratch, path chosen in sup_init */
 } sup_state_t;
 
 /* Validates cfg (LRV_ERR_ARG / LRV_ERR_RANGE naming nothing but the status;

@@ -22,6 +22,7 @@
 
 static int16_t orig[MAX_N], m[MAX_N], cvm[MAX_N];
 static uint8_t scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H)];
+static k_ctx_t ctx;                        /* over scratch, made by setup() */
 
 #define SPECKLE_GOLDEN_REMOVED 7189
 #define SPECKLE_GOLDEN_HASH 0x802f7a1du
@@ -33,12 +34,13 @@ static uint8_t scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H)];
 static int compare(int w, int h, int max_size, int max_diff)
 {
     k_speckle_params_t p;
+    const k_dims_t d = { w, h };
     int i, n = w * h, removed = 0;
     p.max_size = max_size;
     p.max_diff_q11_4 = max_diff;
     memcpy(m, orig, sizeof m[0] * (size_t)n);
     memcpy(cvm, orig, sizeof m[0] * (size_t)n);
-    assert_int_equal(k_speckle_s16(&p, w, h, m, scratch, sizeof scratch), LRV_OK);
+    assert_int_equal(k_speckle_s16(&ctx, &p, d, m), LRV_OK);
     assert_int_equal(lrv_cv_filter_speckles_s16(cvm, w, h, K_DISP_INVALID, max_size, max_diff), LRV_OK);
     assert_memory_equal(m, cvm, sizeof m[0] * (size_t)n);
     for (i = 0; i < n; i++)
@@ -105,6 +107,12 @@ static void test_host_speckle_shim_args(void **state)
     assert_int_equal(lrv_cv_filter_speckles_s16(m, 0, 4, -16, 10, 16), LRV_ERR_ARG);
 }
 
+static int setup(void **state)
+{
+    (void)state;
+    return k_ctx_init(&ctx, scratch, sizeof scratch) == LRV_OK ? 0 : -1;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -113,5 +121,5 @@ int main(void)
         cmocka_unit_test(test_host_speckle_extremes),
         cmocka_unit_test(test_host_speckle_shim_args),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -32,6 +32,7 @@ static uint8_t gl[N], gr[N], cvg[N];
 static int16_t lrv_out[N], bm_out[N];
 static uint16_t disp16[N];
 static uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(LRV_MB_MAX_W, LRV_MB_MAX_H, 64, 9)];
+static k_ctx_t ctx;                        /* over scratch, the best path here; made by setup() */
 
 static int load(const char *name)
 {
@@ -57,6 +58,13 @@ static void to_disp16(const int16_t *d, int n)
         disp16[i] = d[i] > 0 ? (uint16_t)d[i] : 0;
 }
 
+/* k_sad_stereo_u8 of the loaded pair into lrv_out. */
+static lrv_status_t run_lrv(const k_sad_stereo_params_t *p, int w, int h)
+{
+    const k_dims_t d = { w, h };
+    return k_sad_stereo_u8(&ctx, p, d, gl, gr, lrv_out);
+}
+
 static void run_bm(int w, int h)
 {
     lrv_cv_stereobm_t *bm = lrv_cv_stereobm_create(64, 9);
@@ -70,7 +78,7 @@ static void score(const char *name, const char *what, const k_sad_stereo_params_
                   lrv_stereo_score_t *sb)
 {
     const int w = mb.width, h = mb.height;
-    assert_int_equal(k_sad_stereo_u8(p, w, h, gl, gr, scratch, sizeof scratch, lrv_out), LRV_OK);
+    assert_int_equal(run_lrv(p, w, h), LRV_OK);
     run_bm(w, h);
     memset(sl, 0, sizeof *sl);
     memset(sb, 0, sizeof *sb);
@@ -143,7 +151,7 @@ static void test_host_stereo_same_definition_as_bm(void **state)
         w = mb.width;
         h = mb.height;
         n = w * h;
-        assert_int_equal(k_sad_stereo_u8(&p, w, h, gl, gr, scratch, sizeof scratch, lrv_out), LRV_OK);
+        assert_int_equal(run_lrv(&p, w, h), LRV_OK);
         run_bm(w, h);
         for (i = 0; i < n; i++) {
             int a = lrv_out[i] >= 0, b = bm_out[i] >= 0;
@@ -204,6 +212,12 @@ static void test_host_stereo_cv_shim_args(void **state)
     lrv_cv_stereobm_destroy(NULL);
 }
 
+static int setup(void **state)
+{
+    (void)state;
+    return k_ctx_init(&ctx, scratch, sizeof scratch) == LRV_OK ? 0 : -1;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -213,5 +227,5 @@ int main(void)
         cmocka_unit_test(test_host_gray_equals_opencv),
         cmocka_unit_test(test_host_stereo_cv_shim_args),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup, NULL);
 }

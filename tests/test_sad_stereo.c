@@ -1,5 +1,7 @@
 /* test_sad_stereo.c - k_sad_stereo_u8 (SAD block-matching stereo) and
  * k_gray_u8 (RGB to grey), portable: also cross-built and run under qemu.
+ * Every case runs the best path this build and CPU offer (one context made
+ * at setup); tests/test_sad_stereo_paths.c compares the paths.
  *
  * Scenes are synthesised with integer arithmetic only (a lowbias32 hash), so
  * every target sees the same bytes:
@@ -29,6 +31,7 @@
 #include "k_gray_u8.h"
 #include "k_sad_stereo_u8.h"
 #include "lrv_heap_guard.h"
+#include "lrv_test_stereo.h"
 
 #define MAX_W 320
 #define MAX_H 128
@@ -37,15 +40,14 @@
 static uint8_t L[MAX_N], R[MAX_N];
 static int16_t out[MAX_N], out2[MAX_N];
 static uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(MAX_W, MAX_H, 128, 21)];
+static k_ctx_t ctx;                        /* over scratch, made by setup() */
 
-static uint32_t hash32(uint32_t x)
+static k_dims_t dims(int w, int h)
 {
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
+    k_dims_t d;
+    d.w = w;
+    d.h = h;
+    return d;
 }
 
 /* ---- scenes ------------------------------------------------------------------ */
@@ -57,7 +59,7 @@ static void walk_profile(uint8_t *f, int n, uint32_t seed)
     f[0] = 128;
     f[1] = 128;
     for (x = 1; x + 1 < n; x++) {
-        uint32_t hsh = hash32(seed * 2654435761u + (uint32_t)x);
+        uint32_t hsh = lrv_test_hash32(seed * 2654435761u + (uint32_t)x);
         int prev = (x + 1) % 2 ? o : e;              /* f(x-1), same parity as x+1 */
         int up = (hsh & 1u) != 0;
         if (prev > 170) up = 0;                      /* steer the level back */
@@ -77,11 +79,6 @@ static uint8_t walk_at(const uint8_t *prof, int u)
     return prof[u];
 }
 
-static uint8_t noise_at(uint32_t t, int u, int y)
-{
-    return (uint8_t)(hash32(t * 0x9e3779b9u ^ (uint32_t)(u + 4096) * 0x85ebca6bu ^ (uint32_t)y * 0xc2b2ae35u) >> 24);
-}
-
 /* Two bands: background x < w/2 at disparity DA, foreground x >= w/2 at DB.
  * kind 0: walk textures, 1: noise textures. */
 #define DA 6
@@ -96,17 +93,17 @@ static void two_band_scene(int w, int h, int kind)
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             int xb = x + DB, xa = x + DA;
-            L[y * w + x] = x < half ? (kind ? noise_at(1, x, y) : walk_at(prof_a, x))
-                                    : (kind ? noise_at(2, x, y) : walk_at(prof_b, x));
-            R[y * w + x] = xb >= half ? (kind ? noise_at(2, xb, y) : walk_at(prof_b, xb))
-                                      : (kind ? noise_at(1, xa, y) : walk_at(prof_a, xa));
+            L[y * w + x] = x < half ? (kind ? lrv_test_stereo_noise(1, x, y) : walk_at(prof_a, x))
+                                    : (kind ? lrv_test_stereo_noise(2, x, y) : walk_at(prof_b, x));
+            R[y * w + x] = xb >= half ? (kind ? lrv_test_stereo_noise(2, xb, y) : walk_at(prof_b, xb))
+                                      : (kind ? lrv_test_stereo_noise(1, xa, y) : walk_at(prof_a, xa));
         }
 }
 
 static void run_ok(const k_sad_stereo_params_t *p, int w, int h)
 {
     lrv_heap_guard_arm();
-    assert_int_equal(k_sad_stereo_u8(p, w, h, L, R, scratch, sizeof scratch, out), LRV_OK);
+    assert_int_equal(k_sad_stereo_u8(&ctx, p, dims(w, h), L, R, out), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
 }
 
@@ -264,8 +261,8 @@ static void test_sad_stereo_uniqueness(void **state)
     (void)state;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
-            L[y * w + x] = noise_at(7, x % 8, y);
-            R[y * w + x] = noise_at(7, (x + 5) % 8, y);
+            L[y * w + x] = lrv_test_stereo_noise(7, x % 8, y);
+            R[y * w + x] = lrv_test_stereo_noise(7, (x + 5) % 8, y);
         }
     run_ok(&p, w, h);
     for (x = 0; x < w * h; x++)
@@ -290,7 +287,7 @@ static double smooth_at(int u16, int y)
     double t = (double)(u16 - 64 * k) / 64.0, v[4];
     int i;
     for (i = 0; i < 4; i++)
-        v[i] = (double)noise_at(9, k - 1 + i, y);
+        v[i] = (double)lrv_test_stereo_noise(9, k - 1 + i, y);
     return 0.5 * (2.0 * v[1] + (-v[0] + v[2]) * t + (2.0 * v[0] - 5.0 * v[1] + 4.0 * v[2] - v[3]) * t * t +
                   (-v[0] + 3.0 * v[1] - 3.0 * v[2] + v[3]) * t * t * t);
 }
@@ -336,77 +333,11 @@ static void test_sad_stereo_subpixel(void **state)
     }
 }
 
-/* ---- paths and the float twin ------------------------------------------------------ */
+/* ---- the float twin ---------------------------------------------------------------- */
 
 static void random_scene(int w, int h, uint32_t seed, int maxd)
 {
-    int x, y;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            /* blocky disparity field, noise texture with a few flat spots */
-            int d = (int)(hash32(seed + (uint32_t)(x / 23) * 31u + (uint32_t)(y / 17) * 977u) % (uint32_t)maxd);
-            int flat = (hash32(seed ^ (uint32_t)(x / 13) ^ (uint32_t)(y / 11) << 8) & 7u) == 0;
-            L[y * w + x] = flat ? 77 : noise_at(seed, x, y);
-            R[y * w + x] = flat ? 77 : noise_at(seed, x + d, y);
-        }
-}
-
-static void random_params(k_sad_stereo_params_t *p, uint32_t s)
-{
-    static const int blocks[] = { 5, 7, 9, 11, 15, 21 };
-    p->num_disp = 16 * (int)(1u + hash32(s) % 8u);
-    p->block = blocks[hash32(s + 1u) % 6u];
-    p->prefilter_cap = 1 + (int)(hash32(s + 2u) % 63u);
-    p->texture_threshold = (int)(hash32(s + 3u) % 200u);
-    p->uniqueness_pct = (int)(hash32(s + 4u) % 40u) - 5;
-    p->lr_max_diff = (int)(hash32(s + 5u) % 4u) - 1;
-    p->speckle_size = hash32(s + 6u) % 3u == 0 ? 0 : (int)(hash32(s + 7u) % 30u);
-    p->speckle_diff_q11_4 = (int)(hash32(s + 8u) % 40u);
-}
-
-/* Every SIMD path available here gives the portable C's output exactly, on
- * random scenes, sizes and parameters (cap 63 and block 21 included: the
- * largest sums). */
-static void test_sad_stereo_paths_bit_identical(void **state)
-{
-    uint32_t it;
-    int paths = 0;
-    (void)state;
-    for (it = 0; it < 60; it++) {
-        k_sad_stereo_params_t p;
-        int w, h, pa;
-        random_params(&p, it * 7919u);
-        if (it == 0) {
-            p.num_disp = 128; p.block = 21; p.prefilter_cap = 63;
-        }
-        w = p.num_disp + p.block + 1 + (int)(hash32(it + 99u) % (uint32_t)(MAX_W - p.num_disp - p.block - 1));
-        h = p.block + 1 + (int)(hash32(it + 77u) % 40u);
-        random_scene(w, h, it, p.num_disp);
-        assert_int_equal(k_sad_stereo_u8_path(K_SAD_STEREO_PATH_PORTABLE, &p, w, h, L, R, scratch,
-                                              sizeof scratch, out), LRV_OK);
-        for (pa = K_SAD_STEREO_PATH_PORTABLE + 1; pa < K_SAD_STEREO_PATH_COUNT; pa++) {
-            if (!k_sad_stereo_path_available((k_sad_stereo_path_t)pa))
-                continue;
-            paths += it == 0;
-            memset(out2, 0x55, sizeof out2);
-            assert_int_equal(k_sad_stereo_u8_path((k_sad_stereo_path_t)pa, &p, w, h, L, R, scratch,
-                                                  sizeof scratch, out2), LRV_OK);
-            if (memcmp(out, out2, (size_t)w * (size_t)h * sizeof out[0]) != 0)
-                fail_msg("path %d differs: %dx%d nd %d block %d cap %d tex %d uniq %d lr %d speckle %d/%d", pa,
-                         w, h, p.num_disp, p.block, p.prefilter_cap, p.texture_threshold, p.uniqueness_pct,
-                         p.lr_max_diff, p.speckle_size, p.speckle_diff_q11_4);
-        }
-    }
-    print_message("# %d SIMD path(s) here (auto: %d)\n", paths, (int)k_sad_stereo_path_auto());
-    assert_int_equal(k_sad_stereo_path_available(K_SAD_STEREO_PATH_PORTABLE), 1);
-#if defined(__x86_64__)
-    assert_int_equal(k_sad_stereo_path_available(K_SAD_STEREO_PATH_SSE2), 1);
-#endif
-#if defined(__aarch64__)
-    assert_int_equal(k_sad_stereo_path_available(K_SAD_STEREO_PATH_NEON), 1);
-#endif
-    assert_int_equal(k_sad_stereo_u8_path(K_SAD_STEREO_PATH_COUNT, NULL, 0, 0, L, R, scratch, 0, out),
-                     LRV_ERR_ARG);
+    lrv_test_stereo_scene(L, R, w, h, seed, maxd);
 }
 
 /* The float twin sums every window directly; its output equals the
@@ -418,13 +349,13 @@ static void test_sad_stereo_ref_agrees(void **state)
     for (it = 0; it < 6; it++) {
         k_sad_stereo_params_t p;
         int w, h, i, valid = 0;
-        random_params(&p, 1000u + it);
+        lrv_test_stereo_params(&p, 1000u + it);
         p.num_disp = 16 * (1 + (int)(it % 2u));
         w = p.num_disp + p.block + 20 + (int)(it * 7u);
         h = p.block + 6;
         random_scene(w, h, 500u + it, p.num_disp);
-        assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, sizeof scratch, out), LRV_OK);
-        assert_int_equal(k_sad_stereo_u8_ref(&p, w, h, L, R, scratch, sizeof scratch, out2), LRV_OK);
+        assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(w, h), L, R, out), LRV_OK);
+        assert_int_equal(k_sad_stereo_u8_ref(&ctx, &p, dims(w, h), L, R, out2), LRV_OK);
         for (i = 0; i < w * h; i++) {
             valid += out[i] >= 0;
             if (out[i] != out2[i])
@@ -436,104 +367,136 @@ static void test_sad_stereo_ref_agrees(void **state)
 
 /* ---- bad input --------------------------------------------------------------------- */
 
+/* One status per kind of fault, in the order ARG, SIZE, RANGE; the map is
+ * never written by a failing call. */
 static void test_sad_stereo_bad_args(void **state)
 {
     k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9), q;
     const int w = 160, h = 40;
-    const size_t need = k_sad_stereo_u8_get_buffer_size(&p, w, h);
+    const k_dims_t d = dims(w, h);
+    const size_t need = k_sad_stereo_u8_get_buffer_size(&p, d);
+    k_ctx_t c = ctx;
     (void)state;
     assert_int_equal(need, K_SAD_STEREO_U8_BUFFER_SIZE(160, 40, 32, 9));
     assert_true(need > 0 && need <= sizeof scratch);
     memset(out, 0x5a, sizeof out);
-    assert_int_equal(k_sad_stereo_u8(NULL, w, h, L, R, scratch, need, out), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, NULL, R, scratch, need, out), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, NULL, scratch, need, out), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, NULL, need, out), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, need, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8_ref(&p, w, h, L, R, scratch, need, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, need - 1, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, 32 + 9, h, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, 0, h, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, -5, h, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, w, 9, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, w, 0, L, R, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8(&p, K_SAD_STEREO_MAX_DIM + 1, h, L, R, scratch, sizeof scratch, out),
-                     LRV_ERR_SIZE);
-    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, 32 + 9, h), 0);
-    assert_int_equal(k_sad_stereo_u8_get_buffer_size(NULL, w, h), 0);
+    /* ARG: NULL pointers, then overlapping buffers */
+    assert_int_equal(k_sad_stereo_u8(NULL, &p, d, L, R, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, NULL, d, L, R, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, NULL, R, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, L, NULL, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, L, R, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8_ref(&ctx, &p, d, L, R, NULL), LRV_ERR_ARG);
+    c.buf = NULL;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, L, R, (int16_t *)(void *)(R + 8)), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, (const uint8_t *)(out + w * h - 1), R, out), LRV_ERR_ARG);
+    c = ctx;
+    c.buf = out + 16;
+    c.size = need;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_ARG);
+    c.buf = L + w * h - 1;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_ARG);
+    assert_int_equal(k_sad_stereo_u8_ref(&c, &p, d, L, R, out), LRV_ERR_ARG);
+    /* SIZE: dimensions, then the scratch */
+    c = ctx;
+    c.size = need - 1;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(32 + 9, h), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(0, h), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(-5, h), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(w, 9), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(w, 0), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(K_SAD_STEREO_MAX_DIM + 1, h), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8_ref(&c, &p, d, L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, dims(32 + 9, h)), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, dims(K_SAD_STEREO_MAX_DIM + 1, h)), 0);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(NULL, d), 0);
+    /* RANGE: the path, then every parameter */
+    c = ctx;
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.num_disp = 24;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, w, h), 0);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, d), 0);
     q = p; q.num_disp = 0;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.num_disp = 144;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.block = 8;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.block = 3;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.block = 23;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.prefilter_cap = 0;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.prefilter_cap = 64;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.texture_threshold = -1;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.uniqueness_pct = 1001;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.lr_max_diff = 32;
-    assert_int_equal(k_sad_stereo_u8_ref(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8_ref(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.speckle_size = -1;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, w, h), 0);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8_get_buffer_size(&q, d), 0);
     q = p; q.speckle_size = K_SPECKLE_MAX_SIZE + 1;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.speckle_size = 10; q.speckle_diff_q11_4 = -1;
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.speckle_size = 10; q.speckle_diff_q11_4 = 65536;
-    assert_int_equal(k_sad_stereo_u8_ref(&q, w, h, L, R, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_sad_stereo_u8_ref(&ctx, &q, d, L, R, out), LRV_ERR_RANGE);
+    /* several faults: the first kind in the order ARG, SIZE, RANGE wins */
+    q = p; q.num_disp = 24;
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, dims(0, h), L, R, out), LRV_ERR_SIZE);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, dims(0, h), NULL, R, out), LRV_ERR_ARG);
+    c = ctx;
+    c.size = need - 1;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, dims(32 + 9, h), L, R, out), LRV_ERR_SIZE);
     /* nothing was written */
     assert_int_equal((uint16_t)out[0], 0x5a5a);
     assert_int_equal((uint16_t)out[w * h - 1], 0x5a5a);
-    /* the smallest legal width: two output columns */
+    /* left and right may be one image; the smallest legal width: two output columns */
     two_band_scene(32 + 9 + 1, h, 1);
-    assert_int_equal(k_sad_stereo_u8(&p, 32 + 9 + 1, h, L, R, scratch, need, out), LRV_OK);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(32 + 9 + 1, h), L, L, out2), LRV_OK);
+    c = ctx;
+    c.size = k_sad_stereo_u8_get_buffer_size(&p, dims(32 + 9 + 1, h));
+    assert_int_equal(k_sad_stereo_u8(&c, &p, dims(32 + 9 + 1, h), L, R, out), LRV_OK);
 }
 
 /* Step 8: the kernel with the speckle filter on is the kernel with it off
- * followed by k_speckle_s16 with the same size and tolerance, on every
- * path; the scratch it needs is the larger of the matching's and the
- * filter's, and with the filter off only the matching's. */
+ * followed by k_speckle_s16 with the same size and tolerance (on every path:
+ * test_sad_stereo_paths.c), and so is the float twin; the scratch it needs
+ * is the larger of the matching's and the filter's, and with the filter off
+ * only the matching's. */
 static void test_sad_stereo_speckle_step(void **state)
 {
     static uint8_t sp_scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H)];
     k_sad_stereo_params_t p = { 64, 9, 31, 10, 5, 1, 0, 0 }, q;
     k_speckle_params_t sp = { 40, 16 };
     const int w = 320, h = 120, n = w * h;
-    int i, pa, removed = 0, kept = 0;
+    int i, removed = 0, kept = 0;
     size_t off, on;
+    k_ctx_t sc, c = ctx;
     (void)state;
+    assert_int_equal(k_ctx_init(&sc, sp_scratch, sizeof sp_scratch), LRV_OK);
     random_scene(w, h, 2024u, 48);
     run_ok(&p, w, h);
-    assert_int_equal(k_speckle_s16(&sp, w, h, out, sp_scratch, sizeof sp_scratch), LRV_OK);
+    assert_int_equal(k_speckle_s16(&sc, &sp, dims(w, h), out), LRV_OK);
     q = p;
     q.speckle_size = sp.max_size;
     q.speckle_diff_q11_4 = sp.max_diff_q11_4;
-    for (pa = K_SAD_STEREO_PATH_PORTABLE; pa < K_SAD_STEREO_PATH_COUNT; pa++) {
-        if (!k_sad_stereo_path_available((k_sad_stereo_path_t)pa))
-            continue;
-        memset(out2, 0x55, sizeof out2);
-        lrv_heap_guard_arm();
-        assert_int_equal(k_sad_stereo_u8_path((k_sad_stereo_path_t)pa, &q, w, h, L, R, scratch, sizeof scratch,
-                                              out2), LRV_OK);
-        assert_int_equal(lrv_heap_guard_disarm(), 0);
-        assert_memory_equal(out, out2, (size_t)n * sizeof out[0]);
-    }
-    assert_int_equal(k_sad_stereo_u8_ref(&q, w, h, L, R, scratch, sizeof scratch, out2), LRV_OK);
+    memset(out2, 0x55, sizeof out2);
+    lrv_heap_guard_arm();
+    assert_int_equal(k_sad_stereo_u8(&ctx, &q, dims(w, h), L, R, out2), LRV_OK);
+    assert_int_equal(lrv_heap_guard_disarm(), 0);
+    assert_memory_equal(out, out2, (size_t)n * sizeof out[0]);
+    assert_int_equal(k_sad_stereo_u8_ref(&ctx, &q, dims(w, h), L, R, out2), LRV_OK);
     assert_memory_equal(out, out2, (size_t)n * sizeof out[0]);
     /* the filter did something and kept most */
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, sizeof scratch, out2), LRV_OK);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(w, h), L, R, out2), LRV_OK);
     for (i = 0; i < n; i++) {
         removed += out2[i] >= 0 && out[i] < 0;
         kept += out[i] >= 0;
@@ -542,14 +505,17 @@ static void test_sad_stereo_speckle_step(void **state)
     print_message("# speckle 40/16 px: %d of %d valid pixels removed\n", removed, removed + kept);
     assert_true(removed > 0 && kept > 5 * removed);
     /* scratch */
-    off = k_sad_stereo_u8_get_buffer_size(&p, w, h);
-    on = k_sad_stereo_u8_get_buffer_size(&q, w, h);
+    off = k_sad_stereo_u8_get_buffer_size(&p, dims(w, h));
+    on = k_sad_stereo_u8_get_buffer_size(&q, dims(w, h));
     assert_int_equal(off, K_SAD_STEREO__MATCH_BYTES(w, 64, 9));
     assert_int_equal(on, K_SPECKLE_S16_BUFFER_SIZE(w, h) > off ? K_SPECKLE_S16_BUFFER_SIZE(w, h) : off);
     assert_int_equal(on, K_SAD_STEREO_U8_BUFFER_SIZE(w, h, 64, 9));
-    assert_int_equal(k_sad_stereo_u8(&p, w, h, L, R, scratch, off, out2), LRV_OK);
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, on, out2), LRV_OK);
-    assert_int_equal(k_sad_stereo_u8(&q, w, h, L, R, scratch, on - 1, out2), LRV_ERR_SIZE);
+    c.size = off;
+    assert_int_equal(k_sad_stereo_u8(&c, &p, dims(w, h), L, R, out2), LRV_OK);
+    c.size = on;
+    assert_int_equal(k_sad_stereo_u8(&c, &q, dims(w, h), L, R, out2), LRV_OK);
+    c.size = on - 1;
+    assert_int_equal(k_sad_stereo_u8(&c, &q, dims(w, h), L, R, out2), LRV_ERR_SIZE);
     assert_int_equal(K_SAD_STEREO_U8_BUFFER_SIZE(512, 384, 64, 9), 212996u);
     assert_int_equal(K_SAD_STEREO__MATCH_BYTES(512, 64, 9), 139584u);
     assert_int_equal(K_SAD_STEREO_U8_BUFFER_SIZE(160, 120, 32, 9), 35588u);
@@ -583,18 +549,6 @@ static void test_sad_stereo_flat_images(void **state)
 
 /* ---- golden hash --------------------------------------------------------------------- */
 
-static uint32_t fnv1a_s16(const int16_t *v, size_t n)
-{
-    uint32_t hsh = 2166136261u;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        uint16_t u = (uint16_t)v[i];
-        hsh = (hsh ^ (u & 0xffu)) * 16777619u;
-        hsh = (hsh ^ (uint32_t)(u >> 8)) * 16777619u;
-    }
-    return hsh;
-}
-
 /* A fixed pseudo-random 320x120 scene (noise texture, blocky disparities up
  * to 47, flat spots), 64 disparities, block 9, cap 31, texture 10,
  * uniqueness 10 %, left-right tolerance 1 (fixed here, not the defaults, so
@@ -610,7 +564,7 @@ static void test_sad_stereo_golden_hash(void **state)
     (void)state;
     random_scene(w, h, 2024u, 48);
     run_ok(&p, w, h);
-    hsh = fnv1a_s16(out, (size_t)w * h);
+    hsh = lrv_test_stereo_hash(out, w, h);
     for (i = 0; i < w * h; i++)
         valid += out[i] >= 0;
     print_message("# golden scene: %d valid pixels, hash 0x%08x\n", valid, hsh);
@@ -629,7 +583,7 @@ static void test_sad_stereo_golden_hash_speckle(void **state)
     (void)state;
     random_scene(w, h, 2024u, 48);
     run_ok(&p, w, h);
-    hsh = fnv1a_s16(out, (size_t)w * h);
+    hsh = lrv_test_stereo_hash(out, w, h);
     for (i = 0; i < w * h; i++)
         valid += out[i] >= 0;
     print_message("# golden scene, speckle 50/16: %d valid pixels, hash 0x%08x\n", valid, hsh);
@@ -670,7 +624,7 @@ static void test_gray_weights(void **state)
     /* against the formula on hashed pixels, and against the float weights
      * (never more than 1 apart) */
     for (i = 0; i < 256; i++) {
-        uint32_t hsh = hash32((uint32_t)i);
+        uint32_t hsh = lrv_test_hash32((uint32_t)i);
         rgb[3 * i] = (uint8_t)hsh;
         rgb[3 * i + 1] = (uint8_t)(hsh >> 8);
         rgb[3 * i + 2] = (uint8_t)(hsh >> 16);
@@ -697,6 +651,13 @@ static void test_gray_bad_args(void **state)
     assert_int_equal(g[0], 7);
 }
 
+/* One context for the whole suite: the best path here, over scratch. */
+static int setup(void **state)
+{
+    (void)state;
+    return k_ctx_init(&ctx, scratch, sizeof scratch) == LRV_OK ? 0 : -1;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -706,7 +667,6 @@ int main(void)
         cmocka_unit_test(test_sad_stereo_textureless_patch),
         cmocka_unit_test(test_sad_stereo_uniqueness),
         cmocka_unit_test(test_sad_stereo_subpixel),
-        cmocka_unit_test(test_sad_stereo_paths_bit_identical),
         cmocka_unit_test(test_sad_stereo_ref_agrees),
         cmocka_unit_test(test_sad_stereo_bad_args),
         cmocka_unit_test(test_sad_stereo_flat_images),
@@ -716,5 +676,5 @@ int main(void)
         cmocka_unit_test(test_gray_weights),
         cmocka_unit_test(test_gray_bad_args),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -26,15 +26,33 @@
 static int16_t m[MAX_N], m2[MAX_N], orig[MAX_N];
 static uint8_t scratch[K_SPECKLE_S16_BUFFER_SIZE(MAX_W, MAX_H) + 8];
 static uint8_t ref_scratch[K_SPECKLE_S16_REF_BUFFER_SIZE(MAX_W, MAX_H)];
+static k_ctx_t ctx, ref_ctx;               /* over scratch and ref_scratch, made by setup() */
 
 #define I K_DISP_INVALID
+
+static k_dims_t dims(int w, int h)
+{
+    k_dims_t d;
+    d.w = w;
+    d.h = h;
+    return d;
+}
+
+/* ctx with buf and size replaced */
+static k_ctx_t with(const k_ctx_t *c, void *buf, size_t size)
+{
+    k_ctx_t r = *c;
+    r.buf = buf;
+    r.size = size;
+    return r;
+}
 
 static void run(int max_size, int max_diff, int w, int h, int16_t *map)
 {
     k_speckle_params_t p;
     p.max_size = max_size;
     p.max_diff_q11_4 = max_diff;
-    assert_int_equal(k_speckle_s16(&p, w, h, map, scratch, sizeof scratch), LRV_OK);
+    assert_int_equal(k_speckle_s16(&ctx, &p, dims(w, h), map), LRV_OK);
 }
 
 static void run_ref(int max_size, int max_diff, int w, int h, int16_t *map)
@@ -42,7 +60,7 @@ static void run_ref(int max_size, int max_diff, int w, int h, int16_t *map)
     k_speckle_params_t p;
     p.max_size = max_size;
     p.max_diff_q11_4 = max_diff;
-    assert_int_equal(k_speckle_s16_ref(&p, w, h, map, ref_scratch, sizeof ref_scratch), LRV_OK);
+    assert_int_equal(k_speckle_s16_ref(&ref_ctx, &p, dims(w, h), map), LRV_OK);
 }
 
 /* Runs kernel and twin on a copy of in[] and compares both with want[]. */
@@ -263,38 +281,59 @@ static void test_speckle_bad_args(void **state)
 {
     k_speckle_params_t p = { 10, 16 }, q;
     int16_t one[4] = { 5, 5, 5, 5 };
+    const k_dims_t d = dims(2, 2);
+    k_ctx_t c;
     (void)state;
-    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 512, 384), 212996u);
-    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 160, 120), 35588u);
-    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 3, 3), 9u + 4u + 36u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, dims(512, 384)), 212996u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, dims(160, 120)), 35588u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, dims(3, 3)), 9u + 4u + 36u);
     assert_int_equal(K_SPECKLE_S16_BUFFER_SIZE(512, 384), 212996u);
-    assert_int_equal(k_speckle_s16_get_buffer_size(NULL, 8, 8), 0u);
-    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 0, 8), 0u);
-    assert_int_equal(k_speckle_s16_get_buffer_size(&p, 8, K_SPECKLE_MAX_DIM + 1), 0u);
-    assert_int_equal(k_speckle_s16(NULL, 2, 2, one, scratch, sizeof scratch), LRV_ERR_ARG);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, NULL, scratch, sizeof scratch), LRV_ERR_ARG);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, one, NULL, sizeof scratch), LRV_ERR_ARG);
-    assert_int_equal(k_speckle_s16_ref(&p, 2, 2, one, NULL, sizeof scratch), LRV_ERR_ARG);
+    assert_int_equal(k_speckle_s16_get_buffer_size(NULL, dims(8, 8)), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, dims(0, 8)), 0u);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&p, dims(8, K_SPECKLE_MAX_DIM + 1)), 0u);
+    /* ARG: NULL pointers, a scratch over the map */
+    assert_int_equal(k_speckle_s16(NULL, &p, d, one), LRV_ERR_ARG);
+    assert_int_equal(k_speckle_s16(&ctx, NULL, d, one), LRV_ERR_ARG);
+    assert_int_equal(k_speckle_s16(&ctx, &p, d, NULL), LRV_ERR_ARG);
+    c = with(&ctx, NULL, sizeof scratch);
+    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_ERR_ARG);
+    assert_int_equal(k_speckle_s16_ref(&c, &p, d, one), LRV_ERR_ARG);
+    c = with(&ctx, m, sizeof m);
+    assert_int_equal(k_speckle_s16(&c, &p, dims(320, 240), m + 1000), LRV_ERR_ARG);
+    assert_int_equal(k_speckle_s16_ref(&c, &p, dims(2, 2), m + 1000), LRV_ERR_ARG);
+    /* SIZE: dimensions, then the scratch */
+    assert_int_equal(k_speckle_s16(&ctx, &p, dims(0, 2), one), LRV_ERR_SIZE);
+    assert_int_equal(k_speckle_s16(&ctx, &p, dims(2, -1), one), LRV_ERR_SIZE);
+    assert_int_equal(k_speckle_s16(&ctx, &p, dims(K_SPECKLE_MAX_DIM + 1, 1), one), LRV_ERR_SIZE);
+    c = with(&ctx, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2) - 1);
+    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_ERR_SIZE);
+    c = with(&ref_ctx, ref_scratch, K_SPECKLE_S16_REF_BUFFER_SIZE(2, 2) - 1);
+    assert_int_equal(k_speckle_s16_ref(&c, &p, d, one), LRV_ERR_SIZE);
+    /* RANGE: the path, then the parameters */
+    c = ctx;
+    c.path = LRV_PATH_COUNT;
+    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_ERR_RANGE);
     q = p; q.max_size = -1;
-    assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
-    assert_int_equal(k_speckle_s16_get_buffer_size(&q, 2, 2), 0u);
+    assert_int_equal(k_speckle_s16(&ctx, &q, d, one), LRV_ERR_RANGE);
+    assert_int_equal(k_speckle_s16_get_buffer_size(&q, d), 0u);
     q = p; q.max_size = K_SPECKLE_MAX_SIZE + 1;
-    assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
-    assert_int_equal(k_speckle_s16_ref(&q, 2, 2, one, ref_scratch, sizeof ref_scratch), LRV_ERR_RANGE);
+    assert_int_equal(k_speckle_s16(&ctx, &q, d, one), LRV_ERR_RANGE);
+    assert_int_equal(k_speckle_s16_ref(&ref_ctx, &q, d, one), LRV_ERR_RANGE);
     q = p; q.max_diff_q11_4 = -1;
-    assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
+    assert_int_equal(k_speckle_s16(&ctx, &q, d, one), LRV_ERR_RANGE);
     q = p; q.max_diff_q11_4 = 65536;
-    assert_int_equal(k_speckle_s16(&q, 2, 2, one, scratch, sizeof scratch), LRV_ERR_RANGE);
-    assert_int_equal(k_speckle_s16(&p, 0, 2, one, scratch, sizeof scratch), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16(&p, 2, -1, one, scratch, sizeof scratch), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16(&p, K_SPECKLE_MAX_DIM + 1, 1, one, scratch, sizeof scratch), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2) - 1), LRV_ERR_SIZE);
-    assert_int_equal(k_speckle_s16_ref(&p, 2, 2, one, ref_scratch, K_SPECKLE_S16_REF_BUFFER_SIZE(2, 2) - 1),
-                     LRV_ERR_SIZE);
+    assert_int_equal(k_speckle_s16(&ctx, &q, d, one), LRV_ERR_RANGE);
+    /* several faults: ARG before SIZE before RANGE */
+    q = p; q.max_size = -1;
+    assert_int_equal(k_speckle_s16(&ctx, &q, dims(0, 2), one), LRV_ERR_SIZE);
+    c = with(&ctx, scratch, 1);
+    assert_int_equal(k_speckle_s16(&c, &q, d, one), LRV_ERR_SIZE);
+    assert_int_equal(k_speckle_s16(&ctx, &q, dims(0, 2), NULL), LRV_ERR_ARG);
     /* untouched by every failed call: a 4 px blob at max_size 10 would go */
     assert_int_equal(one[0], 5);
     assert_int_equal(one[3], 5);
-    assert_int_equal(k_speckle_s16(&p, 2, 2, one, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2)), LRV_OK);
+    c = with(&ctx, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2));
+    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_OK);
     assert_int_equal(one[0], K_DISP_INVALID);
     assert_int_equal(one[3], K_DISP_INVALID);
 }
@@ -310,12 +349,21 @@ static void test_speckle_unaligned_no_heap(void **state)
     run_ref(30, 16, w, h, m2);
     for (off = 0; off < 4; off++) {
         k_speckle_params_t p = { 30, 16 };
+        const k_ctx_t c = with(&ctx, scratch + off, K_SPECKLE_S16_BUFFER_SIZE(w, h));
         memcpy(m, orig, sizeof m[0] * (size_t)n);
         lrv_heap_guard_arm();
-        assert_int_equal(k_speckle_s16(&p, w, h, m, scratch + off, K_SPECKLE_S16_BUFFER_SIZE(w, h)), LRV_OK);
+        assert_int_equal(k_speckle_s16(&c, &p, dims(w, h), m), LRV_OK);
         assert_int_equal(lrv_heap_guard_disarm(), 0);
         assert_memory_equal(m, m2, (size_t)n * sizeof m[0]);
     }
+}
+
+/* The suite's contexts, over scratch and ref_scratch. */
+static int setup(void **state)
+{
+    (void)state;
+    return k_ctx_init(&ctx, scratch, sizeof scratch) == LRV_OK &&
+           k_ctx_init(&ref_ctx, ref_scratch, sizeof ref_scratch) == LRV_OK ? 0 : -1;
 }
 
 int main(void)
@@ -332,5 +380,5 @@ int main(void)
         cmocka_unit_test(test_speckle_bad_args),
         cmocka_unit_test(test_speckle_unaligned_no_heap),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup, NULL);
 }

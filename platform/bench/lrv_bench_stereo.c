@@ -24,7 +24,7 @@ typedef struct {
     float gt[MAXN];                     /* ground-truth disparity, 0 unknown */
     int16_t lrv[MAXN], ref[MAXN];
     uint16_t d16[MAXN];
-    size_t scratch_bytes;
+    k_ctx_t kctx;                       /* over scratch, the best path here */
     uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(MAXW, MAXH, 64, 9)];
 } stereo_ctx_t;
 
@@ -82,9 +82,13 @@ static lrv_status_t setup(void **ctx, int res, int nd)
         free(c);
         return st;
     }
-    c->scratch_bytes = k_sad_stereo_u8_get_buffer_size(&c->p, c->w, c->h);
+    {
+        const k_dims_t dims = { c->w, c->h };
+        const size_t need = k_sad_stereo_u8_get_buffer_size(&c->p, dims);
+        st = need == 0 || need > sizeof c->scratch ? LRV_ERR_SIZE : k_ctx_init(&c->kctx, c->scratch, need);
+    }
     c->bm = lrv_cv_stereobm_create(nd, 9);
-    if (c->scratch_bytes == 0 || c->scratch_bytes > sizeof c->scratch || !c->bm) {
+    if (st != LRV_OK || !c->bm) {
         lrv_cv_stereobm_destroy(c->bm);
         free(c);
         return LRV_ERR_SIZE;
@@ -115,7 +119,8 @@ void lrv_bench_stereo_teardown(void *ctx)
 lrv_status_t lrv_bench_stereo_lrv(void *ctx)
 {
     stereo_ctx_t *c = ctx;
-    return k_sad_stereo_u8(&c->p, c->w, c->h, c->gl, c->gr, c->scratch, c->scratch_bytes, c->lrv);
+    const k_dims_t dims = { c->w, c->h };
+    return k_sad_stereo_u8(&c->kctx, &c->p, dims, c->gl, c->gr, c->lrv);
 }
 
 lrv_status_t lrv_bench_stereo_bm(void *ctx)
@@ -135,14 +140,13 @@ static void score(stereo_ctx_t *c, const int16_t *d, lrv_stereo_score_t *s)
 
 lrv_status_t lrv_bench_stereo_check(void *ctx, char *note, size_t note_len)
 {
-    static const char *paths[K_SAD_STEREO_PATH_COUNT] = { "auto", "portable C", "SSE2", "AVX2", "NEON" };
     stereo_ctx_t *c = ctx;
     lrv_stereo_score_t sl, sb;
     score(c, c->lrv, &sl);
     score(c, c->ref, &sb);
     snprintf(note, note_len,
              "%s path; vs ground truth (%llu px): lrv density %.1f%% bad-2 %.2f%%, StereoBM %.1f%% / %.2f%%",
-             paths[k_sad_stereo_path_auto()], (unsigned long long)sl.evaluated, 100.0 * lrv_stereo_density(&sl),
+             lrv_path_name(c->kctx.path), (unsigned long long)sl.evaluated, 100.0 * lrv_stereo_density(&sl),
              100.0 * lrv_stereo_bad2(&sl), 100.0 * lrv_stereo_density(&sb), 100.0 * lrv_stereo_bad2(&sb));
     return sl.valid > 0 ? LRV_OK : LRV_ERR_STATE;
 }

@@ -128,9 +128,10 @@ lrv_status_t lrv_tm_slowloop_stereo_step(void *ctx)
     sup_state_t *sup = &c->s.sup;
     lrv_status_t st = k_gray_u8(SL_TM_W, SL_TM_H, c->left, c->gray_l);
     if (st == LRV_OK) st = k_gray_u8(SL_TM_W, SL_TM_H, c->right, c->gray_r);
-    if (st == LRV_OK)
-        st = k_sad_stereo_u8(&sup->cfg.stereo, SL_TM_W, SL_TM_H, c->gray_l, c->gray_r, sup->stereo_scratch,
-                             sizeof sup->stereo_scratch, c->disp);
+    if (st == LRV_OK) {
+        const k_dims_t dims = { SL_TM_W, SL_TM_H };
+        st = k_sad_stereo_u8(&sup->stereo_ctx, &sup->cfg.stereo, dims, c->gray_l, c->gray_r, c->disp);
+    }
     return st;
 }
 

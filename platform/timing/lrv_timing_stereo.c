@@ -17,7 +17,7 @@ typedef struct {
     k_sad_stereo_params_t p;
     uint8_t gl[FW * FH], gr[FW * FH];
     int16_t disp[FW * FH];            /* the step's result, kept so it is not dead */
-    size_t scratch_bytes;
+    k_ctx_t kctx;                     /* over scratch, the best path here */
     uint8_t scratch[K_SAD_STEREO_U8_BUFFER_SIZE(FW, FH, 64, 9)];
 } stereo_ctx_t;
 
@@ -82,10 +82,13 @@ static lrv_status_t setup(void **ctx, int w, int h, int nd)
         k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(nd, 9);
         c->p = p;
     }
-    c->scratch_bytes = k_sad_stereo_u8_get_buffer_size(&c->p, w, h);
-    if (c->scratch_bytes == 0 || c->scratch_bytes > sizeof c->scratch) {
-        free(c);
-        return LRV_ERR_SIZE;
+    {
+        const k_dims_t dims = { w, h };
+        const size_t need = k_sad_stereo_u8_get_buffer_size(&c->p, dims);
+        if (need == 0 || need > sizeof c->scratch || k_ctx_init(&c->kctx, c->scratch, need) != LRV_OK) {
+            free(c);
+            return LRV_ERR_SIZE;
+        }
     }
     *ctx = c;
     return LRV_OK;
@@ -104,7 +107,8 @@ lrv_status_t lrv_tm_stereo_160_setup(void **ctx)
 lrv_status_t lrv_tm_stereo_step(void *ctx)
 {
     stereo_ctx_t *c = ctx;
-    return k_sad_stereo_u8(&c->p, c->w, c->h, c->gl, c->gr, c->scratch, c->scratch_bytes, c->disp);
+    const k_dims_t dims = { c->w, c->h };
+    return k_sad_stereo_u8(&c->kctx, &c->p, dims, c->gl, c->gr, c->disp);
 }
 
 void lrv_tm_stereo_teardown(void *ctx)

@@ -91,6 +91,8 @@ int main(int argc, char **argv)
     uint16_t *png = NULL;
     void *scratch = NULL;
     k_sad_stereo_params_t p;
+    k_ctx_t kctx;
+    k_dims_t dims;
     size_t need, n, valid = 0, k;
     double t0, ms;
     lrv_status_t st;
@@ -173,7 +175,9 @@ int main(int argc, char **argv)
         p = d;
         if (spk >= 0) p.speckle_size = spk;
     }
-    need = k_sad_stereo_u8_get_buffer_size(&p, w, h);
+    dims.w = w;
+    dims.h = h;
+    need = k_sad_stereo_u8_get_buffer_size(&p, dims);
     if (need == 0) {
         fprintf(stderr, "lrv-stereo: %dx%d is too small for %d disparities and block %d: the image must be "
                 "wider than %d and taller than %d pixels\n", w, h, nd, blk, nd + blk, blk);
@@ -185,7 +189,7 @@ int main(int argc, char **argv)
     disp = malloc(n * sizeof disp[0]);
     png = malloc(n * sizeof png[0]);
     scratch = malloc(need);
-    if (!lg || !rg || !disp || !png || !scratch) {
+    if (!lg || !rg || !disp || !png || !scratch || k_ctx_init(&kctx, scratch, need) != LRV_OK) {
         fprintf(stderr, "lrv-stereo: out of memory\n");
         goto done;
     }
@@ -196,8 +200,8 @@ int main(int argc, char **argv)
     fprintf(stderr, "lrv-stereo: %s + %s, %dx%d, %d disparities, block %d%s ...\n", lpath, rpath, w, h, nd, blk,
             use_ref ? ", float reference" : "");
     t0 = now_ms();
-    st = use_ref ? k_sad_stereo_u8_ref(&p, w, h, lg, rg, scratch, need, disp)
-                 : k_sad_stereo_u8(&p, w, h, lg, rg, scratch, need, disp);
+    st = use_ref ? k_sad_stereo_u8_ref(&kctx, &p, dims, lg, rg, disp)
+                 : k_sad_stereo_u8(&kctx, &p, dims, lg, rg, disp);
     ms = now_ms() - t0;
     if (st != LRV_OK) {
         fprintf(stderr, "lrv-stereo: the matcher failed: %s\n", lrv_status_str(st));
