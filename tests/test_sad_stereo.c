@@ -367,12 +367,24 @@ static void test_sad_stereo_ref_agrees(void **state)
 
 /* ---- bad input --------------------------------------------------------------------- */
 
-/* One status per kind of fault, in the order ARG, SIZE, RANGE; the map is
- * never written by a failing call. */
-static void test_sad_stereo_bad_args(void **state)
+/* One status per kind of fault, in the order ARG, SIZE, RANGE (these three
+ * cases); the map is never written by a failing call. */
+#define BAD_W 160
+#define BAD_H 40
+
+/* The map was not written. */
+static void assert_out_untouched(void)
 {
-    k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9), q;
-    const int w = 160, h = 40;
+    assert_int_equal((uint16_t)out[0], 0x5a5a);
+    assert_int_equal((uint16_t)out[BAD_W * BAD_H - 1], 0x5a5a);
+}
+
+/* LRV_ERR_ARG: NULL pointers, then overlapping buffers; left and right may
+ * be one image. */
+static void test_sad_stereo_bad_args_arg(void **state)
+{
+    k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9);
+    const int w = BAD_W, h = BAD_H;
     const k_dims_t d = dims(w, h);
     const size_t need = k_sad_stereo_u8_get_buffer_size(&p, d);
     k_ctx_t c = ctx;
@@ -380,7 +392,6 @@ static void test_sad_stereo_bad_args(void **state)
     assert_int_equal(need, K_SAD_STEREO_U8_BUFFER_SIZE(160, 40, 32, 9));
     assert_true(need > 0 && need <= sizeof scratch);
     memset(out, 0x5a, sizeof out);
-    /* ARG: NULL pointers, then overlapping buffers */
     assert_int_equal(k_sad_stereo_u8(NULL, &p, d, L, R, out), LRV_ERR_ARG);
     assert_int_equal(k_sad_stereo_u8(&ctx, NULL, d, L, R, out), LRV_ERR_ARG);
     assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, NULL, R, out), LRV_ERR_ARG);
@@ -398,8 +409,21 @@ static void test_sad_stereo_bad_args(void **state)
     c.buf = L + w * h - 1;
     assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_ARG);
     assert_int_equal(k_sad_stereo_u8_ref(&c, &p, d, L, R, out), LRV_ERR_ARG);
-    /* SIZE: dimensions, then the scratch */
-    c = ctx;
+    assert_out_untouched();
+    two_band_scene(w, h, 1);
+    assert_int_equal(k_sad_stereo_u8(&ctx, &p, d, L, L, out2), LRV_OK);
+}
+
+/* LRV_ERR_SIZE: dimensions, then the scratch; the smallest legal size. */
+static void test_sad_stereo_bad_args_size(void **state)
+{
+    k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9);
+    const int w = BAD_W, h = BAD_H;
+    const k_dims_t d = dims(w, h);
+    const size_t need = k_sad_stereo_u8_get_buffer_size(&p, d);
+    k_ctx_t c = ctx;
+    (void)state;
+    memset(out, 0x5a, sizeof out);
     c.size = need - 1;
     assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_SIZE);
     assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(32 + 9, h), L, R, out), LRV_ERR_SIZE);
@@ -412,8 +436,24 @@ static void test_sad_stereo_bad_args(void **state)
     assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, dims(32 + 9, h)), 0);
     assert_int_equal(k_sad_stereo_u8_get_buffer_size(&p, dims(K_SAD_STEREO_MAX_DIM + 1, h)), 0);
     assert_int_equal(k_sad_stereo_u8_get_buffer_size(NULL, d), 0);
-    /* RANGE: the path, then every parameter */
-    c = ctx;
+    assert_out_untouched();
+    /* the smallest legal width: two output columns, in exactly its scratch */
+    two_band_scene(32 + 9 + 1, h, 1);
+    c.size = k_sad_stereo_u8_get_buffer_size(&p, dims(32 + 9 + 1, h));
+    assert_int_equal(k_sad_stereo_u8(&c, &p, dims(32 + 9 + 1, h), L, R, out2), LRV_OK);
+}
+
+/* LRV_ERR_RANGE: the path, then every parameter; several faults give the
+ * first kind in the order ARG, SIZE, RANGE. */
+static void test_sad_stereo_bad_args_range(void **state)
+{
+    k_sad_stereo_params_t p = K_SAD_STEREO_PARAMS_DEFAULT(32, 9), q;
+    const int w = BAD_W, h = BAD_H;
+    const k_dims_t d = dims(w, h);
+    const size_t need = k_sad_stereo_u8_get_buffer_size(&p, d);
+    k_ctx_t c = ctx;
+    (void)state;
+    memset(out, 0x5a, sizeof out);
     c.path = LRV_PATH_COUNT;
     assert_int_equal(k_sad_stereo_u8(&c, &p, d, L, R, out), LRV_ERR_RANGE);
     q = p; q.num_disp = 24;
@@ -455,15 +495,7 @@ static void test_sad_stereo_bad_args(void **state)
     c = ctx;
     c.size = need - 1;
     assert_int_equal(k_sad_stereo_u8(&c, &p, dims(32 + 9, h), L, R, out), LRV_ERR_SIZE);
-    /* nothing was written */
-    assert_int_equal((uint16_t)out[0], 0x5a5a);
-    assert_int_equal((uint16_t)out[w * h - 1], 0x5a5a);
-    /* left and right may be one image; the smallest legal width: two output columns */
-    two_band_scene(32 + 9 + 1, h, 1);
-    assert_int_equal(k_sad_stereo_u8(&ctx, &p, dims(32 + 9 + 1, h), L, L, out2), LRV_OK);
-    c = ctx;
-    c.size = k_sad_stereo_u8_get_buffer_size(&p, dims(32 + 9 + 1, h));
-    assert_int_equal(k_sad_stereo_u8(&c, &p, dims(32 + 9 + 1, h), L, R, out), LRV_OK);
+    assert_out_untouched();
 }
 
 /* Step 8: the kernel with the speckle filter on is the kernel with it off
@@ -668,7 +700,9 @@ int main(void)
         cmocka_unit_test(test_sad_stereo_uniqueness),
         cmocka_unit_test(test_sad_stereo_subpixel),
         cmocka_unit_test(test_sad_stereo_ref_agrees),
-        cmocka_unit_test(test_sad_stereo_bad_args),
+        cmocka_unit_test(test_sad_stereo_bad_args_arg),
+        cmocka_unit_test(test_sad_stereo_bad_args_size),
+        cmocka_unit_test(test_sad_stereo_bad_args_range),
         cmocka_unit_test(test_sad_stereo_flat_images),
         cmocka_unit_test(test_sad_stereo_golden_hash),
         cmocka_unit_test(test_sad_stereo_golden_hash_speckle),

@@ -277,9 +277,10 @@ static void test_speckle_golden_hash(void **state)
 
 /* ---- errors, scratch, heap ------------------------------------------------------ */
 
+/* LRV_ERR_ARG, then LRV_ERR_SIZE; the map untouched by every failed call. */
 static void test_speckle_bad_args(void **state)
 {
-    k_speckle_params_t p = { 10, 16 }, q;
+    k_speckle_params_t p = { 10, 16 };
     int16_t one[4] = { 5, 5, 5, 5 };
     const k_dims_t d = dims(2, 2);
     k_ctx_t c;
@@ -309,8 +310,24 @@ static void test_speckle_bad_args(void **state)
     assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_ERR_SIZE);
     c = with(&ref_ctx, ref_scratch, K_SPECKLE_S16_REF_BUFFER_SIZE(2, 2) - 1);
     assert_int_equal(k_speckle_s16_ref(&c, &p, d, one), LRV_ERR_SIZE);
-    /* RANGE: the path, then the parameters */
-    c = ctx;
+    /* untouched by every failed call: a 4 px blob at max_size 10 would go */
+    assert_int_equal(one[0], 5);
+    assert_int_equal(one[3], 5);
+    c = with(&ctx, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2));
+    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_OK);
+    assert_int_equal(one[0], K_DISP_INVALID);
+    assert_int_equal(one[3], K_DISP_INVALID);
+}
+
+/* LRV_ERR_RANGE; several faults give the first kind in the order ARG,
+ * SIZE, RANGE. */
+static void test_speckle_bad_args_range(void **state)
+{
+    k_speckle_params_t p = { 10, 16 }, q;
+    int16_t one[4] = { 5, 5, 5, 5 };
+    const k_dims_t d = dims(2, 2);
+    k_ctx_t c = ctx;
+    (void)state;
     c.path = LRV_PATH_COUNT;
     assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_ERR_RANGE);
     q = p; q.max_size = -1;
@@ -329,13 +346,8 @@ static void test_speckle_bad_args(void **state)
     c = with(&ctx, scratch, 1);
     assert_int_equal(k_speckle_s16(&c, &q, d, one), LRV_ERR_SIZE);
     assert_int_equal(k_speckle_s16(&ctx, &q, dims(0, 2), NULL), LRV_ERR_ARG);
-    /* untouched by every failed call: a 4 px blob at max_size 10 would go */
     assert_int_equal(one[0], 5);
     assert_int_equal(one[3], 5);
-    c = with(&ctx, scratch, K_SPECKLE_S16_BUFFER_SIZE(2, 2));
-    assert_int_equal(k_speckle_s16(&c, &p, d, one), LRV_OK);
-    assert_int_equal(one[0], K_DISP_INVALID);
-    assert_int_equal(one[3], K_DISP_INVALID);
 }
 
 /* Any scratch alignment; exactly K_SPECKLE_S16_BUFFER_SIZE is enough; no heap. */
@@ -378,6 +390,7 @@ int main(void)
         cmocka_unit_test(test_speckle_matches_ref_random),
         cmocka_unit_test(test_speckle_golden_hash),
         cmocka_unit_test(test_speckle_bad_args),
+        cmocka_unit_test(test_speckle_bad_args_range),
         cmocka_unit_test(test_speckle_unaligned_no_heap),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
