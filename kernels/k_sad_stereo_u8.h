@@ -24,7 +24,7 @@
  *      smaller d).
  *   5. Uniqueness (uniqueness_pct >= 0): valid only if
  *      SAD(d*) * (100 + pct) < SAD(d) * 100 for every d outside d*-1..d*+1
- *      (u32 products, exact).  An equal cost at a distant disparity is
+ *      (u32 products, exact: at most 55566 * 1100 < 2^32).  An equal cost at a distant disparity is
  *      therefore always ambiguous, even at pct = 0.  pct < 0 disables it.
  *   6. Left-right check (lr_max_diff >= 0).  From the same per-row cost
  *      volume, the right view's cost of right pixel xr at disparity d is

@@ -1,7 +1,7 @@
 /* k_sad_stereo_u8_internal.h - the steps of k_sad_stereo_u8 that have SIMD
  * twins (prefilter, cost sweep, choice), their argument structs, the inline
  * code the paths share, and what the float twin shares with the driver.
- * For k_sad_stereo_u8*.c and tests/test_sad_stereo_paths.c, not for callers.
+ * For k_sad_stereo_u8*.c only: callers and tests use k_sad_stereo_u8.h.
  *
  * Files: k_sad_stereo_u8.c checks the arguments, dispatches on ctx->path
  * and runs the path-independent row driver (ring of prefiltered rows,
