@@ -7,7 +7,7 @@
 #include "lrv_math.h"
 #include "k_logreg_s16_paths.h"
 
-#include "k_gauss_q15.h"
+#include <stddef.h>
 #include "lrv_fixed.h"
 #include "lrv_simd.h"
 

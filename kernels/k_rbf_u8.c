@@ -8,7 +8,6 @@
 
 #include <string.h>
 
-#include "k_gauss_q15.h"
 #include "lrv_simd.h"
 
 lrv_status_t k_rbf_model_init(const uint8_t centres[K_RBF_CENTRES][K_RBF_DIM],

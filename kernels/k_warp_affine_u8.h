@@ -28,36 +28,36 @@
  * m0 and m3 odd (an odd m0 times dx < 2^13 has at most 12 trailing zero bits,
  * a tie needs exactly 21), m1 and m4 even and m2 and m5 odd (m1 * dy + m2 is
  * odd).  (Params built otherwise still work; they may then differ from
- * OpenCV by 1/1024 px at exact ties.)  The roundings shift magnitudes and
- * the floors a value biased by 2^30 in uint32_t: never a right shift of a
- * negative number.
+ * OpenCV by 1/1024 px at exact ties.)  The roundings are
+ * lrv_rshift_round_s64_bounded (|m * d + m2| < 2^52).  The floors are not
+ * roundings (OpenCV's split of a coordinate into pixel and fraction; no
+ * lrv_fixed.h helper floors): they shift the Q10 value biased by 2^30 in
+ * uint32_t, never a negative number.
  * Weights: bilinear in Q10, w00 = (32 - fx)(32 - fy), w01 = fx (32 - fy),
  * w10 = (32 - fx) fy, w11 = fx fy, summing to exactly 1024 (OpenCV's Q15
  * table is these times 32, except its (0, 0) entry, 32767/0/0/1, which
  * gives the same result: the top-left sample).
- *   out = (w00 p00 + w01 p01 + w10 p10 + w11 p11 + 512) >> 10
- * accumulated in uint32_t (<= 1024 * 255 + 512 < 2^19), rounded half up,
- * which for this non-negative sum is ties away from zero; the result is
- * <= 255, no saturation needed.
+ *   out = (w00 p00 + w01 p01 + w10 p10 + w11 p11) / 2^10
+ * accumulated in uint32_t (<= 1024 * 255 < 2^18), rounded to nearest, ties
+ * away from zero (lrv_rshift_round_s32_bounded; the sum is non-negative, so
+ * that is OpenCV's half up); the result is <= 255, no saturation needed.
  *
  * Border.  K_WARP_AFFINE_BORDER_ZERO: a sample outside the source reads 0 (so a
  * destination pixel whose 2x2 support straddles the edge fades to black
  * there; cv::BORDER_CONSTANT with 0).  K_WARP_AFFINE_BORDER_REPLICATE: each sample
- * coordinate is clamped to the image (cv::BORDER_REPLICATE).  Pyramid rows
- * reaching past the camera image are better replicated (no artificial dark
- * edge for the contrast normalisation to amplify); zero is the default of
- * k_warp_affine_params_from_corners only because it is OpenCV's.
+ * coordinate is clamped to the image (cv::BORDER_REPLICATE).  Which to use
+ * for pyramid rows, and why zero is the default of
+ * k_warp_affine_params_from_corners: docs/tuning/warp_affine.md.
  *
- * Cost: one pass over the destination, two int64 adds per pixel plus the
- * row terms; no scratch.  Pure, no allocation, loops bounded by the
- * dimensions.
+ * No scratch, no SIMD paths (so no ctx).  Pure, no allocation, loops
+ * bounded by the dimensions.
  */
 #ifndef K_WARP_AFFINE_U8_H
 #define K_WARP_AFFINE_U8_H
 
 #include <stdint.h>
 
-#include "lrv_status.h"
+#include "lrv_kernel.h"
 
 #define K_WARP_AFFINE_FRAC_BITS   32                 /* m_i are Q31.32 */
 #define K_WARP_AFFINE_MAX_DIM     4096               /* bound on every width and height */
@@ -76,38 +76,39 @@ typedef struct {
 } k_warp_affine_params_t;
 
 /* The map that sends the destination rectangle's corners, in pixel-edge
- * coordinates (the image covers [0, dst_w] x [0, dst_h]), to three source
+ * coordinates (the image covers [0, dst.w] x [0, dst.h]), to three source
  * points in the source's pixel-edge coordinates (source pixel (i, j) covers
  * [i, i+1] x [j, j+1]):
  *     dst (0, 0) -> src_corners[0]   (A: top left)
- *     dst (dst_w, 0) -> src_corners[1]   (B: top right)
- *     dst (0, dst_h) -> src_corners[2]   (D: bottom left)
+ *     dst (dst.w, 0) -> src_corners[1]   (B: top right)
+ *     dst (0, dst.h) -> src_corners[2]   (D: bottom left)
  * (the fourth corner, C, follows: an affine map keeps parallelograms).  In
  * centre coordinates (dx = ex - 0.5, sx = u - 0.5) that is
- *     m0 = (Bx - Ax) / dst_w,  m1 = (Dx - Ax) / dst_h,
+ *     m0 = (Bx - Ax) / dst.w,  m1 = (Dx - Ax) / dst.h,
  *     m2 = Ax - 0.5 + 0.5 (m0 + m1),   and the same for y,
  * computed in double (+ - * / only) and rounded to Q31.32, then the parity
  * fix above (m0, m2, m3, m5 odd, m1, m4 even: a change of at most 2^-32).
- * border is set to K_WARP_AFFINE_BORDER_ZERO.  LRV_ERR_ARG on NULL or a non-finite
- * corner, LRV_ERR_SIZE on dst dimensions outside 1..K_WARP_AFFINE_MAX_DIM,
- * LRV_ERR_RANGE when a coefficient exceeds its bound (p is then unchanged). */
-lrv_status_t k_warp_affine_params_from_corners(k_warp_affine_params_t *p, const float src_corners[3][2], int dst_w,
-                                        int dst_h);
+ * border is set to K_WARP_AFFINE_BORDER_ZERO.  Init-time (per row, no
+ * per-pixel work).  LRV_ERR_ARG on NULL, LRV_ERR_SIZE on dst dimensions
+ * outside 1..K_WARP_AFFINE_MAX_DIM, LRV_ERR_RANGE on a non-finite corner or
+ * a coefficient beyond its bound; p is unchanged on error. */
+lrv_status_t k_warp_affine_params_from_corners(k_warp_affine_params_t *p, const float src_corners[3][2],
+                                               k_dims_t dst);
 
-/* Warps: src_rgb is src_w x src_h pixels of R, G, B bytes, row-major, no
- * padding; dst_rgb gets dst_w x dst_h such pixels.  Every destination pixel
- * is written.  src and dst may not overlap.  LRV_ERR_ARG on NULL pointers or
- * an unknown border, LRV_ERR_SIZE on dimensions outside 1..K_WARP_AFFINE_MAX_DIM,
- * LRV_ERR_RANGE on coefficients outside their bounds (dst is then not
- * written). */
-lrv_status_t k_warp_affine_u8(const k_warp_affine_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
-                              int dst_w, int dst_h, uint8_t *dst_rgb);
+/* Warps: src_rgb is src_dims.w x src_dims.h pixels of R, G, B bytes,
+ * row-major, no padding; dst_rgb gets dst_dims.w x dst_dims.h such pixels.
+ * Every destination pixel is written.  src and dst may not overlap.
+ * LRV_ERR_ARG on NULL pointers, LRV_ERR_SIZE on dimensions outside
+ * 1..K_WARP_AFFINE_MAX_DIM, LRV_ERR_RANGE on an unknown border or
+ * coefficients outside their bounds; dst is not written on error. */
+lrv_status_t k_warp_affine_u8(const k_warp_affine_params_t *p, k_dims_t src_dims, const uint8_t *src_rgb,
+                              k_dims_t dst_dims, uint8_t *dst_rgb);
 
 /* Float twin: the same map with m_i / 2^32 as exact doubles, no coordinate
  * quantization (sx = exact value, weights from sx - floor(sx)), the same
- * borders, the bilinear value in double rounded to nearest (half up) u8.
- * Same checks and errors. */
-lrv_status_t k_warp_affine_u8_ref(const k_warp_affine_params_t *p, int src_w, int src_h, const uint8_t *src_rgb,
-                               int dst_w, int dst_h, uint8_t *dst_rgb);
+ * borders, the bilinear value in double rounded to nearest (ties away from
+ * zero) u8.  Same checks and errors. */
+lrv_status_t k_warp_affine_u8_ref(const k_warp_affine_params_t *p, k_dims_t src_dims, const uint8_t *src_rgb,
+                                  k_dims_t dst_dims, uint8_t *dst_rgb);
 
 #endif

@@ -3,28 +3,28 @@
  * written as three planes (the pyramid's Y is contrast-normalised on its
  * own, seed 4.3).
  *
- * Q14 coefficients, rounded to nearest (half up):
- *   Y = (R * 4899 + G * 9617 + B * 1868 + 2^13) >> 14            (u32, < 2^22)
- *   U = sat_u8(floor(((B - Y) * 8061  + 128 * 2^14 + 2^13) / 2^14))
- *   V = sat_u8(floor(((R - Y) * 14369 + 128 * 2^14 + 2^13) / 2^14))
- * with the rounded Y inside U and V, as OpenCV does.  The U and V sums are
- * signed (int32, |.| < 2^23); the floor is taken after adding 256 * 2^14 so
- * the shifted value is never negative.  For every value that survives the
- * saturation to 0..255 the sum is non-negative, so half up is lrv's ties
- * away from zero.  Y needs no saturation (<= 255: the weights sum to 16384).
- * Bit-identical to cv::cvtColor(..., COLOR_RGB2YUV) on CV_8UC3 in OpenCV
- * 4.6, checked on all 2^24 colours (tests/test_host_warp.c).
+ * Q1.14 coefficients; every sum in int32 (|.| < 2^23), rounded to nearest,
+ * ties away from zero (lrv_rshift_round_s32_bounded):
+ *   Y = (R * 4899 + G * 9617 + B * 1868) / 2^14                 (>= 0, <= 255)
+ *   U = sat_u8(((B - Y) * 8061  + 128 * 2^14) / 2^14)
+ *   V = sat_u8(((R - Y) * 14369 + 128 * 2^14) / 2^14)
+ * with the rounded Y inside U and V, as OpenCV does; sat_u8 is
+ * lrv_sat_s32_to_u8.  OpenCV rounds half up; the two rules differ only on
+ * negative ties, which saturate to 0 either way.  Y needs no saturation
+ * (<= 255: the weights sum to 16384).  Bit-identical to
+ * cv::cvtColor(..., COLOR_RGB2YUV) on CV_8UC3 in OpenCV 4.6, checked on all
+ * 2^24 colours (tests/test_host_warp.c).
  *
- * rgb: width*height pixels of R, G, B bytes, row-major, no padding; y, u, v:
- * width*height bytes each, none overlapping rgb.  LRV_ERR_ARG for a NULL
- * pointer, LRV_ERR_SIZE for width or height outside 1..K_YUV_MAX_DIM
- * (nothing written).  Pure; no allocation. */
+ * rgb: dims.w * dims.h pixels of R, G, B bytes, row-major, no padding; y,
+ * u, v: dims.w * dims.h bytes each, none overlapping rgb.  LRV_ERR_ARG for a
+ * NULL pointer, LRV_ERR_SIZE for dims outside 1..K_YUV_MAX_DIM (nothing
+ * written then).  No scratch, no SIMD paths (no ctx); pure, no allocation. */
 #ifndef K_YUV_U8_H
 #define K_YUV_U8_H
 
 #include <stdint.h>
 
-#include "lrv_status.h"
+#include "lrv_kernel.h"
 
 #define K_YUV_R2Y_Q1_14 4899
 #define K_YUV_G2Y_Q1_14 9617
@@ -33,12 +33,12 @@
 #define K_YUV_R2V_Q1_14 14369    /* 0.877 */
 #define K_YUV_MAX_DIM 16384
 
-lrv_status_t k_yuv_u8(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
+lrv_status_t k_yuv_u8(k_dims_t dims, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
 
 /* Float twin: Y = 0.299 R + 0.587 G + 0.114 B, U = 0.492111 (B - Y) + 128,
  * V = 0.877283 (R - Y) + 128 in double with the unrounded Y, each rounded
- * to nearest and clamped to 0..255.  Within 1 DN of k_yuv_u8 (measured on
- * all 2^24 colours in tests/test_yuv.c).  Same errors. */
-lrv_status_t k_yuv_u8_ref(int width, int height, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
+ * to nearest and clamped to 0..255.  Within 1 DN of k_yuv_u8 (all 2^24
+ * colours, tests/test_yuv.c).  Same errors. */
+lrv_status_t k_yuv_u8_ref(k_dims_t dims, const uint8_t *rgb, uint8_t *y, uint8_t *u, uint8_t *v);
 
 #endif

@@ -110,6 +110,8 @@ lrv_status_t pyr_init(pyr_state_t *s, const pyr_cfg_t *cfg)
     if (pyr_cfg_check(cfg)) return LRV_ERR_RANGE;
     st = k_contrast_norm_params_init(&s->cn, cfg->cnorm_sigma);
     if (st != LRV_OK) return st;
+    st = k_ctx_init(&s->cn_ctx, s->cn_scratch, sizeof s->cn_scratch);
+    if (st != LRV_OK) return st;
     s->cfg = *cfg;
     memset(&s->last, 0, sizeof s->last);
     s->ready = 1;
@@ -358,14 +360,14 @@ static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const 
     map_pt(rm, 0.0, PYR_ROW_H + PYR_CN_MARGIN, p);
     corners[2][0] = (float)p[0];
     corners[2][1] = (float)p[1];
-    st = k_warp_affine_params_from_corners(&wp, (const float(*)[2])corners, w, PYR_WARP_H);
+    st = k_warp_affine_params_from_corners(&wp, (const float(*)[2])corners, (k_dims_t){ w, PYR_WARP_H });
     if (st != LRV_OK) return st;
     wp.border = K_WARP_AFFINE_BORDER_REPLICATE;
-    st = k_warp_affine_u8(&wp, W, H, rgb, w, PYR_WARP_H, s->rgb);
+    st = k_warp_affine_u8(&wp, (k_dims_t){ W, H }, rgb, (k_dims_t){ w, PYR_WARP_H }, s->rgb);
     if (st != LRV_OK) return st;
-    st = k_yuv_u8(w, PYR_WARP_H, s->rgb, s->y, s->u, s->v);
+    st = k_yuv_u8((k_dims_t){ w, PYR_WARP_H }, s->rgb, s->y, s->u, s->v);
     if (st != LRV_OK) return st;
-    st = k_contrast_norm_u8(&s->cn, w, PYR_WARP_H, s->y, s->cn_scratch, sizeof s->cn_scratch, s->cn_out);
+    st = k_contrast_norm_u8(&s->cn_ctx, &s->cn, (k_dims_t){ w, PYR_WARP_H }, s->y, s->cn_out);
     if (st != LRV_OK) return st;
     for (r = 0; r < PYR_ROW_H; r++) {
         const size_t src = (size_t)(r + PYR_CN_MARGIN) * (size_t)w;

@@ -200,6 +200,7 @@ typedef struct {
     int ready;                  /* pyr_init succeeded */
     int valid;                  /* the last pyr_step succeeded */
     k_contrast_norm_params_t cn;
+    k_ctx_t cn_ctx;             /* over cn_scratch, made by pyr_init */
     pyr_out_t last;
     int16_t yuv[PYR_ROWS][PYR_ROW_YUV_MAX];
     pyr_window_t win[PYR_MAX_WINDOWS];

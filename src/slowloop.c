@@ -5,7 +5,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
+#include "k_gauss.h"
 
 void sl_cfg_default(sl_cfg_t *cfg)
 {

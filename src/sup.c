@@ -479,8 +479,8 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     memset(out, 0, sizeof *out);
     out->reason = "";
 
-    lrv_status_t st = k_gray_u8(w, h, in->left_rgb, s->gray_l);
-    if (st == LRV_OK) st = k_gray_u8(w, h, in->right_rgb, s->gray_r);
+    lrv_status_t st = k_gray_u8((k_dims_t){ w, h }, in->left_rgb, s->gray_l);
+    if (st == LRV_OK) st = k_gray_u8((k_dims_t){ w, h }, in->right_rgb, s->gray_r);
     if (st != LRV_OK) return st;
     st = k_sad_stereo_u8(&s->cfg.stereo, w, h, s->gray_l, s->gray_r, s->stereo_scratch,
                          sizeof s->stereo_scratch, s->disp);

@@ -40,7 +40,8 @@
 #include <stdint.h>
 
 #include "ground_planes.h"
-#include "k_gauss_q15.h"
+#include "k_gauss_taps_u16.h"
+#include "k_gauss_window3_u8.h"
 #include "k_disp_to_points_s16.h"
 #include "k_region_moments_s16.h"
 #include "k_sad_stereo_u8.h"

@@ -143,8 +143,10 @@ lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, s
         const uint16_t *tx = taps_for(s, r->w, 0);
         const uint16_t *ty = taps_for(s, r->h, 1);
         if (!tx || !ty) return LRV_ERR_RANGE;
-        int32_t gfo[3];
-        lrv_status_t st = k_gauss_window3_u8(tx, r->w, ty, r->h, W, H, s->flags, r->x, r->y, gfo);
+        const k_gauss_window_params_t wp = { tx, r->w, ty, r->h };
+        const k_gauss_window_origin_t wo = { r->x, r->y };
+        uint16_t gfo[3];
+        lrv_status_t st = k_gauss_window3_u8(&wp, (k_dims_t){ W, H }, s->flags, wo, gfo);
         if (st != LRV_OK) return st;
         const int32_t f = footline_share(s, r, tx);
         apply_rules(&s->cfg, gfo[0], f, gfo[2], &labels[i]);

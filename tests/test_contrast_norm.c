@@ -82,15 +82,17 @@ static void model(const k_contrast_norm_params_t *p, int w, int h, const uint8_t
 static lrv_status_t run(const k_contrast_norm_params_t *p, int w, int h, const uint8_t *y, int16_t *o)
 {
     lrv_status_t st;
+    k_ctx_t kc;
+    assert_int_equal(k_ctx_init(&kc, scratch, sizeof scratch), LRV_OK);
     lrv_heap_guard_arm();
-    st = k_contrast_norm_u8(p, w, h, y, scratch, sizeof scratch, o);
+    st = k_contrast_norm_u8(&kc, p, (k_dims_t){ w, h }, y, o);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
     return st;
 }
 
 static void test_cnorm_taps(void **state)
 {
-    k_contrast_norm_params_t p;
+    k_contrast_norm_params_t p, keep;
     uint32_t sum = 0;
     int i;
     (void)state;
@@ -104,9 +106,14 @@ static void test_cnorm_taps(void **state)
     assert_int_equal(sum, 32768u);
     /* sigma 3: outermost / centre = exp(-(7.5^2 - 0.5^2) / 18) = 0.0439 */
     assert_true(fabs((double)p.taps[0] / p.taps[7] - 0.0439) < 0.002);
-    assert_int_equal(k_contrast_norm_params_init(&p, 0.0f), LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_params_init(&p, NAN), LRV_ERR_ARG);
+    keep = p;
+    assert_int_equal(k_contrast_norm_params_init(&p, 0.0f), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_params_init(&p, -1.0f), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_params_init(&p, NAN), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_params_init(&p, INFINITY), LRV_ERR_RANGE);
     assert_int_equal(k_contrast_norm_params_init(NULL, 3.0f), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_params_init(NULL, NAN), LRV_ERR_ARG);
+    assert_memory_equal(&p, &keep, sizeof p);           /* unchanged by the failures */
 }
 
 static void test_cnorm_flat(void **state)
@@ -165,7 +172,7 @@ static void test_cnorm_vs_ref(void **state)
     for (s = 0; s < 4; s++) {
         make_image(img, MW, MH, 100u + (uint32_t)s, 20 + 60 * s);
         assert_int_equal(run(&p, MW, MH, img, out), LRV_OK);
-        assert_int_equal(k_contrast_norm_u8_ref(&p, MW, MH, img, ref), LRV_OK);
+        assert_int_equal(k_contrast_norm_u8_ref(&p, (k_dims_t){ MW, MH }, img, ref), LRV_OK);
         for (i = 0; i < MPX; i++) {
             const double e = 1.0 / 512 + 1.0 / 8192;
             double d = fabs(out[i] / 1024.0 - ref[i]);
@@ -237,38 +244,52 @@ static void test_cnorm_golden_hash(void **state)
 
 static void test_cnorm_bad_input(void **state)
 {
+    const k_dims_t d8 = { 8, 8 };
     k_contrast_norm_params_t p, q;
+    k_ctx_t kc, bad;
     int i;
     (void)state;
     assert_int_equal(k_contrast_norm_params_init(&p, K_CONTRAST_NORM_SIGMA), LRV_OK);
-    assert_int_equal(k_contrast_norm_u8_get_buffer_size(MW, MH), K_CONTRAST_NORM_U8_BUFFER_SIZE(MW, MH));
-    assert_int_equal(k_contrast_norm_u8_get_buffer_size(0, 5), 0);
-    assert_int_equal(k_contrast_norm_u8_get_buffer_size(5, K_CONTRAST_NORM_MAX_DIM + 1), 0);
+    assert_int_equal(k_contrast_norm_u8_get_buffer_size((k_dims_t){ MW, MH }), K_CONTRAST_NORM_U8_BUFFER_SIZE(MW, MH));
+    assert_int_equal(k_contrast_norm_u8_get_buffer_size((k_dims_t){ 0, 5 }), 0);
+    assert_int_equal(k_contrast_norm_u8_get_buffer_size((k_dims_t){ 5, K_CONTRAST_NORM_MAX_DIM + 1 }), 0);
+    assert_int_equal(k_ctx_init(&kc, scratch, sizeof scratch), LRV_OK);
     for (i = 0; i < 64; i++)
         out[i] = 0x5a5a;
     memset(img, 100, 64);
-    assert_int_equal(k_contrast_norm_u8(NULL, 8, 8, img, scratch, sizeof scratch, out), LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, NULL, scratch, sizeof scratch, out), LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, NULL, sizeof scratch, out), LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, scratch, sizeof scratch, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, (uint8_t *)scratch + 2, sizeof scratch - 2, out),
-                     LRV_ERR_ARG);
-    assert_int_equal(k_contrast_norm_u8(&p, 0, 8, img, scratch, sizeof scratch, out), LRV_ERR_SIZE);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, K_CONTRAST_NORM_MAX_DIM + 1, img, scratch, sizeof scratch, out),
+    /* ARG: NULL ctx, params, input, output, scratch; misaligned scratch */
+    assert_int_equal(k_contrast_norm_u8(NULL, &p, d8, img, out), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8(&kc, NULL, d8, img, out), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8(&kc, &p, d8, NULL, out), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8(&kc, &p, d8, img, NULL), LRV_ERR_ARG);
+    bad = kc; bad.buf = NULL; bad.size = 0;
+    assert_int_equal(k_contrast_norm_u8(&bad, &p, d8, img, out), LRV_ERR_ARG);
+    bad = kc; bad.buf = (uint8_t *)scratch + 2; bad.size = sizeof scratch - 2;
+    assert_int_equal(k_contrast_norm_u8(&bad, &p, d8, img, out), LRV_ERR_ARG);
+    /* SIZE: dims, scratch */
+    assert_int_equal(k_contrast_norm_u8(&kc, &p, (k_dims_t){ 0, 8 }, img, out), LRV_ERR_SIZE);
+    assert_int_equal(k_contrast_norm_u8(&kc, &p, (k_dims_t){ 8, K_CONTRAST_NORM_MAX_DIM + 1 }, img, out),
                      LRV_ERR_SIZE);
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, scratch, K_CONTRAST_NORM_U8_BUFFER_SIZE(8, 8) - 1, out),
-                     LRV_ERR_SIZE);
+    bad = kc; bad.size = K_CONTRAST_NORM_U8_BUFFER_SIZE(8, 8) - 1;
+    assert_int_equal(k_contrast_norm_u8(&bad, &p, d8, img, out), LRV_ERR_SIZE);
+    /* RANGE: taps, path */
     q = p;
     q.taps[0]++;                                        /* asymmetric, sum 32769 */
-    assert_int_equal(k_contrast_norm_u8(&q, 8, 8, img, scratch, sizeof scratch, out), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_u8(&kc, &q, d8, img, out), LRV_ERR_RANGE);
     q.taps[15]++;                                       /* symmetric, sum 32770 */
-    assert_int_equal(k_contrast_norm_u8(&q, 8, 8, img, scratch, sizeof scratch, out), LRV_ERR_RANGE);
-    assert_int_equal(k_contrast_norm_u8_ref(&q, 8, 8, img, ref), LRV_ERR_RANGE);
-    assert_int_equal(k_contrast_norm_u8_ref(&p, 8, 8, img, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8(&kc, &q, d8, img, out), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_u8(&kc, &q, (k_dims_t){ 0, 8 }, img, out), LRV_ERR_SIZE);   /* SIZE first */
+    assert_int_equal(k_contrast_norm_u8(&kc, &q, d8, NULL, out), LRV_ERR_ARG);                  /* ARG first */
+    bad = kc; bad.path = LRV_PATH_COUNT;
+    assert_int_equal(k_contrast_norm_u8(&bad, &p, d8, img, out), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_u8_ref(&q, d8, img, ref), LRV_ERR_RANGE);
+    assert_int_equal(k_contrast_norm_u8_ref(&p, d8, img, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_contrast_norm_u8_ref(&p, (k_dims_t){ 8, 0 }, img, ref), LRV_ERR_SIZE);
     for (i = 0; i < 64; i++)
         assert_int_equal(out[i], 0x5a5a);
     /* exactly the buffer size is enough */
-    assert_int_equal(k_contrast_norm_u8(&p, 8, 8, img, scratch, K_CONTRAST_NORM_U8_BUFFER_SIZE(8, 8), out), LRV_OK);
+    bad = kc; bad.size = K_CONTRAST_NORM_U8_BUFFER_SIZE(8, 8);
+    assert_int_equal(k_contrast_norm_u8(&bad, &p, d8, img, out), LRV_OK);
     assert_int_equal(out[0], 1014);
 }
 

@@ -1,11 +1,11 @@
-/* test_host_gauss.c - k_gauss_q15 against OpenCV (host only): the float
- * weights against cv::getGaussianKernel, and k_gauss_sep_u8 against
- * cv::GaussianBlur (8-bit, BORDER_REPLICATE, same size and sigma) on the
- * real Middlebury left images converted to grey, both measured against the
- * double-precision blur as truth.
+/* test_host_gauss.c - the Gaussian family against OpenCV (host only): the
+ * k_gauss_taps_u16_ref weights against cv::getGaussianKernel, and
+ * k_gauss_sep_u8 against cv::GaussianBlur (8-bit, BORDER_REPLICATE, same
+ * size and sigma) on the real Middlebury left images converted to grey, both
+ * measured against the double-precision blur as truth.
  *
  * OpenCV's 8-bit path quantizes its taps to Q8 (1/256) and keeps a Q8.8
- * intermediate; lrv's taps are Q15.  So lrv should sit within 1 DN of the
+ * intermediate; lrv's taps are UQ1.15.  So lrv should sit within 1 DN of the
  * truth everywhere and OpenCV within about 1-2 DN, and the two within 2 DN
  * of each other.  The figures are printed; the bounds below are asserted.
  */
@@ -23,13 +23,23 @@
 #include "cv/lrv_cv_blur_ref.h"
 #include "cv/lrv_image_io.h"
 #include "eval/lrv_middlebury.h"
-#include "k_gauss_q15.h"
+#include "k_gauss_sep_u8.h"
+#include "k_gauss_taps_u16.h"
 
 #define MAXPX (LRV_MB_MAX_W * LRV_MB_MAX_H)
 
 static uint8_t rgb[MAXPX * 3], grey[MAXPX], out_lrv[MAXPX], out_cv[MAXPX];
 static double out_f[MAXPX];
 static uint32_t scratch[(K_GAUSS_SEP_U8_BUFFER_SIZE(LRV_MB_MAX_W, LRV_MB_MAX_H, 255) + 3) / 4];
+
+/* k_gauss_sep_u8 over the static scratch */
+static lrv_status_t sep(const uint16_t *t, int n, int w, int h, const uint8_t *in, uint8_t *out)
+{
+    const k_gauss_sep_params_t p = { t, n };
+    k_ctx_t kc;
+    lrv_status_t st = k_ctx_init(&kc, scratch, sizeof scratch);
+    return st != LRV_OK ? st : k_gauss_sep_u8(&kc, &p, (k_dims_t){ w, h }, in, out);
+}
 
 static void test_host_gauss_weights_vs_opencv(void **state)
 {
@@ -100,7 +110,7 @@ static void test_host_gauss_blur_vs_opencv(void **state)
             double sum_lc = 0.0, sum_lt = 0.0, sum_ct = 0.0, max_lt = 0.0, max_ct = 0.0;
             long px_diff = 0;
             assert_int_equal(k_gauss_taps_u16(n, c[k].sigma, t), LRV_OK);
-            assert_int_equal(k_gauss_sep_u8(t, n, w, h, grey, scratch, sizeof scratch, out_lrv), LRV_OK);
+            assert_int_equal(sep(t, n, w, h, grey, out_lrv), LRV_OK);
             assert_int_equal(lrv_cv_gaussian_blur_u8(grey, w, h, n, (double)c[k].sigma, LRV_CV_BORDER_REPLICATE,
                                                      out_cv), LRV_OK);
             assert_int_equal(lrv_cv_gaussian_blur_f64(grey, w, h, n, (double)c[k].sigma,
@@ -145,7 +155,7 @@ static void test_host_gauss_border_is_replicate(void **state)
     }
     assert_int_equal(load_grey("cones", &w, &h), LRV_OK);
     assert_int_equal(k_gauss_taps_u16(13, 2.0f, t), LRV_OK);
-    assert_int_equal(k_gauss_sep_u8(t, 13, w, h, grey, scratch, sizeof scratch, out_lrv), LRV_OK);
+    assert_int_equal(sep(t, 13, w, h, grey, out_lrv), LRV_OK);
     assert_int_equal(lrv_cv_gaussian_blur_u8(grey, w, h, 13, 2.0, LRV_CV_BORDER_REFLECT_101, out_cv), LRV_OK);
     for (y = 0; y < h; y++)
         for (x = 0; x < 3; x++)

@@ -44,8 +44,8 @@ static int load(const char *name)
     st = lrv_mb_load(dir, name, &mb);
     if (st != LRV_OK)
         fail_msg("cannot load %s from %s: %s", name, dir, lrv_status_str(st));
-    assert_int_equal(k_gray_u8(mb.width, mb.height, mb.left, gl), LRV_OK);
-    assert_int_equal(k_gray_u8(mb.width, mb.height, mb.right, gr), LRV_OK);
+    assert_int_equal(k_gray_u8((k_dims_t){ mb.width, mb.height }, mb.left, gl), LRV_OK);
+    assert_int_equal(k_gray_u8((k_dims_t){ mb.width, mb.height }, mb.right, gr), LRV_OK);
     return 1;
 }
 
@@ -161,32 +161,32 @@ static void test_host_stereo_same_definition_as_bm(void **state)
     }
 }
 
-/* k_gray_u8 is bit-identical to cv::cvtColor(COLOR_RGB2GRAY). */
+/* k_gray_u8 is bit-identical to cv::cvtColor(COLOR_RGB2GRAY): on the
+ * images, and on all 2^24 colours (256 chunks of 256 x 256 pixels). */
 static void test_host_gray_equals_opencv(void **state)
 {
     static const char *names[] = { "cones", "Adirondack" };
     size_t k;
-    int i;
+    uint32_t base, i;
     (void)state;
+    /* the colours first: they need no data (mb.left is only a buffer here) */
+    for (base = 0; base < (1u << 24); base += 65536u) {
+        for (i = 0; i < 65536u; i++) {
+            uint32_t c = base + i;
+            mb.left[3 * i] = (uint8_t)(c >> 16);
+            mb.left[3 * i + 1] = (uint8_t)(c >> 8);
+            mb.left[3 * i + 2] = (uint8_t)c;
+        }
+        assert_int_equal(k_gray_u8((k_dims_t){ 256, 256 }, mb.left, gl), LRV_OK);
+        assert_int_equal(lrv_cv_rgb2gray(mb.left, 256, 256, cvg), LRV_OK);
+        assert_memory_equal(gl, cvg, 65536);
+    }
     for (k = 0; k < 2; k++) {
         if (!load(names[k]))
             skip();
         assert_int_equal(lrv_cv_rgb2gray(mb.left, mb.width, mb.height, cvg), LRV_OK);
         assert_memory_equal(gl, cvg, (size_t)mb.width * mb.height);
     }
-    /* every channel value in every position: 256 x 256 pixels of
-     * (i, j, i ^ j) and (j, i ^ j, i) */
-    for (i = 0; i < 65536; i++) {
-        uint8_t a = (uint8_t)i, b = (uint8_t)(i >> 8);
-        mb.left[3 * i] = a; mb.left[3 * i + 1] = b; mb.left[3 * i + 2] = (uint8_t)(a ^ b);
-        mb.right[3 * i] = b; mb.right[3 * i + 1] = (uint8_t)(a ^ b); mb.right[3 * i + 2] = a;
-    }
-    assert_int_equal(k_gray_u8(256, 256, mb.left, gl), LRV_OK);
-    assert_int_equal(lrv_cv_rgb2gray(mb.left, 256, 256, cvg), LRV_OK);
-    assert_memory_equal(gl, cvg, 65536);
-    assert_int_equal(k_gray_u8(256, 256, mb.right, gl), LRV_OK);
-    assert_int_equal(lrv_cv_rgb2gray(mb.right, 256, 256, cvg), LRV_OK);
-    assert_memory_equal(gl, cvg, 65536);
 }
 
 static void test_host_stereo_cv_shim_args(void **state)

@@ -77,13 +77,15 @@ static void test_host_warp_vs_opencv(void **state)
                             c[i][0] = (float)(0.5 * w + ROT[r][0] * x - ROT[r][1] * y);
                             c[i][1] = (float)(0.55 * h + ROT[r][1] * x + ROT[r][0] * y);
                         }
-                        assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+                        assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ dw, dh }), LRV_OK);
                         p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
                         for (i = 0; i < 6; i++)
                             m[i] = (double)p.m[i] / 4294967296.0;
-                        assert_int_equal(k_warp_affine_u8(&p, w, h, rgb, dw, dh, out_lrv), LRV_OK);
+                        assert_int_equal(k_warp_affine_u8(&p, (k_dims_t){ w, h }, rgb, (k_dims_t){ dw, dh },
+                                                          out_lrv), LRV_OK);
                         assert_int_equal(lrv_cv_warp_affine_rgb8(rgb, w, h, m, b, dw, dh, out_cv), LRV_OK);
-                        assert_int_equal(k_warp_affine_u8_ref(&p, w, h, rgb, dw, dh, out_ref), LRV_OK);
+                        assert_int_equal(k_warp_affine_u8_ref(&p, (k_dims_t){ w, h }, rgb, (k_dims_t){ dw, dh },
+                                                              out_ref), LRV_OK);
                         for (i = 0; i < dw * dh * 3; i++) {
                             int d = abs((int)out_lrv[i] - (int)out_cv[i]);
                             diff += d != 0;
@@ -120,7 +122,7 @@ static void test_host_yuv_all_colours(void **state)
             in[3 * i + 1] = (uint8_t)(c >> 8);
             in[3 * i + 2] = (uint8_t)c;
         }
-        assert_int_equal(k_yuv_u8(512, CHUNK / 512, in, y, u, v), LRV_OK);
+        assert_int_equal(k_yuv_u8((k_dims_t){ 512, CHUNK / 512 }, in, y, u, v), LRV_OK);
         assert_int_equal(lrv_cv_rgb2yuv8(in, CHUNK, cvo), LRV_OK);
         for (i = 0; i < CHUNK; i++)
             bad += (y[i] != cvo[3 * i]) + (u[i] != cvo[3 * i + 1]) + (v[i] != cvo[3 * i + 2]);
@@ -137,7 +139,7 @@ static void test_host_yuv_images(void **state)
     for (f = 0; f < 2; f++) {
         int w, h, i;
         load(names[f], &w, &h);
-        assert_int_equal(k_yuv_u8(w, h, rgb, py, pu, pv), LRV_OK);
+        assert_int_equal(k_yuv_u8((k_dims_t){ w, h }, rgb, py, pu, pv), LRV_OK);
         assert_int_equal(lrv_cv_rgb2yuv8(rgb, (long)w * h, out_cv), LRV_OK);
         for (i = 0; i < w * h; i++)
             if (py[i] != out_cv[3 * i] || pu[i] != out_cv[3 * i + 1] || pv[i] != out_cv[3 * i + 2])

@@ -23,7 +23,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
 #include "lrv_math.h"
 #include "k_logreg_s16.h"
 #include "lrv_heap_guard.h"

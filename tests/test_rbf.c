@@ -20,7 +20,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
 #include "lrv_math.h"
 #include "k_rbf_u8.h"
 #include "lrv_heap_guard.h"

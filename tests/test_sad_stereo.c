@@ -654,7 +654,7 @@ static void test_gray_weights(void **state)
     rgb[9] = 255; rgb[10] = 255; rgb[11] = 255;
     rgb[12] = 0; rgb[13] = 0; rgb[14] = 0;
     rgb[15] = 10; rgb[16] = 200; rgb[17] = 30;
-    assert_int_equal(k_gray_u8(6, 1, rgb, g), LRV_OK);
+    assert_int_equal(k_gray_u8((k_dims_t){ 6, 1 }, rgb, g), LRV_OK);
     assert_int_equal(g[0], 76);
     assert_int_equal(g[1], 150);
     assert_int_equal(g[2], 29);
@@ -664,7 +664,7 @@ static void test_gray_weights(void **state)
     assert_int_equal(g[5], 124);
     for (i = 0; i < 256; i++)
         rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = (uint8_t)i;
-    assert_int_equal(k_gray_u8(16, 16, rgb, g), LRV_OK);
+    assert_int_equal(k_gray_u8((k_dims_t){ 16, 16 }, rgb, g), LRV_OK);
     for (i = 0; i < 256; i++)
         assert_int_equal(g[i], i);
     /* against the formula on hashed pixels, and against the float weights
@@ -675,7 +675,7 @@ static void test_gray_weights(void **state)
         rgb[3 * i + 1] = (uint8_t)(hsh >> 8);
         rgb[3 * i + 2] = (uint8_t)(hsh >> 16);
     }
-    assert_int_equal(k_gray_u8(256, 1, rgb, g), LRV_OK);
+    assert_int_equal(k_gray_u8((k_dims_t){ 256, 1 }, rgb, g), LRV_OK);
     for (i = 0; i < 256; i++) {
         uint32_t want = ((uint32_t)rgb[3 * i] * 9798u + (uint32_t)rgb[3 * i + 1] * 19235u +
                          (uint32_t)rgb[3 * i + 2] * 3735u + 16384u) >> 15;
@@ -689,11 +689,11 @@ static void test_gray_bad_args(void **state)
 {
     uint8_t rgb[3] = { 1, 2, 3 }, g[1] = { 7 };
     (void)state;
-    assert_int_equal(k_gray_u8(1, 1, NULL, g), LRV_ERR_ARG);
-    assert_int_equal(k_gray_u8(1, 1, rgb, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_gray_u8(0, 1, rgb, g), LRV_ERR_SIZE);
-    assert_int_equal(k_gray_u8(1, -1, rgb, g), LRV_ERR_SIZE);
-    assert_int_equal(k_gray_u8(K_GRAY_MAX_DIM + 1, 1, rgb, g), LRV_ERR_SIZE);
+    assert_int_equal(k_gray_u8((k_dims_t){ 1, 1 }, NULL, g), LRV_ERR_ARG);
+    assert_int_equal(k_gray_u8((k_dims_t){ 1, 1 }, rgb, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_gray_u8((k_dims_t){ 0, 1 }, rgb, g), LRV_ERR_SIZE);
+    assert_int_equal(k_gray_u8((k_dims_t){ 1, -1 }, rgb, g), LRV_ERR_SIZE);
+    assert_int_equal(k_gray_u8((k_dims_t){ K_GRAY_MAX_DIM + 1, 1 }, rgb, g), LRV_ERR_SIZE);
     assert_int_equal(g[0], 7);
 }
 

@@ -136,7 +136,7 @@ static lrv_status_t warp_guarded(const k_warp_affine_params_t *p, int sw, int sh
 {
     lrv_status_t st;
     lrv_heap_guard_arm();
-    st = k_warp_affine_u8(p, sw, sh, s, dw, dh, d);
+    st = k_warp_affine_u8(p, (k_dims_t){ sw, sh }, s, (k_dims_t){ dw, dh }, d);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
     return st;
 }
@@ -149,7 +149,7 @@ static void test_warp_identity(void **state)
     k_warp_affine_params_t p;
     (void)state;
     make_image(src, SW, SH, 1);
-    assert_int_equal(k_warp_affine_params_from_corners(&p, c, SW, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ SW, SH }), LRV_OK);
     /* 1 and 0 with the parity fix: 1 + 2^-32, 2^-32 offsets */
     assert_true(p.m[0] == ((int64_t)1 << 32) + 1 && p.m[1] == 0 && p.m[2] == 1);
     assert_true(p.m[3] == 1 && p.m[4] == ((int64_t)1 << 32) && p.m[5] == 1);
@@ -170,7 +170,7 @@ static void test_warp_integer_shift(void **state)
     int x, y, k, b;
     (void)state;
     make_image(src, SW, SH, 2);
-    assert_int_equal(k_warp_affine_params_from_corners(&p, c, SW, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ SW, SH }), LRV_OK);
     for (b = 0; b < 2; b++) {
         p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
         assert_int_equal(warp_guarded(&p, SW, SH, src, SW, SH, dst), LRV_OK);
@@ -195,7 +195,7 @@ static void test_warp_half_pixel_and_reduction(void **state)
     int x, y, k;
     (void)state;
     make_image(src, SW, SH, 3);
-    assert_int_equal(k_warp_affine_params_from_corners(&p, half, SW - 1, SH), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, half, (k_dims_t){ SW - 1, SH }), LRV_OK);
     assert_int_equal(warp_guarded(&p, SW, SH, src, SW - 1, SH, dst), LRV_OK);
     for (y = 0; y < SH; y++)
         for (x = 0; x < SW - 1; x++)
@@ -204,7 +204,7 @@ static void test_warp_half_pixel_and_reduction(void **state)
                 assert_int_equal(dst[(y * (SW - 1) + x) * 3 + k], (a + b + 1) >> 1);
             }
     make_image(big, 120, 80, 4);
-    assert_int_equal(k_warp_affine_params_from_corners(&p, red, 50, 25), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, red, (k_dims_t){ 50, 25 }), LRV_OK);
     /* m0 = m4 = 2, m2 = 10.5, m5 = 20.5 to within the parity LSB */
     assert_true(llabs(p.m[0] - ((int64_t)2 << 32)) <= 1 && llabs(p.m[4] - ((int64_t)2 << 32)) <= 1);
     assert_true(llabs(p.m[2] - (int64_t)(10.5 * 4294967296.0)) <= 1);
@@ -239,7 +239,7 @@ static void test_warp_vs_model(void **state)
                 float hw = 30.0f + (float)((hs >> 16) % 30u), hh = 12.0f + (float)((hs >> 24) % 20u);
                 int dw = (int)(2.0 * hw * scale[s]) + 1, dh = (int)(2.0 * hh * scale[s]) + 1;
                 rect_corners(cx, cy, hw, hh, ROT[r][0], ROT[r][1], c);
-                assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+                assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ dw, dh }), LRV_OK);
                 p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
                 assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
                 model_warp(&p, SW, SH, src, dw, dh, want);
@@ -298,10 +298,10 @@ static void test_warp_vs_ref(void **state)
             int dw = 83, dh = 47, dx, dy, k;
             double m[6];
             rect_corners(48.0f, 30.0f, 50.0f, 30.0f, ROT[r][0], ROT[r][1], c);
-            assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+            assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ dw, dh }), LRV_OK);
             p.border = b ? K_WARP_AFFINE_BORDER_REPLICATE : K_WARP_AFFINE_BORDER_ZERO;
             assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
-            assert_int_equal(k_warp_affine_u8_ref(&p, SW, SH, src, dw, dh, ref), LRV_OK);
+            assert_int_equal(k_warp_affine_u8_ref(&p, (k_dims_t){ SW, SH }, src, (k_dims_t){ dw, dh }, ref), LRV_OK);
             for (k = 0; k < 6; k++)
                 m[k] = (double)p.m[k] / 4294967296.0;
             for (dy = 0; dy < dh; dy++)
@@ -345,7 +345,7 @@ static void test_warp_golden_hash(void **state)
     (void)state;
     make_image(src, SW, SH, 8);
     rect_corners(50.0f, 35.0f, 60.0f, 24.0f, ROT[4][0], ROT[4][1], c);
-    assert_int_equal(k_warp_affine_params_from_corners(&p, c, dw, dh), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, (k_dims_t){ dw, dh }), LRV_OK);
     p.border = K_WARP_AFFINE_BORDER_REPLICATE;
     assert_int_equal(warp_guarded(&p, SW, SH, src, dw, dh, dst), LRV_OK);
     model_warp(&p, SW, SH, src, dw, dh, want);
@@ -358,42 +358,54 @@ static void test_warp_golden_hash(void **state)
 static void test_warp_bad_input(void **state)
 {
     float c[3][2] = { { 0.0f, 0.0f }, { 10.0f, 0.0f }, { 0.0f, 10.0f } };
+    const k_dims_t d10 = { 10, 10 };
     k_warp_affine_params_t p, q;
     (void)state;
-    assert_int_equal(k_warp_affine_params_from_corners(&p, c, 10, 10), LRV_OK);
-    assert_int_equal(k_warp_affine_params_from_corners(NULL, c, 10, 10), LRV_ERR_ARG);
-    assert_int_equal(k_warp_affine_params_from_corners(&q, NULL, 10, 10), LRV_ERR_ARG);
-    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 0, 10), LRV_ERR_SIZE);
-    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, K_WARP_AFFINE_MAX_DIM + 1), LRV_ERR_SIZE);
-    c[1][0] = NAN;
-    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&p, c, d10), LRV_OK);
+    assert_int_equal(k_warp_affine_params_from_corners(NULL, c, d10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, NULL, d10), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, (k_dims_t){ 0, 10 }), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, (k_dims_t){ 10, K_WARP_AFFINE_MAX_DIM + 1 }),
+                     LRV_ERR_SIZE);
+    c[1][0] = NAN;                                    /* a non-finite value: RANGE, after ARG and SIZE */
+    q = p;
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, d10), LRV_ERR_RANGE);
+    assert_memory_equal(&q, &p, sizeof p);            /* unchanged */
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, (k_dims_t){ 0, 10 }), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_params_from_corners(NULL, c, (k_dims_t){ 0, 10 }), LRV_ERR_ARG);
+    c[1][0] = INFINITY;
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, d10), LRV_ERR_RANGE);
     c[1][0] = 1e7f;                                   /* gain 1e6 px/px */
     q = p;
-    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, d10), LRV_ERR_RANGE);
     assert_memory_equal(&q, &p, sizeof p);            /* unchanged */
     c[1][0] = 10.0f;
     c[0][0] = 3e5f;                                   /* offset beyond 2^18 */
     c[1][0] = 3e5f + 10.0f;
     c[2][0] = 3e5f;
-    assert_int_equal(k_warp_affine_params_from_corners(&q, c, 10, 10), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_params_from_corners(&q, c, d10), LRV_ERR_RANGE);
 
     memset(dst, 0xab, 300);
-    assert_int_equal(k_warp_affine_u8(NULL, 10, 10, src, 10, 10, dst), LRV_ERR_ARG);
-    assert_int_equal(k_warp_affine_u8(&p, 10, 10, NULL, 10, 10, dst), LRV_ERR_ARG);
-    assert_int_equal(k_warp_affine_u8(&p, 10, 10, src, 10, 10, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_warp_affine_u8(&p, 0, 10, src, 10, 10, dst), LRV_ERR_SIZE);
-    assert_int_equal(k_warp_affine_u8(&p, 10, 10, src, 10, -1, dst), LRV_ERR_SIZE);
-    assert_int_equal(k_warp_affine_u8(&p, K_WARP_AFFINE_MAX_DIM + 1, 10, src, 10, 10, dst), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_u8(NULL, d10, src, d10, dst), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_u8(&p, d10, NULL, d10, dst), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_u8(&p, d10, src, d10, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_warp_affine_u8(&p, (k_dims_t){ 0, 10 }, src, d10, dst), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_u8(&p, d10, src, (k_dims_t){ 10, -1 }, dst), LRV_ERR_SIZE);
+    assert_int_equal(k_warp_affine_u8(&p, (k_dims_t){ K_WARP_AFFINE_MAX_DIM + 1, 10 }, src, d10, dst),
+                     LRV_ERR_SIZE);
     q = p;
-    q.border = (k_warp_affine_border_t)7;
-    assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_ARG);
+    q.border = (k_warp_affine_border_t)7;             /* a params field outside its domain */
+    assert_int_equal(k_warp_affine_u8(&q, d10, src, d10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8_ref(&q, d10, src, d10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8(&q, (k_dims_t){ 0, 10 }, src, d10, dst), LRV_ERR_SIZE);   /* SIZE first */
+    assert_int_equal(k_warp_affine_u8(&q, d10, NULL, d10, dst), LRV_ERR_ARG);                  /* ARG first */
     q = p;
     q.m[0] = ((int64_t)K_WARP_AFFINE_MAX_GAIN << 32) + 1;
-    assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
-    assert_int_equal(k_warp_affine_u8_ref(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8(&q, d10, src, d10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8_ref(&q, d10, src, d10, dst), LRV_ERR_RANGE);
     q = p;
     q.m[5] = -((int64_t)K_WARP_AFFINE_MAX_OFFSET << 32) - 1;
-    assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_ERR_RANGE);
+    assert_int_equal(k_warp_affine_u8(&q, d10, src, d10, dst), LRV_ERR_RANGE);
     {
         int i;
         for (i = 0; i < 300; i++)
@@ -404,7 +416,7 @@ static void test_warp_bad_input(void **state)
     q = p;
     q.m[2] = (int64_t)K_WARP_AFFINE_MAX_OFFSET << 32;
     q.m[0] = q.m[4] = (int64_t)K_WARP_AFFINE_MAX_GAIN << 32;
-    assert_int_equal(k_warp_affine_u8(&q, 10, 10, src, 10, 10, dst), LRV_OK);
+    assert_int_equal(k_warp_affine_u8(&q, d10, src, d10, dst), LRV_OK);
     {
         int i;
         for (i = 0; i < 300; i++)
@@ -415,7 +427,7 @@ static void test_warp_bad_input(void **state)
         uint8_t one[3] = { 10, 200, 77 };
         q = p;
         q.border = K_WARP_AFFINE_BORDER_REPLICATE;
-        assert_int_equal(k_warp_affine_u8(&q, 1, 1, one, 10, 10, dst), LRV_OK);
+        assert_int_equal(k_warp_affine_u8(&q, (k_dims_t){ 1, 1 }, one, d10, dst), LRV_OK);
         assert_int_equal(dst[3 * 55 + 0], 10);
         assert_int_equal(dst[3 * 55 + 1], 200);
         assert_int_equal(dst[3 * 55 + 2], 77);

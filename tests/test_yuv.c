@@ -68,7 +68,7 @@ static void test_yuv_hand_values(void **state)
     (void)state;
     for (i = 0; i < (int)(sizeof c / sizeof c[0]); i++) {
         memcpy(px, c[i], 3);
-        assert_int_equal(k_yuv_u8(1, 1, px, &oy, &ou, &ov), LRV_OK);
+        assert_int_equal(k_yuv_u8((k_dims_t){ 1, 1 }, px, &oy, &ou, &ov), LRV_OK);
         model(c[i][0], c[i][1], c[i][2], m);
         if (oy != c[i][3] || ou != c[i][4] || ov != c[i][5] || m[0] != oy || m[1] != ou || m[2] != ov)
             fail_msg("(%d,%d,%d): %d %d %d, want %d %d %d (model %d %d %d)", c[i][0], c[i][1], c[i][2], oy, ou, ov,
@@ -85,9 +85,9 @@ static void test_yuv_all_colours(void **state)
     for (base = 0; base < (1u << 24); base += CHUNK) {
         fill_chunk(base);
         lrv_heap_guard_arm();
-        assert_int_equal(k_yuv_u8(CW, CH, in, y, u, v), LRV_OK);
+        assert_int_equal(k_yuv_u8((k_dims_t){ CW, CH }, in, y, u, v), LRV_OK);
         assert_int_equal(lrv_heap_guard_disarm(), 0);
-        assert_int_equal(k_yuv_u8_ref(CW, CH, in, ry, ru, rv), LRV_OK);
+        assert_int_equal(k_yuv_u8_ref((k_dims_t){ CW, CH }, in, ry, ru, rv), LRV_OK);
         for (i = 0; i < CHUNK; i++) {
             int m[3], d;
             model(in[3 * i], in[3 * i + 1], in[3 * i + 2], m);
@@ -113,15 +113,15 @@ static void test_yuv_bad_input(void **state)
 {
     uint8_t px[3] = { 1, 2, 3 }, a = 7, b = 7, c = 7;
     (void)state;
-    assert_int_equal(k_yuv_u8(1, 1, NULL, &a, &b, &c), LRV_ERR_ARG);
-    assert_int_equal(k_yuv_u8(1, 1, px, NULL, &b, &c), LRV_ERR_ARG);
-    assert_int_equal(k_yuv_u8(1, 1, px, &a, NULL, &c), LRV_ERR_ARG);
-    assert_int_equal(k_yuv_u8(1, 1, px, &a, &b, NULL), LRV_ERR_ARG);
-    assert_int_equal(k_yuv_u8(0, 1, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_u8(1, -3, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_u8(K_YUV_MAX_DIM + 1, 1, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_u8_ref(1, 0, px, &a, &b, &c), LRV_ERR_SIZE);
-    assert_int_equal(k_yuv_u8_ref(1, 1, px, &a, &b, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 1, 1 }, NULL, &a, &b, &c), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 1, 1 }, px, NULL, &b, &c), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 1, 1 }, px, &a, NULL, &c), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 1, 1 }, px, &a, &b, NULL), LRV_ERR_ARG);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 0, 1 }, px, &a, &b, &c), LRV_ERR_SIZE);
+    assert_int_equal(k_yuv_u8((k_dims_t){ 1, -3 }, px, &a, &b, &c), LRV_ERR_SIZE);
+    assert_int_equal(k_yuv_u8((k_dims_t){ K_YUV_MAX_DIM + 1, 1 }, px, &a, &b, &c), LRV_ERR_SIZE);
+    assert_int_equal(k_yuv_u8_ref((k_dims_t){ 1, 0 }, px, &a, &b, &c), LRV_ERR_SIZE);
+    assert_int_equal(k_yuv_u8_ref((k_dims_t){ 1, 1 }, px, &a, &b, NULL), LRV_ERR_ARG);
     assert_true(a == 7 && b == 7 && c == 7);
 }
 

@@ -4,7 +4,8 @@
 #include "cv/lrv_cv_blur_ref.h"
 #include "timing/lrv_timing_fixture.h"
 
-#include "k_gauss_q15.h"
+#include "k_gauss_sep_u8.h"
+#include "k_gauss_taps_u16.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,7 @@ typedef struct {
     uint8_t rgb_l[LRV_FIXTURE_RGB_BYTES], rgb_r[LRV_FIXTURE_RGB_BYTES];
     uint8_t grey[BW * BH], out_lrv[BW * BH], out_cv[BW * BH];
     uint32_t scratch[(K_GAUSS_SEP_U8_BUFFER_SIZE(BW, BH, K_GAUSS_MAX_TAPS) + 3) / 4];
+    k_ctx_t kc;                               /* over scratch */
 } gauss_ctx_t;
 
 static lrv_status_t setup(void **ctx, int n, float sigma)
@@ -33,7 +35,8 @@ static lrv_status_t setup(void **ctx, int n, float sigma)
         return LRV_ERR_SIZE;
     c->n = n;
     c->sigma = sigma;
-    if ((st = k_gauss_taps_u16(n, sigma, c->taps)) != LRV_OK) {
+    if ((st = k_gauss_taps_u16(n, sigma, c->taps)) != LRV_OK
+        || (st = k_ctx_init(&c->kc, c->scratch, sizeof c->scratch)) != LRV_OK) {
         free(c);
         return st;
     }
@@ -63,7 +66,8 @@ void lrv_bench_gauss_teardown(void *ctx)
 lrv_status_t lrv_bench_gauss_lrv(void *ctx)
 {
     gauss_ctx_t *c = ctx;
-    return k_gauss_sep_u8(c->taps, c->n, BW, BH, c->grey, c->scratch, sizeof c->scratch, c->out_lrv);
+    const k_gauss_sep_params_t p = { c->taps, c->n };
+    return k_gauss_sep_u8(&c->kc, &p, (k_dims_t){ BW, BH }, c->grey, c->out_lrv);
 }
 
 lrv_status_t lrv_bench_gauss_cv(void *ctx)

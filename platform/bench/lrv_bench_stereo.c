@@ -59,9 +59,9 @@ static lrv_status_t render(stereo_ctx_t *c, int res)
         float d = depth[i] > 0.0f ? fb / depth[i] : 0.0f;
         c->gt[i] = d > 0.0f && d < (float)c->nd ? d : 0.0f;
     }
-    if ((st = k_gray_u8(c->w, c->h, left, c->gl)) != LRV_OK)
+    if ((st = k_gray_u8((k_dims_t){ c->w, c->h }, left, c->gl)) != LRV_OK)
         return st;
-    return k_gray_u8(c->w, c->h, right, c->gr);
+    return k_gray_u8((k_dims_t){ c->w, c->h }, right, c->gr);
 }
 
 static lrv_status_t setup(void **ctx, int res, int nd)

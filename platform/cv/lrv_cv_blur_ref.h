@@ -1,7 +1,8 @@
 /* lrv_cv_blur_ref.h - cv::GaussianBlur and cv::getGaussianKernel behind a C
- * interface (host only): the references k_gauss_q15 is tested and
- * benchmarked against.  Every call runs OpenCV single-threaded
- * (cv::setNumThreads(1), as lrv_cv_stereobm does). */
+ * interface (host only): the references the Gaussian family (k_gauss.h:
+ * k_gauss_taps_u16, k_gauss_sep_u8) is tested and benchmarked against.
+ * Every call runs OpenCV single-threaded (cv::setNumThreads(1), as
+ * lrv_cv_stereobm does). */
 #ifndef LRV_CV_BLUR_REF_H
 #define LRV_CV_BLUR_REF_H
 

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "k_gauss_q15.h"
+#include "k_gauss.h"
 #include "slowloop.h"
 
 static const double k_band_lo[LRV_RP_BANDS] = { 0.0, 12.0, 30.0, 60.0, 100.0 };

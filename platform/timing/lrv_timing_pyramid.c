@@ -29,6 +29,7 @@ typedef struct {
     int dw[NROWS], dh[NROWS];
     k_contrast_norm_params_t cp;
     uint32_t scratch[(K_CONTRAST_NORM_U8_BUFFER_SIZE(CN_W, CN_H) + 3) / 4];
+    k_ctx_t kc;                               /* over scratch */
 } pyr_ctx_t;
 
 lrv_status_t lrv_tm_pyramid_setup(void **ctx)
@@ -56,7 +57,7 @@ lrv_status_t lrv_tm_pyramid_setup(void **ctx)
         }
         c->dw[r] = (int)(TW / sub[r] + 0.5);
         c->dh[r] = (int)(band_h[r] / sub[r] + 0.5);
-        st = k_warp_affine_params_from_corners(&c->wp[r], corner, c->dw[r], c->dh[r]);
+        st = k_warp_affine_params_from_corners(&c->wp[r], corner, (k_dims_t){ c->dw[r], c->dh[r] });
         if (st != LRV_OK) {
             free(c);
             return st;
@@ -66,7 +67,9 @@ lrv_status_t lrv_tm_pyramid_setup(void **ctx)
     }
     st = k_contrast_norm_params_init(&c->cp, K_CONTRAST_NORM_SIGMA);
     if (st == LRV_OK)
-        st = k_yuv_u8(TW, TH, c->left, c->y, c->u, c->v);   /* the Y the cnorm step reads */
+        st = k_ctx_init(&c->kc, c->scratch, sizeof c->scratch);
+    if (st == LRV_OK)
+        st = k_yuv_u8((k_dims_t){ TW, TH }, c->left, c->y, c->u, c->v);   /* the Y the cnorm step reads */
     if (st != LRV_OK) {
         free(c);
         return st;
@@ -81,7 +84,8 @@ lrv_status_t lrv_tm_pyramid_warp_step(void *ctx)
     size_t off = 0;
     int r;
     for (r = 0; r < NROWS; r++) {
-        lrv_status_t st = k_warp_affine_u8(&c->wp[r], TW, TH, c->left, c->dw[r], c->dh[r], c->rows + off);
+        lrv_status_t st = k_warp_affine_u8(&c->wp[r], (k_dims_t){ TW, TH }, c->left, (k_dims_t){ c->dw[r], c->dh[r] },
+                                           c->rows + off);
         if (st != LRV_OK)
             return st;
         off += (size_t)c->dw[r] * (size_t)c->dh[r] * 3u;
@@ -92,14 +96,14 @@ lrv_status_t lrv_tm_pyramid_warp_step(void *ctx)
 lrv_status_t lrv_tm_pyramid_yuv_step(void *ctx)
 {
     pyr_ctx_t *c = ctx;
-    return k_yuv_u8(TW, TH, c->left, c->y, c->u, c->v);
+    return k_yuv_u8((k_dims_t){ TW, TH }, c->left, c->y, c->u, c->v);
 }
 
 lrv_status_t lrv_tm_pyramid_cnorm_step(void *ctx)
 {
     pyr_ctx_t *c = ctx;
     /* rows 200..279 of the frame's Y */
-    return k_contrast_norm_u8(&c->cp, CN_W, CN_H, c->y + 200 * TW, c->scratch, sizeof c->scratch, c->cn);
+    return k_contrast_norm_u8(&c->kc, &c->cp, (k_dims_t){ CN_W, CN_H }, c->y + 200 * TW, c->cn);
 }
 
 void lrv_tm_pyramid_teardown(void *ctx)

@@ -126,8 +126,8 @@ lrv_status_t lrv_tm_slowloop_stereo_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
     sup_state_t *sup = &c->s.sup;
-    lrv_status_t st = k_gray_u8(SL_TM_W, SL_TM_H, c->left, c->gray_l);
-    if (st == LRV_OK) st = k_gray_u8(SL_TM_W, SL_TM_H, c->right, c->gray_r);
+    lrv_status_t st = k_gray_u8((k_dims_t){ SL_TM_W, SL_TM_H }, c->left, c->gray_l);
+    if (st == LRV_OK) st = k_gray_u8((k_dims_t){ SL_TM_W, SL_TM_H }, c->right, c->gray_r);
     if (st == LRV_OK)
         st = k_sad_stereo_u8(&sup->cfg.stereo, SL_TM_W, SL_TM_H, c->gray_l, c->gray_r, sup->stereo_scratch,
                              sizeof sup->stereo_scratch, c->disp);

@@ -56,7 +56,8 @@ static lrv_status_t setup(void **ctx, int w, int h, int nd)
         return LRV_ERR_SIZE;
     }
     lrv_fixture_stereo_pair(rgb_l, rgb_r, 7u);
-    if (k_gray_u8(FW, FH, rgb_l, c->gl) != LRV_OK || k_gray_u8(FW, FH, rgb_r, c->gr) != LRV_OK)
+    if (k_gray_u8((k_dims_t){ FW, FH }, rgb_l, c->gl) != LRV_OK
+        || k_gray_u8((k_dims_t){ FW, FH }, rgb_r, c->gr) != LRV_OK)
         st = LRV_ERR_STATE;
     free(rgb_l);
     free(rgb_r);

@@ -4,7 +4,9 @@
 #include "timing/lrv_timing_fixture.h"
 
 #include "k_disp_to_points_s16.h"
-#include "k_gauss_q15.h"
+#include "k_gauss_sep_u8.h"
+#include "k_gauss_taps_u16.h"
+#include "k_gauss_window3_u8.h"
 #include "k_region_moments_s16.h"
 
 #include <math.h>
@@ -114,8 +116,9 @@ typedef struct {
     uint8_t flags[TPIX];
     uint8_t grey[TPIX], out[TPIX];
     uint8_t rgb_l[LRV_FIXTURE_RGB_BYTES], rgb_r[LRV_FIXTURE_RGB_BYTES];
-    int32_t frac[LRV_TM_WINDOW3_COUNT][3];
+    uint16_t frac[LRV_TM_WINDOW3_COUNT][3];
     uint32_t scratch[(K_GAUSS_SEP_U8_BUFFER_SIZE(TW, TH, 25) + 3) / 4];
+    k_ctx_t kc;                               /* over scratch */
 } gauss_ctx_t;
 
 lrv_status_t lrv_tm_gauss_setup(void **ctx)
@@ -130,6 +133,10 @@ lrv_status_t lrv_tm_gauss_setup(void **ctx)
         return LRV_ERR_SIZE;
     if ((st = k_gauss_taps_u16(25, 0.0f, c->tx)) != LRV_OK || (st = k_gauss_taps_u16(12, 0.0f, c->ty)) != LRV_OK
         || (st = k_gauss_taps_u16(25, 4.1f, c->t25)) != LRV_OK || (st = k_gauss_taps_u16(7, 1.5f, c->t7)) != LRV_OK) {
+        free(c);
+        return st;
+    }
+    if ((st = k_ctx_init(&c->kc, c->scratch, sizeof c->scratch)) != LRV_OK) {
         free(c);
         return st;
     }
@@ -150,12 +157,13 @@ lrv_status_t lrv_tm_gauss_setup(void **ctx)
 lrv_status_t lrv_tm_gauss_window3_step(void *ctx)
 {
     gauss_ctx_t *c = ctx;
+    const k_gauss_window_params_t wp = { c->tx, 25, c->ty, 12 };
     int x, y, k = 0;
     for (y = 0; y < TH; y += LRV_TM_WINDOW3_GRID)
         for (x = 0; x < TW; x += LRV_TM_WINDOW3_GRID) {
             /* window centred on (x, y) */
-            lrv_status_t st = k_gauss_window3_u8(c->tx, 25, c->ty, 12, TW, TH, c->flags, x - 12, y - 6,
-                                                 c->frac[k++]);
+            const k_gauss_window_origin_t o = { x - 12, y - 6 };
+            lrv_status_t st = k_gauss_window3_u8(&wp, (k_dims_t){ TW, TH }, c->flags, o, c->frac[k++]);
             if (st != LRV_OK)
                 return st;
         }
@@ -165,13 +173,15 @@ lrv_status_t lrv_tm_gauss_window3_step(void *ctx)
 lrv_status_t lrv_tm_gauss_sep25_step(void *ctx)
 {
     gauss_ctx_t *c = ctx;
-    return k_gauss_sep_u8(c->t25, 25, TW, TH, c->grey, c->scratch, sizeof c->scratch, c->out);
+    const k_gauss_sep_params_t p = { c->t25, 25 };
+    return k_gauss_sep_u8(&c->kc, &p, (k_dims_t){ TW, TH }, c->grey, c->out);
 }
 
 lrv_status_t lrv_tm_gauss_sep7_step(void *ctx)
 {
     gauss_ctx_t *c = ctx;
-    return k_gauss_sep_u8(c->t7, 7, TW, TH, c->grey, c->scratch, sizeof c->scratch, c->out);
+    const k_gauss_sep_params_t p = { c->t7, 7 };
+    return k_gauss_sep_u8(&c->kc, &p, (k_dims_t){ TW, TH }, c->grey, c->out);
 }
 
 void lrv_tm_gauss_teardown(void *ctx)

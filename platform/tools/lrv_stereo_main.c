@@ -189,7 +189,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "lrv-stereo: out of memory\n");
         goto done;
     }
-    if (k_gray_u8(w, h, lrgb, lg) != LRV_OK || k_gray_u8(w, h, rrgb, rg) != LRV_OK) {
+    if (k_gray_u8((k_dims_t){ w, h }, lrgb, lg) != LRV_OK || k_gray_u8((k_dims_t){ w, h }, rrgb, rg) != LRV_OK) {
         fprintf(stderr, "lrv-stereo: grey conversion failed\n");
         goto done;
     }
