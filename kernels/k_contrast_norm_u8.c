@@ -68,7 +68,7 @@ static void cn_hpass(const k_contrast_norm_params_t *p, k_dims_t d, const uint8_
             for (i = 0; i < HALF; i++)
                 s += t[i] * ((uint32_t)r[i] + (uint32_t)r[N - 1 - i]);
             /* s <= 255 * 2^15 < 2^23: the bounded rounding's domain */
-            h[x] = (uint16_t)lrv_rshift_round_s32_bounded((int32_t)s, 7);
+            h[x] = (uint16_t)lrv_rshift_round_u32_bounded(s, 7);
         }
     }
 }
@@ -90,9 +90,10 @@ static void cn_vpass(const k_contrast_norm_params_t *p, k_dims_t d, const uint8_
                 acc[x] += tj * h[x];
         }
         for (x = 0; x < d.w; x++) {
-            /* acc <= 65280 * 2^15 <= INT32_MAX - 2^10: the bounded domain */
-            uint32_t den = (uint32_t)lrv_rshift_round_s32_bounded((int32_t)acc[x], 11) + 4096u;
-            uint64_t q = lrv_udiv_round_u64((uint64_t)in[x] << 22, den);   /* < 2^19 */
+            /* acc <= 65280 * 2^15 < 2^31 and Y * 2^22 < 2^30: within both
+             * helpers' domains; the quotient < 2^18 fits int32_t */
+            uint32_t den = lrv_rshift_round_u32_bounded(acc[x], 11) + 4096u;
+            uint32_t q = lrv_udiv_round_u32((uint32_t)in[x] << 22, den);
             out[x] = lrv_sat_s32_to_s16((int32_t)q);
         }
     }

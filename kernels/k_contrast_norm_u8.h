@@ -16,15 +16,15 @@
  * non-negative value, with the lrv_fixed.h helper named):
  *   h(x, y) = sum_i K_i Y(clamp(x + i - 8), y) / 2^7
  *             u8 x UQ1.15 in uint32 (<= 255 * 2^15 < 2^23), kept as UQ8.8
- *             in uint16_t (<= 65280); lrv_rshift_round_s32_bounded.
+ *             in uint16_t (<= 65280); lrv_rshift_round_u32_bounded.
  *             Symmetric taps multiply the sum of the two mirrored samples
  *             (the same integer sum).
  *   s(x, y) = sum_j K_j h(x, clamp(y + j - 8))
  *             UQ8.8 x UQ1.15 in uint32 (<= 65280 * 2^15 < 2^31): UQ8.23.
  *   D(x, y) = s / 2^11 + 4096       UQ8.12 in uint32, 4096..2^20: the
- *             weighted mean plus one; lrv_rshift_round_s32_bounded.
+ *             weighted mean plus one; lrv_rshift_round_u32_bounded.
  *   out     = Y * 2^22 / D          Q5.10 in int16_t (value * 1024):
- *             Y * 2^22 < 2^30, an unsigned division, lrv_udiv_round_u64;
+ *             Y * 2^22 < 2^30, an unsigned division, lrv_udiv_round_u32;
  *             saturated to 32767 by lrv_sat_s32_to_s16.
  * Saturation only for out >= 32 (a pixel more than 32 times brighter than
  * its neighbourhood's weighted mean plus one: only an isolated bright point

@@ -82,7 +82,7 @@ static void sep_hrow(const uint16_t *restrict t, int32_t n, int sym, const uint8
         sep_hblock(t, n, sym, p + (size_t)b * SEP_BLOCK, a);
         /* a <= 255 * 2^15 < 2^23: the bounded rounding's domain */
         for (k = 0; k < SEP_BLOCK; k++)
-            dst[(size_t)b * SEP_BLOCK + k] = (uint16_t)lrv_rshift_round_s32_bounded((int32_t)a[k], 7);
+            dst[(size_t)b * SEP_BLOCK + k] = (uint16_t)lrv_rshift_round_u32_bounded(a[k], 7);
     }
 }
 
@@ -110,9 +110,10 @@ static void sep_vrow(const uint16_t *restrict t, int32_t n, const uint16_t *cons
             for (k = 0; k < SEP_BLOCK; k++)
                 a[k] += (uint32_t)ti * si[k];
         }
-        /* a <= 65280 * 2^15 <= INT32_MAX - 2^22: the bounded rounding's domain */
+        /* a <= 65280 * 2^15 < 2^31: the bounded rounding's domain, and the
+         * result <= 255 fits the saturation's int32_t */
         for (k = 0; k < SEP_BLOCK; k++)
-            v[k] = lrv_sat_s32_to_u8(lrv_rshift_round_s32_bounded((int32_t)a[k], 23));
+            v[k] = lrv_sat_s32_to_u8((int32_t)lrv_rshift_round_u32_bounded(a[k], 23));
         if (cnt > SEP_BLOCK)
             cnt = SEP_BLOCK;
         for (k = 0; k < cnt; k++)

@@ -6,7 +6,7 @@
  * division, OpenCV's default anchor):
  *   h(x, y) = sum_i t[i] * in(clamp(x + i - n/2), y) / 2^7
  *             u8 x UQ1.15 summed in uint32 (<= 255 * 2^15 < 2^23), rounded
- *             to nearest, ties away from zero (lrv_rshift_round_s32_bounded),
+ *             to nearest, ties away from zero (lrv_rshift_round_u32_bounded),
  *             kept as UQ8.8 in uint16_t (<= 65280);
  *   out(x, y) = sum_j t[j] * h(x, clamp(y + j - n/2)) / 2^23
  *             UQ8.8 x UQ1.15 summed in uint32 (<= 65280 * 2^15 < 2^31),

@@ -67,10 +67,10 @@ lrv_status_t k_gauss_window3_u8(const k_gauss_window_params_t *p, k_dims_t dims,
         a1 += tyj * (uint32_t)((r >> 21) & LANE_MASK);
         a2 += tyj * (uint32_t)((r >> 42) & LANE_MASK);
     }
-    /* a <= 2^30 <= INT32_MAX - 2^14: the bounded rounding's domain */
-    out_uq1_15[0] = (uint16_t)lrv_rshift_round_s32_bounded((int32_t)a0, 15);
-    out_uq1_15[1] = (uint16_t)lrv_rshift_round_s32_bounded((int32_t)a1, 15);
-    out_uq1_15[2] = (uint16_t)lrv_rshift_round_s32_bounded((int32_t)a2, 15);
+    /* a <= 2^30: within the bounded rounding's domain; the result <= 32768 */
+    out_uq1_15[0] = (uint16_t)lrv_rshift_round_u32_bounded(a0, 15);
+    out_uq1_15[1] = (uint16_t)lrv_rshift_round_u32_bounded(a1, 15);
+    out_uq1_15[2] = (uint16_t)lrv_rshift_round_u32_bounded(a2, 15);
     return LRV_OK;
 }
 

@@ -7,7 +7,7 @@
  * (<= 32768; the three are formed together in 21-bit lanes of one uint64,
  * which cannot carry), then a_c = sum_j taps_y[j] * r_c(y0 + j) (<= 2^30 in
  * uint32: two guard bits left) and out_c = a_c / 2^15 rounded to nearest,
- * ties away from zero (lrv_rshift_round_s32_bounded; a_c is never negative).
+ * ties away from zero (lrv_rshift_round_u32_bounded: a_c is never negative).
  * No saturation is needed: out_c <= 32768.  A window full of one flag gives
  * exactly 32768 for taps that sum to 32768.  Pixels outside the image weigh
  * 0 (no renormalization).

@@ -17,7 +17,7 @@ lrv_status_t k_gray_u8(k_dims_t dims, const uint8_t *rgb, uint8_t *gray)
         const uint8_t *p = rgb + 3u * i;
         uint32_t v = (uint32_t)p[0] * K_GRAY_R_UQ0_15 + (uint32_t)p[1] * K_GRAY_G_UQ0_15 +
                      (uint32_t)p[2] * K_GRAY_B_UQ0_15;
-        gray[i] = (uint8_t)lrv_rshift_round_s32_bounded((int32_t)v, 15);   /* v < 2^24 */
+        gray[i] = (uint8_t)lrv_rshift_round_u32_bounded(v, 15);   /* v < 2^24 */
     }
     return LRV_OK;
 }

@@ -3,7 +3,7 @@
  * gray = (R * 9798 + G * 19235 + B * 3735) / 2^15, the BT.601 luma weights
  * 0.299, 0.587, 0.114 in UQ0.15 (they sum to exactly 2^15, so white stays
  * 255), rounded to nearest, ties away from zero
- * (lrv_rshift_round_s32_bounded; the sum is never negative, so that is
+ * (lrv_rshift_round_u32_bounded; the sum is never negative, so that is
  * OpenCV's half up).  Accumulator 32 bits, at most 255 * 32768 < 2^24; the
  * result is at most 255: no saturation.
  *

@@ -125,7 +125,7 @@ static void warp_border_px(const uint8_t *src, k_dims_t d, int32_t sx, int32_t s
                      + w[1] * sample_border(src, d, sx + 1, sy, c, border)
                      + w[2] * sample_border(src, d, sx, sy + 1, c, border)
                      + w[3] * sample_border(src, d, sx + 1, sy + 1, c, border);
-        out[c] = (uint8_t)lrv_rshift_round_s32_bounded((int32_t)v, 10);   /* v <= 1024 * 255 */
+        out[c] = (uint8_t)lrv_rshift_round_u32_bounded(v, 10);   /* v <= 1024 * 255 */
     }
 }
 
@@ -160,8 +160,8 @@ lrv_status_t k_warp_affine_u8(const k_warp_affine_params_t *p, k_dims_t src_dims
                 const uint8_t *s1 = s0 + stride;
                 /* the sum <= 1024 * 255: the bounded rounding's domain */
                 for (c = 0; c < 3; c++)
-                    out[c] = (uint8_t)lrv_rshift_round_s32_bounded(
-                        (int32_t)(w[0] * s0[c] + w[1] * s0[c + 3] + w[2] * s1[c] + w[3] * s1[c + 3]), 10);
+                    out[c] = (uint8_t)lrv_rshift_round_u32_bounded(
+                        w[0] * s0[c] + w[1] * s0[c + 3] + w[2] * s1[c] + w[3] * s1[c + 3], 10);
             } else {
                 warp_border_px(src_rgb, src_dims, sx, sy, w, p->border, out);
             }

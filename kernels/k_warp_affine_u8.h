@@ -39,7 +39,7 @@
  * gives the same result: the top-left sample).
  *   out = (w00 p00 + w01 p01 + w10 p10 + w11 p11) / 2^10
  * accumulated in uint32_t (<= 1024 * 255 < 2^18), rounded to nearest, ties
- * away from zero (lrv_rshift_round_s32_bounded; the sum is non-negative, so
+ * away from zero (lrv_rshift_round_u32_bounded; the sum is non-negative, so
  * that is OpenCV's half up); the result is <= 255, no saturation needed.
  *
  * Border.  K_WARP_AFFINE_BORDER_ZERO: a sample outside the source reads 0 (so a

@@ -3,15 +3,17 @@
  * written as three planes (the pyramid's Y is contrast-normalised on its
  * own, seed 4.3).
  *
- * Q1.14 coefficients; every sum in int32 (|.| < 2^23), rounded to nearest,
- * ties away from zero (lrv_rshift_round_s32_bounded):
+ * Q1.14 coefficients, every sum in int32 (|.| < 2^23), rounded to nearest:
  *   Y = (R * 4899 + G * 9617 + B * 1868) / 2^14                 (>= 0, <= 255)
  *   U = sat_u8(((B - Y) * 8061  + 128 * 2^14) / 2^14)
  *   V = sat_u8(((R - Y) * 14369 + 128 * 2^14) / 2^14)
  * with the rounded Y inside U and V, as OpenCV does; sat_u8 is
- * lrv_sat_s32_to_u8.  OpenCV rounds half up; the two rules differ only on
- * negative ties, which saturate to 0 either way.  Y needs no saturation
- * (<= 255: the weights sum to 16384).  Bit-identical to
+ * lrv_sat_s32_to_u8.  The roundings are lrv_rshift_round_u32_bounded (half
+ * up); U's and V's signed sums get it after a bias of 256 * 2^14 that makes
+ * them non-negative (taken off again before the saturation).  Half up is
+ * OpenCV's rule and lrv's ties away from zero for every non-negative sum; the
+ * two differ only on negative ties, which saturate to 0 either way.  Y needs
+ * no saturation (<= 255: the weights sum to 16384).  Bit-identical to
  * cv::cvtColor(..., COLOR_RGB2YUV) on CV_8UC3 in OpenCV 4.6, checked on all
  * 2^24 colours (tests/test_host_warp.c).
  *

@@ -268,4 +268,27 @@ static inline double lrv_q_to_double(int32_t q, int frac)
     return ldexp((double)q, -frac);
 }
 
+/* ---- k_gauss_sep_u8 (and the image kernels beside it: k_gauss_window3_u8,
+ * k_contrast_norm_u8, k_warp_affine_u8, k_yuv_u8, k_gray_u8) --------------
+ * Unsigned twins for the inner loops of sums that cannot be negative (u8
+ * samples times unsigned weights): ties away from zero is then half up, and
+ * these are the plain add-and-shift, without the sign handling the signed
+ * bounded twins pay for. */
+
+/* x / 2^n rounded to nearest, ties away from zero (half up), for
+ * 1 <= n <= 31 and x <= UINT32_MAX - 2^(n-1) (no wrap).  The same value as
+ * lrv_rshift_round_s32((int32_t)x, n) wherever x <= INT32_MAX. */
+static inline uint32_t lrv_rshift_round_u32_bounded(uint32_t x, int n)
+{
+    return (x + ((uint32_t)1 << (n - 1))) >> n;
+}
+
+/* num / den rounded to nearest, ties away from zero (half up), for den > 0
+ * and num <= UINT32_MAX - den / 2; the same value as lrv_udiv_round_u64 on
+ * those arguments, with a 32-bit division. */
+static inline uint32_t lrv_udiv_round_u32(uint32_t num, uint32_t den)
+{
+    return (num + den / 2u) / den;
+}
+
 #endif

@@ -989,6 +989,46 @@ static void test_fixed_bounded_and_double_round(void **state)
     }
 }
 
+/* The unsigned twins (k_gauss_sep_u8's section of lrv_fixed.h) equal the
+ * general signed shift and the 64-bit division on their whole stated
+ * domain: every shift, both ends, ties, random values. */
+static void test_fixed_unsigned_rounding(void **state)
+{
+    uint64_t s = 0x2545f4914f6cdd1dull;
+    (void)state;
+    for (int n = 1; n <= 31; n++) {
+        const uint32_t half = (uint32_t)1 << (n - 1), hi = UINT32_MAX - half;
+        const uint32_t ends[] = { 0u, 1u, half - 1u, half, half + 1u, 3u * half, hi, hi - 1u,
+                                  (uint32_t)INT32_MAX, (uint32_t)INT32_MAX - half };
+        for (size_t k = 0; k < sizeof ends / sizeof ends[0]; k++) {
+            uint32_t x = ends[k], want = (uint32_t)(((uint64_t)x + half) >> n);
+            if (x > hi) continue;
+            assert_true(lrv_rshift_round_u32_bounded(x, n) == want);
+            if (x <= (uint32_t)INT32_MAX)
+                assert_true(lrv_rshift_round_u32_bounded(x, n) == (uint32_t)lrv_rshift_round_s32((int32_t)x, n));
+        }
+        for (int k = 0; k < 20000; k++) {
+            uint32_t x = (uint32_t)rng_next(&s);
+            if (x > hi) x = hi;
+            assert_true(lrv_rshift_round_u32_bounded(x, n) == (uint32_t)(((uint64_t)x + half) >> n));
+            x >>= 1;                                        /* <= INT32_MAX */
+            assert_true(lrv_rshift_round_u32_bounded(x, n) == (uint32_t)lrv_rshift_round_s32((int32_t)x, n));
+        }
+    }
+    assert_true(lrv_udiv_round_u32(5, 2) == 3 && lrv_udiv_round_u32(4, 2) == 2 && lrv_udiv_round_u32(7, 3) == 2);
+    assert_true(lrv_udiv_round_u32(0, 9) == 0 && lrv_udiv_round_u32(25, 10) == 3 && lrv_udiv_round_u32(24, 10) == 2);
+    assert_true(lrv_udiv_round_u32(UINT32_MAX - 5, 10) == (UINT32_MAX - 5) / 10);
+    /* the domain's end for the largest den: 2^31 / (2^32 - 1) is just above one half */
+    assert_true(lrv_udiv_round_u32(2147483648u, UINT32_MAX) == 1 && lrv_udiv_round_u32(2147483647u, UINT32_MAX) == 0);
+    for (int k = 0; k < 100000; k++) {
+        uint32_t den = (uint32_t)rng_next(&s) >> (k & 31);
+        uint32_t num = (uint32_t)rng_next(&s);
+        if (den == 0) den = 1;
+        if (num > UINT32_MAX - den / 2u) num = UINT32_MAX - den / 2u;
+        assert_true(lrv_udiv_round_u32(num, den) == (uint32_t)lrv_udiv_round_u64(num, den));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1021,6 +1061,7 @@ int main(void)
         cmocka_unit_test(test_fixed_q_double_random),
         cmocka_unit_test(test_fixed_bit_identity_crc),
         cmocka_unit_test(test_fixed_bounded_and_double_round),
+        cmocka_unit_test(test_fixed_unsigned_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
