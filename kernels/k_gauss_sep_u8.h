@@ -21,8 +21,9 @@
  * Scratch (ctx->buf, 4-byte aligned): the UQ8.8 horizontal pass (h rows of
  * a stride of w rounded up to 16 uint16_t) and one padded input row (that
  * many bytes + n_taps - 1, rounded up to 4): K_GAUSS_SEP_U8_BUFFER_SIZE(w,
- * h, n_taps) bytes.  No SIMD paths (ctx->path is not used).  About 2.3 KiB
- * of stack.  Pure otherwise, no allocation, loops bounded by the dimensions.
+ * h, n_taps) bytes.  No SIMD paths (ctx->path is not used).  On the stack:
+ * the vertical pass's table of up to K_GAUSS_MAX_TAPS row pointers.  Pure
+ * otherwise, no allocation, loops bounded by the dimensions.
  * Implementation notes: docs/tuning/gauss_sep.md.
  */
 #ifndef K_GAUSS_SEP_U8_H

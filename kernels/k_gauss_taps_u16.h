@@ -29,7 +29,8 @@
  * does).
  *
  * Init-time or per-window work (double arithmetic, no per-pixel loop); pure,
- * no allocation, loops bounded by n_taps; about 1.4 KiB of stack.
+ * no allocation, loops bounded by n_taps; the half's weights and taps are
+ * on the stack (K_GAUSS_MAX_TAPS / 2 + 1 of each).
  */
 #ifndef K_GAUSS_TAPS_U16_H
 #define K_GAUSS_TAPS_U16_H

@@ -98,7 +98,7 @@
  * Determinism and cost: geometry once per frame in double, + - * / sqrt
  * only (stored as float); pixels in the fixed-point kernels.  Bit-identical
  * on x86-64, aarch64 and i686 (tests/test_pyramid.c holds a golden hash).
- * Static memory only: pyr_state_t is caller-owned (466180 bytes on x86-64,
+ * Static memory only: pyr_state_t is caller-owned (466208 bytes on x86-64,
  * 455 KiB: the seven rows' Q5.10 planes 252 KiB, the 854-entry window table
  * 60 KiB, one row of warp/YUV/contrast scratch 143 KiB); nothing allocates;
  * every loop is bounded by the compile-time sizes.  Timing:
@@ -200,7 +200,7 @@ typedef struct {
     int ready;                  /* pyr_init succeeded */
     int valid;                  /* the last pyr_step succeeded */
     k_contrast_norm_params_t cn;
-    k_ctx_t cn_ctx;             /* over cn_scratch, made by pyr_init */
+    k_ctx_t cn_ctx;             /* over cn_scratch, made by pyr_init; points into this state */
     pyr_out_t last;
     int16_t yuv[PYR_ROWS][PYR_ROW_YUV_MAX];
     pyr_window_t win[PYR_MAX_WINDOWS];
