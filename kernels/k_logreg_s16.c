@@ -4,6 +4,7 @@
 #include "k_logreg_s16.h"
 
 #include "k_logreg_s16_internal.h"
+#include <stddef.h>
 
 /* k_logreg_sigmoid_uq2_30[i] = round(2^30 / (1 + exp(-i / 128))), i = 0..2048, exp by
  * lrv_exp_det in double, rounded half up (all values positive).
