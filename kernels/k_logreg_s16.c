@@ -361,11 +361,11 @@ lrv_status_t k_logreg_target(int label, uint32_t p_uq1_16, uint32_t t_uq1_16[K_L
                              uint8_t *active_mask)
 {
     static const uint8_t masks[K_LOGREG_CLASSES] = {
-        K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_GROUND),          /* super-ground */
-        K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_SUPER_GROUND),    /* ground */
-        K_LOGREG_ALL_MASK,                                     /* footline */
-        K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_SUPER_OBSTACLE),  /* obstacle */
-        K_LOGREG_ALL_MASK & ~(1u << K_LOGREG_OBSTACLE),        /* super-obstacle */
+        LRV_CLASS_ALL_MASK & ~(1u << LRV_CLASS_GROUND),          /* super-ground */
+        LRV_CLASS_ALL_MASK & ~(1u << LRV_CLASS_SUPER_GROUND),    /* ground */
+        LRV_CLASS_ALL_MASK,                                     /* footline */
+        LRV_CLASS_ALL_MASK & ~(1u << LRV_CLASS_SUPER_OBSTACLE),  /* obstacle */
+        LRV_CLASS_ALL_MASK & ~(1u << LRV_CLASS_OBSTACLE),        /* super-obstacle */
     };
     int c;
     if (!t_uq1_16 || !active_mask)

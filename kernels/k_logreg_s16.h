@@ -5,8 +5,9 @@
  * k_logreg_sgd_s16.c), in fixed point; the targets of a label
  * (k_logreg_target, k_logreg_s16.c) and the float twins.
  *
- * Classes, in this order everywhere (weights, targets, outputs, mask bits):
- *   0 super-ground, 1 ground, 2 footline, 3 obstacle, 4 super-obstacle.
+ * Classes: lrv_class.h's numbering, in every array and mask bit here
+ * (weights, targets, outputs): 0 super-ground, 1 ground, 2 footline,
+ * 3 obstacle, 4 super-obstacle.
  *
  * Formats.
  *   x_q1_14   int16_t Q1.14 feature, [-2, 2 - 2^-14].  The RBF extractor
@@ -94,17 +95,11 @@
 
 #include <stdint.h>
 
+#include "lrv_class.h"
 #include "lrv_kernel.h"
 
-#define K_LOGREG_CLASSES  5
+#define K_LOGREG_CLASSES  LRV_CLASSES              /* one regression per class of lrv_class.h */
 #define K_LOGREG_FEATURES 100
-
-#define K_LOGREG_SUPER_GROUND   0
-#define K_LOGREG_GROUND         1
-#define K_LOGREG_FOOTLINE       2
-#define K_LOGREG_OBSTACLE       3
-#define K_LOGREG_SUPER_OBSTACLE 4
-#define K_LOGREG_ALL_MASK       0x1fu
 
 #define K_LOGREG_X_FRAC   14                       /* features Q1.14 */
 #define K_LOGREG_W_FRAC   23                       /* weights, biases Q8.23 */
@@ -168,7 +163,7 @@ lrv_status_t k_logreg_forward_s16(const k_ctx_t *ctx, const k_logreg_weights_t *
  * updated in place.  w0 may alias w (each element is read before it is
  * written; the decay then does nothing).  x, t and p_uq0_16_out must not
  * overlap w.  LRV_ERR_ARG on a NULL ctx, p, w0, x, t or w; LRV_ERR_RANGE on
- * ctx->path, a mask with bits above K_LOGREG_ALL_MASK, a negative lr or
+ * ctx->path, a mask with bits above LRV_CLASS_ALL_MASK, a negative lr or
  * decay or a target above 65536.  On an error nothing is written. */
 lrv_status_t k_logreg_sgd_s16(const k_ctx_t *ctx, const k_logreg_sgd_params_t *p, const k_logreg_weights_t *w0,
                               const int16_t *x_q1_14, const uint32_t t_uq1_16[K_LOGREG_CLASSES],

@@ -18,7 +18,7 @@ static lrv_status_t sgd_check(const k_ctx_t *ctx, const k_logreg_sgd_params_t *p
     st = k_ctx_check(ctx, 0, 1);
     if (st != LRV_OK)
         return st;
-    if ((active_mask & ~K_LOGREG_ALL_MASK) || p->lr_q0_31 < 0 || p->decay_q0_31 < 0)
+    if ((active_mask & ~LRV_CLASS_ALL_MASK) || p->lr_q0_31 < 0 || p->decay_q0_31 < 0)
         return LRV_ERR_RANGE;
     for (c = 0; c < K_LOGREG_CLASSES; c++)
         if (t[c] > K_LOGREG_ONE_UQ1_16)

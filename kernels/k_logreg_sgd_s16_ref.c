@@ -19,7 +19,7 @@ lrv_status_t k_logreg_sgd_s16_ref(const k_logreg_sgd_params_ref_t *p, const k_lo
     int c, j;
     if (!p || !w0 || !x || !t || !w)
         return LRV_ERR_ARG;
-    if ((active_mask & ~K_LOGREG_ALL_MASK) || !(p->lr >= 0.0) || !(p->decay >= 0.0))
+    if ((active_mask & ~LRV_CLASS_ALL_MASK) || !(p->lr >= 0.0) || !(p->decay >= 0.0))
         return LRV_ERR_RANGE;
     k_logreg_probs_ref(w, x, pr);
     for (c = 0; c < K_LOGREG_CLASSES; c++) {

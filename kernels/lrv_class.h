@@ -7,7 +7,7 @@
  * Binarised (SPEC 6): footline, obstacle and super-obstacle are lethal;
  * ground and super-ground are traversable.
  *
- * The training datasets' label.npy (platform/tools, scripts/*.py) is a file
+ * The training datasets' label.npy (platform/tools and the Python trainers) is a file
  * format of its own, kept as it was: 0 none, 1..5 = class + 1; its writer is
  * the one place that adds 1 (lrv_class_to_dataset_label). */
 #ifndef LRV_CLASS_H

@@ -894,7 +894,7 @@ def outputs(q, ref, w_q23, b_q23, run, golden, method="sup"):
          "#define GOLDEN_CONV_N %d" % n,
          "#define GOLDEN_CONV_REF_MAX_ERR %.10f   /* %d / 1024 */" % (g["bound"] / 1024.0, g["bound"]),
          "",
-         "/* Validation-split labels (sup_class_t, 1..5) of the windows. */",
+         "/* Validation-split labels of the windows, the datasets' numbering (lrv_class_t + 1: 1..5). */",
          "static const int golden_conv_label[GOLDEN_CONV_N] = { %s };" % ", ".join("%d" % v for v in g["label"]),
          "",
          "static const int16_t golden_conv_windows[GOLDEN_CONV_N][K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * "

@@ -8,6 +8,7 @@
 #include "k_plane_dist_s16.h"
 #include "k_plane_inliers_s16.h"
 #include "k_plane_refit.h"
+#include "lrv_assert.h"
 
 #define GP_SEED_ZERO_SUBST 0x9e3779b9u
 #define GP_REMOVE_CHUNK 1024        /* points per k_plane_dist_s16 call in the removal */
@@ -42,12 +43,13 @@ lrv_status_t gp_init(gp_state_t *s, const gp_cfg_t *cfg)
     if (!s)
         return LRV_ERR_ARG;
     s->ready = 0;
-    if (!cfg || !cfg_ok(cfg))
+    if (!cfg)
         return LRV_ERR_ARG;
+    if (!cfg_ok(cfg) || cfg->period_ns < 0)
+        return LRV_ERR_RANGE;
     s->cfg = *cfg;
+    lrv_telemetry_init(&s->tel, cfg->period_ns);
     st = k_hough_table_init(&s->table, cfg->slope_max, cfg->off_min_mm, cfg->off_max_mm);
-    if (st == LRV_ERR_RANGE)
-        return LRV_ERR_ARG;                 /* an offset range outside the table's: a bad cfg field */
     if (st == LRV_OK)
         st = k_ctx_init(&s->vote_ctx, s->vote_scratch, sizeof s->vote_scratch);
     if (st != LRV_OK)
@@ -139,20 +141,12 @@ static lrv_status_t fail(gp_result_t *out, lrv_status_t st)
     return st;
 }
 
-lrv_status_t gp_fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_result_t *out)
+/* The fit on checked arguments. */
+static lrv_status_t fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_result_t *out)
 {
     const int16_t *src = xyz_mm;
-    uint32_t rng;
+    uint32_t rng = s->cfg.seed ? s->cfg.seed : GP_SEED_ZERO_SUBST;
     int m = n_points, i;
-    if (out)
-        out->n_planes = 0;
-    if (!s || !out || n_points < 0 || (n_points > 0 && !xyz_mm))
-        return LRV_ERR_ARG;
-    if (!s->ready)
-        return LRV_ERR_STATE;
-    if (n_points > GP_MAX_POINTS)
-        return LRV_ERR_SIZE;
-    rng = s->cfg.seed ? s->cfg.seed : GP_SEED_ZERO_SUBST;
 
     for (i = 0; i < s->cfg.max_planes; i++) {
         k_hough_peak_t peak;
@@ -183,6 +177,8 @@ lrv_status_t gp_fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_resul
         out->planes[out->n_planes].inliers = (int32_t)inliers;
         out->planes[out->n_planes].votes = peak.votes;
         out->n_planes++;
+        if (!LRV_ASSERT(&s->tel, out->n_planes <= GP_MAX_PLANES))
+            return fail(out, LRV_ERR_STATE);
         if (i + 1 == s->cfg.max_planes)
             break;
         kept = remove_near(s, src, m, &pl);
@@ -192,4 +188,20 @@ lrv_status_t gp_fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_resul
         m = kept;
     }
     return out->n_planes > 0 ? LRV_OK : LRV_ERR_NOT_FOUND;
+}
+
+lrv_status_t gp_fit(gp_state_t *s, const int16_t *xyz_mm, int n_points, gp_result_t *out)
+{
+    if (out)
+        out->n_planes = 0;
+    if (!s || !out || n_points < 0 || (n_points > 0 && !xyz_mm))
+        return LRV_ERR_ARG;
+    if (!s->ready)
+        return LRV_ERR_STATE;
+    if (n_points > GP_MAX_POINTS)
+        return LRV_ERR_SIZE;
+    const int64_t t0 = lrv_telemetry_start(&s->cfg.clock);
+    const lrv_status_t st = fit(s, xyz_mm, n_points, out);
+    lrv_telemetry_stop(&s->tel, &s->cfg.clock, t0);
+    return st;
 }

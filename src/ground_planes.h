@@ -60,6 +60,7 @@
 #include "k_plane.h"
 #include "lrv_kernel.h"
 #include "lrv_status.h"
+#include "lrv_telemetry.h"
 
 #define GP_MAX_PLANES 3
 #define GP_MAX_POINTS (512 * 384)
@@ -78,6 +79,8 @@ typedef struct {
     int min_points;          /* stop when fewer points remain (>= 3) */
     int min_inliers;         /* a plane with fewer (last) refit inliers is not valid (>= 3) */
     int min_votes;           /* a Hough peak with fewer votes is too weak (>= 1) */
+    lrv_clock_t clock;       /* times every gp_fit for the telemetry (default none) */
+    int64_t period_ns;       /* a fit's budget for the telemetry (default 500 ms, the slow loop's) */
 } gp_cfg_t;
 
 #define GP_MAX_REFINE_PASSES 8
@@ -95,7 +98,7 @@ typedef struct {
     .slope_max = 0.36397023f, .off_min_mm = -2080, .off_max_mm = 2016,            \
     .refit_thresh_mm = 150, .refine_thresh_mm = 60, .refine_passes = 3,           \
     .remove_thresh_mm = 100, .min_points = 300, .min_inliers = 300,               \
-    .min_votes = 48 }
+    .min_votes = 48, .clock = LRV_CLOCK_NONE, .period_ns = INT64_C(500000000) }
 
 typedef struct {
     k_plane_t plane;         /* the last refit */
@@ -112,6 +115,7 @@ typedef struct {
 typedef struct {
     gp_cfg_t cfg;
     int ready;                                /* gp_init succeeded */
+    lrv_telemetry_t tel;                      /* gp_fit's steps, times, overruns, assertions */
     k_hough_table_t table;
     k_hough_votes_t votes;
     k_ctx_t vote_ctx;                         /* vote_scratch and the SIMD path, made in gp_init
@@ -121,8 +125,9 @@ typedef struct {
     int16_t subset_xyz[GP_MAX_SUBSET * 3];    /* the voting subset */
 } gp_state_t;
 
-/* Validates cfg (LRV_ERR_ARG for a field outside its domain above, or NULL)
- * and builds the Hough table.  On error s is left not ready. */
+/* Validates cfg (LRV_ERR_ARG for NULL, LRV_ERR_RANGE for a field outside
+ * its domain above) and builds the Hough table.  On error s is left not
+ * ready. */
 lrv_status_t gp_init(gp_state_t *s, const gp_cfg_t *cfg);
 
 /* Fits up to cfg.max_planes planes to the n_points points xyz_mm (read only;

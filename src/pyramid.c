@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "bands.h"
+#include "lrv_assert.h"
 #include "k_warp_affine_u8.h"
 #include "k_yuv_u8.h"
 
@@ -36,9 +37,13 @@ static double abs_d(double x)
     return x < 0.0 ? -x : x;
 }
 
-/* floor and ceil for |x| < 2^30 with comparisons and casts only */
+/* floor and ceil with comparisons and casts only, saturated to +-2^30 (a
+ * NaN gives -2^30) before the cast, which C leaves undefined out of range */
+#define PYR_INT_LIM 1073741824.0
 static int32_t floor_i(double x)
 {
+    if (!(x > -PYR_INT_LIM)) return -(int32_t)PYR_INT_LIM;
+    if (!(x < PYR_INT_LIM)) return (int32_t)PYR_INT_LIM;
     int32_t r = (int32_t)x;
     if ((double)r > x) r--;
     return r;
@@ -46,6 +51,8 @@ static int32_t floor_i(double x)
 
 static int32_t ceil_i(double x)
 {
+    if (!(x > -PYR_INT_LIM)) return -(int32_t)PYR_INT_LIM;
+    if (!(x < PYR_INT_LIM)) return (int32_t)PYR_INT_LIM;
     int32_t r = (int32_t)x;
     if ((double)r < x) r++;
     return r;
@@ -60,6 +67,7 @@ void pyr_cfg_default(pyr_cfg_t *cfg)
     cfg->far_m = 200.0f;
     cfg->min_support = 0.5f;
     cfg->cnorm_sigma = K_CONTRAST_NORM_SIGMA;
+    cfg->period_ns = INT64_C(500000000);
 }
 
 const char *pyr_cfg_check(const pyr_cfg_t *c)
@@ -95,6 +103,7 @@ const char *pyr_cfg_check(const pyr_cfg_t *c)
     if (!(c->far_m >= 10.0f && c->far_m <= 10000.0f)) return "far_m outside 10..10000";
     if (!(c->min_support >= 0.0f && c->min_support <= 1.0f)) return "min_support outside 0..1";
     if (!(c->cnorm_sigma >= 0.25f && c->cnorm_sigma <= 64.0f)) return "cnorm_sigma outside 0.25..64";
+    if (c->period_ns < 0) return "period_ns negative";
     return NULL;
 }
 
@@ -103,14 +112,13 @@ lrv_status_t pyr_init(pyr_state_t *s, const pyr_cfg_t *cfg)
     lrv_status_t st;
     if (!s || !cfg) return LRV_ERR_ARG;
     s->ready = 0;
-    s->valid = 0;
     if (pyr_cfg_check(cfg)) return LRV_ERR_RANGE;
     st = k_contrast_norm_params_init(&s->cn, cfg->cnorm_sigma);
     if (st != LRV_OK) return st;
     st = k_ctx_init(&s->cn_ctx, s->cn_scratch, sizeof s->cn_scratch);
     if (st != LRV_OK) return st;
     s->cfg = *cfg;
-    memset(&s->last, 0, sizeof s->last);
+    lrv_telemetry_init(&s->tel, cfg->period_ns);
     s->ready = 1;
     return LRV_OK;
 }
@@ -295,7 +303,9 @@ static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_
     }
     len = sqrt((F[0] - E[0]) * (F[0] - E[0]) + (F[1] - E[1]) * (F[1] - E[1]));
     wk = len / s;
-    width = (int)(wk + 0.5);
+    /* round(wk), the range checked before the cast: wider than PYR_MAX_W (or
+     * not a number) is cropped below */
+    width = (wk >= 0.0 && wk < (double)PYR_MAX_W + 0.5) ? (int)(wk + 0.5) : PYR_MAX_W + 1;
     if (width > PYR_MAX_W) {
         const double Mx = 0.5 * (E[0] + F[0]), My = 0.5 * (E[1] + F[1]), h = 0.5 * PYR_MAX_W * s;
         width = PYR_MAX_W;
@@ -337,16 +347,16 @@ static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_
     return LRV_OK;
 }
 
-/* Pixels of row k into s->yuv[k]. */
-static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const uint8_t *rgb)
+/* Pixels of row k into out->yuv[k]. */
+static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const uint8_t *rgb, pyr_out_t *o)
 {
-    const int w = s->last.rows[k].width;
+    const int w = o->rows[k].width;
     const int W = s->cfg.cam.width, H = s->cfg.cam.height;
     float corners[3][2];
     double p[2];
     k_warp_affine_params_t wp;
     lrv_status_t st;
-    int16_t *out = s->yuv[k];
+    int16_t *out = o->yuv[k];
     int r, x;
     map_pt(rm, 0.0, -PYR_CN_MARGIN, p);
     corners[0][0] = (float)p[0];
@@ -380,130 +390,109 @@ static lrv_status_t row_pixels(pyr_state_t *s, int k, const rowmap_t *rm, const 
     return LRV_OK;
 }
 
-static void fail(pyr_state_t *s, pyr_out_t *out)
+/* Window j of row k: its quad, rectangle, flags and ground points. */
+static void make_window(const pyr_state_t *s, const geom_t *g, const rowmap_t *rm, int k, int j, pyr_window_t *wi)
 {
-    if (s) {
-        s->valid = 0;
-        memset(&s->last, 0, sizeof s->last);
+    static const double qx[4] = { 0.0, PYR_WIN_W, PYR_WIN_W, 0.0 };
+    static const double qy[4] = { 0.0, 0.0, PYR_ROW_H, PYR_ROW_H };
+    const double x0 = (double)(PYR_WIN_STEP * j), xc = x0 + 0.5 * PYR_WIN_W;
+    double mn[2] = { 1e30, 1e30 }, mx[2] = { -1e30, -1e30 }, p[2];
+    int i, res;
+    memset(wi, 0, sizeof *wi);
+    wi->row = (int8_t)k;
+    wi->col = (int16_t)j;
+    for (i = 0; i < 4; i++) {
+        map_pt(rm, x0 + qx[i], qy[i], p);
+        wi->quad[i][0] = (float)p[0];
+        wi->quad[i][1] = (float)p[1];
+        if (p[0] < mn[0]) mn[0] = p[0];
+        if (p[0] > mx[0]) mx[0] = p[0];
+        if (p[1] < mn[1]) mn[1] = p[1];
+        if (p[1] > mx[1]) mx[1] = p[1];
     }
-    if (out) memset(out, 0, sizeof *out);
+    /* from the stored floats, so the rectangle holds the quad as stored */
+    for (i = 0; i < 4; i++) {
+        if (wi->quad[i][0] < mn[0]) mn[0] = wi->quad[i][0];
+        if (wi->quad[i][0] > mx[0]) mx[0] = wi->quad[i][0];
+        if (wi->quad[i][1] < mn[1]) mn[1] = wi->quad[i][1];
+        if (wi->quad[i][1] > mx[1]) mx[1] = wi->quad[i][1];
+    }
+    {
+        const int32_t rx = floor_i(mn[0]), ry = floor_i(mn[1]);
+        wi->rect.x = clamp_s16(rx);
+        wi->rect.y = clamp_s16(ry);
+        wi->rect.w = clamp_s16(ceil_i(mx[0]) - rx);
+        wi->rect.h = clamp_s16(ceil_i(mx[1]) - ry);
+    }
+    if (support(rm, x0, x0 + PYR_WIN_W, g->W, g->H) < s->cfg.min_support) wi->flags |= PYR_WIN_OFF_IMAGE;
+    map_pt(rm, xc, PYR_ROW_H, p);
+    res = ground_point(g, p[0], p[1], wi->ground);
+    if (res == 1) wi->flags |= PYR_WIN_FAR;
+    if (res == 2) wi->flags |= PYR_WIN_NO_GROUND;
+    map_pt(rm, xc, 0.5 * PYR_ROW_H, p);
+    res = ground_point(g, p[0], p[1], wi->centre);
+    if (res == 1) wi->flags |= PYR_WIN_CENTRE_FAR;
+    if (res == 2) wi->flags |= PYR_WIN_CENTRE_NO_GROUND;
 }
 
-lrv_status_t pyr_step(pyr_state_t *s, const uint8_t *rgb, const k_plane_t *ground_plane, pyr_out_t *out)
+/* The rows' geometry, pixels and windows into out, on a checked input. */
+static lrv_status_t build(pyr_state_t *s, const pyr_in_t *in, pyr_out_t *out)
 {
     geom_t g;
     rowmap_t rm[PYR_ROWS];
-    lrv_status_t st;
     int k, j, nw = 0;
-    if (!s || !rgb || !ground_plane || !out) {
-        fail(s, out);
-        return LRV_ERR_ARG;
-    }
-    if (!s->ready) {
-        fail(s, out);
-        return LRV_ERR_STATE;
-    }
-    s->valid = 0;
-    st = geom_setup(&g, &s->cfg, ground_plane);
-    if (st != LRV_OK) {
-        fail(s, out);
-        return st;
-    }
-    memset(&s->last, 0, sizeof s->last);
-    s->last.height_m = (float)g.e;
-    s->last.horizon_v = (float)line_v(&g, 0.0, 0.5 * g.W);
+    lrv_status_t st = geom_setup(&g, &s->cfg, &in->plane);
+    if (st != LRV_OK) return st;
+    out->height_m = (float)g.e;
+    out->horizon_v = (float)line_v(&g, 0.0, 0.5 * g.W);
     for (k = 0; k < PYR_ROWS; k++) {
-        st = row_geometry(&g, k, &s->last.rows[k], &rm[k]);
-        if (st != LRV_OK) {
-            fail(s, out);
-            return st;
-        }
+        memset(&out->rows[k], 0, sizeof out->rows[k]);
+        st = row_geometry(&g, k, &out->rows[k], &rm[k]);
+        if (st != LRV_OK) return st;
     }
     for (k = 0; k < PYR_ROWS; k++) {
-        pyr_row_t *row = &s->last.rows[k];
+        pyr_row_t *row = &out->rows[k];
         const int w = row->width;
         int n = w >= 25 ? (w - 5) / 4 - 4 : 0;
         if (n > PYR_MAX_ROW_WINDOWS) n = PYR_MAX_ROW_WINDOWS;   /* w <= PYR_MAX_W: never */
         if (row->support < s->cfg.min_support) {
             row->flags |= PYR_ROW_OFF_IMAGE;
-            s->last.n_off_image_rows++;
+            out->n_off_image_rows++;
         }
-        st = row_pixels(s, k, &rm[k], rgb);
-        if (st != LRV_OK) {
-            fail(s, out);
-            return st;
-        }
+        st = row_pixels(s, k, &rm[k], in->rgb, out);
+        if (st != LRV_OK) return st;
         row->first_window = (int16_t)nw;
         row->n_windows = (int16_t)n;
-        for (j = 0; j < n; j++) {
-            pyr_window_t *wi = &s->win[nw++];
-            static const double qx[4] = { 0.0, PYR_WIN_W, PYR_WIN_W, 0.0 };
-            static const double qy[4] = { 0.0, 0.0, PYR_ROW_H, PYR_ROW_H };
-            const double x0 = (double)(PYR_WIN_STEP * j), xc = x0 + 0.5 * PYR_WIN_W;
-            double mn[2] = { 1e30, 1e30 }, mx[2] = { -1e30, -1e30 }, p[2];
-            int i, res;
-            memset(wi, 0, sizeof *wi);
-            wi->row = (int8_t)k;
-            wi->col = (int16_t)j;
-            for (i = 0; i < 4; i++) {
-                map_pt(&rm[k], x0 + qx[i], qy[i], p);
-                wi->quad[i][0] = (float)p[0];
-                wi->quad[i][1] = (float)p[1];
-                if (p[0] < mn[0]) mn[0] = p[0];
-                if (p[0] > mx[0]) mx[0] = p[0];
-                if (p[1] < mn[1]) mn[1] = p[1];
-                if (p[1] > mx[1]) mx[1] = p[1];
-            }
-            /* from the stored floats, so the rectangle holds the quad as stored */
-            for (i = 0; i < 4; i++) {
-                if (wi->quad[i][0] < mn[0]) mn[0] = wi->quad[i][0];
-                if (wi->quad[i][0] > mx[0]) mx[0] = wi->quad[i][0];
-                if (wi->quad[i][1] < mn[1]) mn[1] = wi->quad[i][1];
-                if (wi->quad[i][1] > mx[1]) mx[1] = wi->quad[i][1];
-            }
-            {
-                const int32_t rx = floor_i(mn[0]), ry = floor_i(mn[1]);
-                wi->rect.x = clamp_s16(rx);
-                wi->rect.y = clamp_s16(ry);
-                wi->rect.w = clamp_s16(ceil_i(mx[0]) - rx);
-                wi->rect.h = clamp_s16(ceil_i(mx[1]) - ry);
-            }
-            if (support(&rm[k], x0, x0 + PYR_WIN_W, g.W, g.H) < s->cfg.min_support) wi->flags |= PYR_WIN_OFF_IMAGE;
-            map_pt(&rm[k], xc, PYR_ROW_H, p);
-            res = ground_point(&g, p[0], p[1], wi->ground);
-            if (res == 1) wi->flags |= PYR_WIN_FAR;
-            if (res == 2) wi->flags |= PYR_WIN_NO_GROUND;
-            map_pt(&rm[k], xc, 0.5 * PYR_ROW_H, p);
-            res = ground_point(&g, p[0], p[1], wi->centre);
-            if (res == 1) wi->flags |= PYR_WIN_CENTRE_FAR;
-            if (res == 2) wi->flags |= PYR_WIN_CENTRE_NO_GROUND;
-        }
+        if (!LRV_ASSERT(&s->tel, nw + n <= PYR_MAX_WINDOWS)) return LRV_ERR_STATE;
+        for (j = 0; j < n; j++) make_window(s, &g, &rm[k], k, j, &out->win[nw++]);
     }
-    s->last.n_rows = PYR_ROWS;
-    s->last.n_windows = nw;
-    s->valid = 1;
-    *out = s->last;
+    out->n_rows = PYR_ROWS;
+    out->n_windows = nw;
     return LRV_OK;
 }
 
-const int16_t *pyr_row_yuv(const pyr_state_t *s, int k, int *width)
+lrv_status_t pyr_step(pyr_state_t *s, const pyr_in_t *in, pyr_out_t *out)
 {
-    if (width) *width = 0;
-    if (!s || !s->valid || k < 0 || k >= PYR_ROWS) return NULL;
-    if (width) *width = s->last.rows[k].width;
-    return s->yuv[k];
+    if (!out) return LRV_ERR_ARG;
+    memset(out, 0, offsetof(pyr_out_t, rows));   /* the header: no rows, no windows */
+    if (!s || !in || !in->rgb) return LRV_ERR_ARG;
+    out->stamp = in->stamp;
+    if (!s->ready) return LRV_ERR_STATE;
+    if (in->width != s->cfg.cam.width || in->height != s->cfg.cam.height) return LRV_ERR_SIZE;
+    const int64_t t0 = lrv_telemetry_start(&s->cfg.clock);
+    const lrv_status_t st = build(s, in, out);
+    if (st != LRV_OK) {
+        out->n_rows = 0;
+        out->n_windows = 0;
+        out->n_off_image_rows = 0;
+    }
+    lrv_telemetry_stop(&s->tel, &s->cfg.clock, t0);
+    return st;
 }
 
-const pyr_row_t *pyr_row(const pyr_state_t *s, int k)
+lrv_status_t pyr_telemetry(const pyr_state_t *s, lrv_telemetry_t *out)
 {
-    if (!s || !s->valid || k < 0 || k >= PYR_ROWS) return NULL;
-    return &s->last.rows[k];
-}
-
-const pyr_window_t *pyr_windows(const pyr_state_t *s, int *n)
-{
-    if (n) *n = 0;
-    if (!s || !s->valid) return NULL;
-    if (n) *n = s->last.n_windows;
-    return s->win;
+    if (!s || !out) return LRV_ERR_ARG;
+    *out = s->tel;
+    return LRV_OK;
 }

@@ -62,7 +62,7 @@
  * image at the row's scale, not 8 replicated rows), then the middle 12 rows
  * are kept: plane 0 the contrast-normalised Y (Q5.10), planes 1 and 2
  * (u - 128) * 4 and (v - 128) * 4 (exact Q5.10), sample (c, r, x) at
- * yuv[(c * 12 + r) * W_k + x], ready for k_convfeat_s16 (pyr_row_yuv).
+ * yuv[(c * 12 + r) * W_k + x], ready for k_convfeat_s16 (out->yuv[k]).
  *
  * Windows: row k has n_k = max(0, (W_k - 5) / 4 - 4) windows (K_CONVFEAT_N_OUT
  * for W_k >= 25), window j covering pyramid columns 4j .. 4j + 24 (edge
@@ -98,12 +98,18 @@
  * Determinism and cost: geometry once per frame in double, + - * / sqrt
  * only (stored as float); pixels in the fixed-point kernels.  Bit-identical
  * on x86-64, aarch64 and i686 (tests/test_pyramid.c holds a golden hash).
- * Static memory only: pyr_state_t is caller-owned (466208 bytes on x86-64,
- * 455 KiB: the seven rows' Q5.10 planes 252 KiB, the 854-entry window table
- * 60 KiB, one row of warp/YUV/contrast scratch 143 KiB); nothing allocates;
- * every loop is bounded by the compile-time sizes.  Timing:
- * platform/timing/lrv_timing_pyramid_module.c (about 1 ms, 17.2 M
- * instructions per frame on the x86-64 host). */
+ * Interfaces.  pyr_step(s, in, out) writes everything it makes into the
+ * caller's out (fixed size, no pointers, explicit padding: the rows'
+ * geometry, the window table, the rows' Q5.10 planes; sizes checked below),
+ * so nothing a consumer reads is overwritten by the next step behind its
+ * back.  Telemetry: each step counted and timed by cfg.clock against
+ * cfg.period_ns (pyr_telemetry).
+ *
+ * Static memory only: pyr_state_t (one row of warp/YUV/contrast scratch,
+ * about 143 KiB) and pyr_out_t (the seven rows' planes and the 854-entry
+ * window table, about 316 KiB) are caller-owned; nothing allocates; every
+ * loop is bounded by the compile-time sizes.  Timing:
+ * platform/timing/lrv_timing_pyramid_module.c (`make timing`). */
 #ifndef LRV_PYRAMID_H
 #define LRV_PYRAMID_H
 
@@ -113,7 +119,9 @@
 #include "k_contrast_norm_u8.h"
 #include "k_plane.h"
 #include "lrv_fixed.h"
+#include "lrv_msg.h"
 #include "lrv_status.h"
+#include "lrv_telemetry.h"
 #include "sup.h"
 
 #define PYR_ROWS            7
@@ -155,10 +163,13 @@ typedef struct {
     float far_m;          /* range cap of ground points, 10..10000 (default 200) */
     float min_support;    /* rows and windows with less image support are flagged, 0..1 (default 0.5) */
     float cnorm_sigma;    /* contrast-normalisation kernel sigma, px (default K_CONTRAST_NORM_SIGMA) */
+    lrv_clock_t clock;    /* times every pyr_step for the telemetry (default none) */
+    int64_t period_ns;    /* a step's budget for the telemetry (default 500 ms, the slow loop's) */
 } pyr_cfg_t;
 
-/* Defaults: 512x384, far_m 200, min_support 0.5, cnorm_sigma 3; cam's
- * intrinsics and pose zeroed (the caller fills them in). */
+/* Defaults: 512x384, far_m 200, min_support 0.5, cnorm_sigma 3, no clock,
+ * period 500 ms; cam's intrinsics and pose zeroed (the caller fills them
+ * in). */
 void pyr_cfg_default(pyr_cfg_t *cfg);
 /* Which field of cfg is invalid, or NULL if it is valid. */
 const char *pyr_cfg_check(const pyr_cfg_t *cfg);
@@ -174,37 +185,50 @@ typedef struct {
     int16_t width;              /* W_k */
     int16_t n_windows, first_window;
     uint8_t flags;              /* PYR_ROW_* */
+    uint8_t reserved;           /* 0 */
 } pyr_row_t;
 
 typedef struct {
-    int8_t row;                 /* pyramid row = band, 0..6 */
-    int16_t col;                /* window index j in the row: columns 4j .. 4j + 24, feature vector j */
     sup_rect_t rect;            /* image rectangle holding quad */
     float quad[4][2];           /* image quadrilateral: TL, TR, BR, BL (pixel-edge) */
     float ground[3];            /* footline ground point, body m */
     float centre[3];            /* window-centre ground point, body m */
+    int16_t col;                /* window index j in the row: columns 4j .. 4j + 24, feature vector j */
+    int8_t row;                 /* pyramid row = band, 0..6 */
     uint8_t flags;              /* PYR_WIN_* */
 } pyr_window_t;
 
 typedef struct {
-    int n_rows;                 /* PYR_ROWS on success, 0 on error */
-    pyr_row_t rows[PYR_ROWS];
-    int n_windows;
-    int n_off_image_rows;
+    lrv_stamp_t stamp;          /* copied to the output */
+    int32_t width, height;      /* must be cfg.cam's */
+    const uint8_t *rgb;         /* R, G, B bytes, row-major, read during the step */
+    k_plane_t plane;            /* the ground plane to level the rows on, body frame */
+} pyr_in_t;
+
+typedef struct {
+    lrv_stamp_t stamp;          /* the input's */
+    int32_t n_rows;             /* PYR_ROWS on success, 0 on error */
+    int32_t n_windows;          /* entries of win, 0 on error */
+    int32_t n_off_image_rows;
     float horizon_v;            /* the plane's horizon at the image's centre column (pixel-edge v) */
     float height_m;             /* e: camera height above the plane */
+    int32_t reserved;           /* 0 */
+    pyr_row_t rows[PYR_ROWS];
+    pyr_window_t win[PYR_MAX_WINDOWS];      /* rows 0..6, windows left to right */
+    int16_t yuv[PYR_ROWS][PYR_ROW_YUV_MAX]; /* row k's Q5.10 planes, 3 x 12 x rows[k].width */
 } pyr_out_t;
+
+_Static_assert(sizeof(pyr_row_t) == 80 && sizeof(pyr_window_t) == 68, "pyramid records have no hidden padding");
+_Static_assert(sizeof(pyr_out_t) == 40 + PYR_ROWS * 80 + PYR_MAX_WINDOWS * 68 + PYR_ROWS * PYR_ROW_YUV_MAX * 2,
+               "pyr_out_t has no hidden padding");
 
 /* Caller-owned, static. */
 typedef struct {
     pyr_cfg_t cfg;
     int ready;                  /* pyr_init succeeded */
-    int valid;                  /* the last pyr_step succeeded */
+    lrv_telemetry_t tel;
     k_contrast_norm_params_t cn;
     k_ctx_t cn_ctx;             /* over cn_scratch, made by pyr_init; points into this state */
-    pyr_out_t last;
-    int16_t yuv[PYR_ROWS][PYR_ROW_YUV_MAX];
-    pyr_window_t win[PYR_MAX_WINDOWS];
     /* one row's scratch */
     uint8_t rgb[PYR_WARP_H * PYR_MAX_W * 3];
     uint8_t y[PYR_WARP_H * PYR_MAX_W], u[PYR_WARP_H * PYR_MAX_W], v[PYR_WARP_H * PYR_MAX_W];
@@ -219,18 +243,17 @@ typedef struct {
  * ready on error. */
 lrv_status_t pyr_init(pyr_state_t *s, const pyr_cfg_t *cfg);
 
-/* Builds the pyramid of one frame: rgb is cam.width x cam.height R, G, B
- * bytes, row-major; ground_plane the fitted plane 0 (body frame).  LRV_OK
- * with out filled (rows, counts) and the rows' planes and the window table
- * readable through the accessors until the next call.  LRV_ERR_ARG on NULL,
- * LRV_ERR_STATE before pyr_init, LRV_ERR_RANGE for a degenerate plane (see
- * above); on error out->n_rows = out->n_windows = 0 and the accessors return
- * nothing.  Never allocates. */
-lrv_status_t pyr_step(pyr_state_t *s, const uint8_t *rgb, const k_plane_t *ground_plane, pyr_out_t *out);
+/* Builds the pyramid of one frame: in->rgb is cam.width x cam.height,
+ * in->plane the fitted plane 0 (body frame).  LRV_OK with out filled.
+ * LRV_ERR_ARG on NULL, LRV_ERR_STATE before pyr_init, LRV_ERR_SIZE for a
+ * size other than cfg.cam's, LRV_ERR_RANGE for a degenerate plane (see
+ * above); on error out->n_rows = out->n_windows = 0 (out's stamp is the
+ * input's whenever in is not NULL).  Never allocates. */
+lrv_status_t pyr_step(pyr_state_t *s, const pyr_in_t *in, pyr_out_t *out);
 
-/* Row k's Q5.10 planes (3 x 12 x width, k_convfeat_s16 layout) and width;
- * NULL (width 0) when k is out of range or the last step failed. */
-const int16_t *pyr_row_yuv(const pyr_state_t *s, int k, int *width);
+/* A copy of the pyramid's telemetry; LRV_ERR_ARG on NULL. */
+lrv_status_t pyr_telemetry(const pyr_state_t *s, lrv_telemetry_t *out);
+
 /* The u8 image of a row's Q5.10 sample, for the RBF extractor's input
  * (k_rbf_u8 takes u8 planes): the one mapping the slow loop (SL_FEATURES_RBF)
  * and the training tool (lrv-dataset rbf_u8.npy) both use.
@@ -253,11 +276,6 @@ static inline uint8_t pyr_u8_of_uv_q5_10(int16_t q)
 {
     return lrv_sat_s32_to_u8((int32_t)q / 4 + 128);
 }
-
-/* Row k's geometry, NULL as above. */
-const pyr_row_t *pyr_row(const pyr_state_t *s, int k);
-/* The window table of the last step and its length (NULL, 0 as above). */
-const pyr_window_t *pyr_windows(const pyr_state_t *s, int *n);
 
 /* Subsampling s_k and band of camera depth [near, far) of row k (far of
  * row 6 is +inf, returned as 1e30); 0 for k out of range. */

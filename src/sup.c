@@ -6,6 +6,7 @@
 
 #include "k_gray_u8.h"
 #include "k_plane_dist_s16.h"
+#include "lrv_assert.h"
 #include "lrv_fixed.h"
 
 _Static_assert(SUP_PIX_GROUND == K_GAUSS_FLAG_GROUND && SUP_PIX_FOOT == K_GAUSS_FLAG_FOOTLINE &&
@@ -51,6 +52,7 @@ void sup_cfg_default(sup_cfg_t *cfg)
     cfg->foot_cell = 4;
     cfg->foot_min_per_px = 2 * 16;     /* 2 projected points per pixel of the cell */
     cfg->min_cover_uq1_15 = 13107;        /* 0.4 */
+    cfg->period_ns = INT64_C(500000000);
 }
 
 const char *sup_cfg_check(const sup_cfg_t *c)
@@ -112,8 +114,11 @@ lrv_status_t sup_init(sup_state_t *s, const sup_cfg_t *cfg)
     lrv_status_t st = k_disp_to_points_params_init(&s->pts_params, (k_dims_t){ c->width, c->height }, &rig,
                                                    cfg->max_range_m);
     if (st != LRV_OK) return st;
-    st = gp_init(&s->gp, &cfg->planes);
+    gp_cfg_t gpc = cfg->planes;
+    gpc.clock = cfg->clock;               /* the plane fit is timed by the supervisor's clock */
+    st = gp_init(&s->gp, &gpc);
     if (st != LRV_OK) return st;
+    lrv_telemetry_init(&s->tel, cfg->period_ns);
     /* body -> camera for the footline projection: transpose of R, Q14 */
     for (int r = 0; r < 3; r++)
         for (int k = 0; k < 3; k++)
@@ -463,12 +468,24 @@ static void obstacle_faces(sup_state_t *s, sup_out_t *out)
     out->n_obstacle += moved;
 }
 
-static void not_supervised(sup_state_t *s, sup_out_t *out, const char *why)
+const char *sup_reason_name(int reason)
+{
+    switch (reason) {
+    case SUP_REASON_OK:               return "";
+    case SUP_REASON_FEW_POINTS:       return "too few stereo points";
+    case SUP_REASON_NO_PLANE:         return "no valid ground plane";
+    case SUP_REASON_PLANE_NOT_FINITE: return "ground plane not finite";
+    case SUP_REASON_PLANE0_WEAK:      return "ground plane holds too few of the points";
+    default:                          return "?";
+    }
+}
+
+static void not_supervised(sup_state_t *s, sup_out_t *out, sup_reason_t why)
 {
     s->supervised = 0;
     s->planes.n_planes = 0;
     out->supervised = 0;
-    out->reason = why;
+    out->reason = (uint8_t)why;
     out->planes.n_planes = 0;
     out->n_ground = out->n_obstacle = out->n_filtered = out->n_foot_cells = 0;
     const int npix = s->cfg.cam.width * s->cfg.cam.height;
@@ -476,14 +493,10 @@ static void not_supervised(sup_state_t *s, sup_out_t *out, const char *why)
     memset(s->plane_px, 255, (size_t)npix);
 }
 
-lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
+/* The supervisor's pipeline on a checked input; out is zeroed. */
+static lrv_status_t sup_run(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
 {
-    if (!s || !in || !out || !in->left_rgb || !in->right_rgb) return LRV_ERR_ARG;
-    if (!s->ready) return LRV_ERR_STATE;
     const int w = s->cfg.cam.width, h = s->cfg.cam.height;
-    if (in->width != w || in->height != h) return LRV_ERR_SIZE;
-    memset(out, 0, sizeof *out);
-    out->reason = "";
 
     lrv_status_t st = k_gray_u8((k_dims_t){ w, h }, in->left_rgb, s->gray_l);
     if (st == LRV_OK) st = k_gray_u8((k_dims_t){ w, h }, in->right_rgb, s->gray_r);
@@ -499,20 +512,20 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     if (st != LRV_OK) return st;
     out->n_points = s->n_points;
     if (s->n_points < s->cfg.min_points) {
-        not_supervised(s, out, "too few stereo points");
+        not_supervised(s, out, SUP_REASON_FEW_POINTS);
         return LRV_OK;
     }
 
     st = gp_fit(&s->gp, s->xyz, s->n_points, &s->planes);
     if (st == LRV_ERR_NOT_FOUND || (st == LRV_OK && s->planes.n_planes < 1)) {
-        not_supervised(s, out, "no valid ground plane");
+        not_supervised(s, out, SUP_REASON_NO_PLANE);
         return LRV_OK;
     }
     if (st != LRV_OK) return st;
     for (int k = 0; k < s->planes.n_planes; k++) {
         const k_plane_t *p = &s->planes.planes[k].plane;
         if (!isfinite(p->n[0]) || !isfinite(p->n[1]) || !isfinite(p->n[2]) || !isfinite(p->d)) {
-            not_supervised(s, out, "ground plane not finite");
+            not_supervised(s, out, SUP_REASON_PLANE_NOT_FINITE);
             return LRV_OK;
         }
     }
@@ -535,7 +548,7 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     split_points(s, out);
     if ((int64_t)out->n_plane0 * 100 < (int64_t)s->cfg.min_plane0_pct * s->n_points) {
         const int32_t np0 = out->n_plane0;
-        not_supervised(s, out, "ground plane holds too few of the points");
+        not_supervised(s, out, SUP_REASON_PLANE0_WEAK);
         out->n_plane0 = np0;
         return LRV_OK;
     }
@@ -550,6 +563,51 @@ lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
     return LRV_OK;
 }
 
-const int16_t *sup_disparity(const sup_state_t *s) { return s->disp; }
-const uint8_t *sup_flags(const sup_state_t *s) { return s->flags; }
-const uint8_t *sup_plane_of_pixel(const sup_state_t *s) { return s->plane_px; }
+lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
+{
+    if (!s || !in || !out || !in->left_rgb || !in->right_rgb) return LRV_ERR_ARG;
+    if (!s->ready) return LRV_ERR_STATE;
+    if (in->width != s->cfg.cam.width || in->height != s->cfg.cam.height) return LRV_ERR_SIZE;
+    const int64_t t0 = lrv_telemetry_start(&s->cfg.clock);
+    memset(out, 0, sizeof *out);
+    out->stamp = in->stamp;
+    out->reason = SUP_REASON_OK;
+    const lrv_status_t st = sup_run(s, in, out);
+    (void)LRV_ASSERT(&s->tel, s->n_points >= 0 && s->n_points <= SUP_MAX_PIX);
+    (void)LRV_ASSERT(&s->tel, s->planes.n_planes >= 0 && s->planes.n_planes <= GP_MAX_PLANES);
+    lrv_telemetry_stop(&s->tel, &s->cfg.clock, t0);
+    return st;
+}
+
+static lrv_status_t copy_map(const sup_state_t *s, void *dst, const void *src, size_t elem, size_t n)
+{
+    if (!s || !dst) return LRV_ERR_ARG;
+    if (!s->ready) return LRV_ERR_STATE;
+    const size_t npix = (size_t)s->cfg.cam.width * (size_t)s->cfg.cam.height;
+    if (n < npix) return LRV_ERR_SIZE;
+    memcpy(dst, src, npix * elem);
+    return LRV_OK;
+}
+
+lrv_status_t sup_disparity_copy(const sup_state_t *s, int16_t *dst, size_t n)
+{
+    return copy_map(s, dst, s ? (const void *)s->disp : NULL, sizeof(int16_t), n);
+}
+
+lrv_status_t sup_flags_copy(const sup_state_t *s, uint8_t *dst, size_t n)
+{
+    return copy_map(s, dst, s ? (const void *)s->flags : NULL, 1, n);
+}
+
+lrv_status_t sup_plane_of_pixel_copy(const sup_state_t *s, uint8_t *dst, size_t n)
+{
+    return copy_map(s, dst, s ? (const void *)s->plane_px : NULL, 1, n);
+}
+
+lrv_status_t sup_telemetry(const sup_state_t *s, lrv_telemetry_t *sup, lrv_telemetry_t *gp)
+{
+    if (!s || !sup || !gp) return LRV_ERR_ARG;
+    *sup = s->tel;
+    *gp = s->gp.tel;
+    return LRV_OK;
+}

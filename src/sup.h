@@ -45,7 +45,10 @@
 #include "k_disp_to_points_s16.h"
 #include "k_region_moments_s16.h"
 #include "k_sad_stereo_u8.h"
+#include "lrv_class.h"
+#include "lrv_msg.h"
 #include "lrv_status.h"
+#include "lrv_telemetry.h"
 
 #define SUP_MAX_W 512
 #define SUP_MAX_H 384
@@ -57,16 +60,7 @@
 #define SUP_MAX_WINDOWS 2048
 #define SUP_BANDS 7
 
-/* The five classes of seed 4.4.4; SUP_NONE = no label. */
-typedef enum {
-    SUP_NONE = 0,
-    SUP_SUPER_GROUND = 1,
-    SUP_GROUND = 2,
-    SUP_FOOTLINE = 3,
-    SUP_OBSTACLE = 4,
-    SUP_SUPER_OBSTACLE = 5
-} sup_class_t;
-#define SUP_CLASSES 5
+/* Classes: lrv_class.h (0..4, LRV_CLASS_NONE = no label). */
 
 /* Per-pixel flags of the point maps. */
 enum {
@@ -115,9 +109,12 @@ typedef struct {
     int foot_cell;              /* footline cell side, px */
     int32_t foot_min_per_px;    /* projected obstacle points per cell pixel to be a footline cell, Q4 */
     int32_t min_cover_uq1_15;      /* a window needs this share of its weight with points */
+    lrv_clock_t clock;          /* times every sup_step for the telemetry (default none) */
+    int64_t period_ns;          /* a step's budget for the telemetry (default 500 ms, the slow loop's) */
 } sup_cfg_t;
 
-/* Defaults for the 512x384 long-range eye; cam must be filled in. */
+/* Defaults for the 512x384 long-range eye (no clock, period 500 ms); cam
+ * must be filled in. */
 void sup_cfg_default(sup_cfg_t *cfg);
 
 typedef struct {
@@ -126,8 +123,8 @@ typedef struct {
 
 typedef struct {
     sup_rect_t rect;
-    uint8_t cls;                /* sup_class_t */
-    uint16_t p_uq1_15[SUP_CLASSES];/* probability vector, sums to 32768 when cls != SUP_NONE */
+    uint8_t cls;                /* lrv_class_t 0..4, LRV_CLASS_NONE: no label */
+    uint16_t p_uq1_15[LRV_CLASSES]; /* probability vector by class, sums to 32768 when labelled */
     uint16_t g_uq1_15, f_uq1_15, o_uq1_15;   /* the window's G, F, O (Q15 fractions) */
     uint16_t cover_uq1_15;         /* share of the window's weight that has stereo points */
 } sup_label_t;
@@ -141,13 +138,30 @@ typedef struct {
 } sup_window_t;
 
 typedef struct {
-    const uint8_t *left_rgb, *right_rgb;   /* rectified, width*height*3, row-major */
-    int width, height;
+    lrv_stamp_t stamp;          /* capture time and frame count, copied to the output */
+    int32_t width, height;      /* must be cfg.cam's */
+    const uint8_t *left_rgb, *right_rgb;   /* rectified, width*height*3, row-major, read during the step */
 } sup_in_t;
 
+/* Why a frame was not supervised. */
+typedef enum {
+    SUP_REASON_OK = 0,          /* supervised */
+    SUP_REASON_FEW_POINTS,      /* fewer than min_points stereo points */
+    SUP_REASON_NO_PLANE,        /* no valid ground plane */
+    SUP_REASON_PLANE_NOT_FINITE,/* a fitted plane is not finite */
+    SUP_REASON_PLANE0_WEAK,     /* plane 0 holds under min_plane0_pct of the points */
+    SUP_REASONS
+} sup_reason_t;
+
+/* "too few stereo points", ...; "" for SUP_REASON_OK, "?" outside the enum. */
+const char *sup_reason_name(int reason);
+
+/* Fixed size, no pointers, explicit padding (checked below). */
 typedef struct {
-    int supervised;             /* 0: no labels this frame; reason says why */
-    const char *reason;         /* static text; "" when supervised */
+    lrv_stamp_t stamp;          /* the input's */
+    uint8_t supervised;         /* 1: labels this frame; 0: reason says why not */
+    uint8_t reason;             /* sup_reason_t */
+    uint16_t reserved;          /* 0 */
     int32_t n_valid_disp;       /* pixels with a valid disparity */
     int32_t n_points;           /* of them, points within max_range */
     int32_t n_ground, n_obstacle;   /* after the moments filter */
@@ -157,6 +171,9 @@ typedef struct {
     int32_t n_plane0;           /* points within ground_thresh of plane 0 */
     gp_result_t planes;
 } sup_out_t;
+
+_Static_assert(sizeof(sup_out_t) == 20 + 8 * 4 + sizeof(gp_result_t) && sizeof(gp_result_t) == 76,
+               "sup_out_t has no hidden padding");
 
 #define SUP_TAPS_CACHE 32
 typedef struct {
@@ -169,6 +186,7 @@ typedef struct {
 typedef struct {
     sup_cfg_t cfg;
     int ready;
+    lrv_telemetry_t tel;
     k_disp_to_points_params_t pts_params;
     gp_state_t gp;
     /* per-frame results, valid until the next sup_step */
@@ -212,7 +230,7 @@ const char *sup_cfg_check(const sup_cfg_t *cfg);
 lrv_status_t sup_step(sup_state_t *s, const sup_in_t *in, sup_out_t *out);
 
 /* Labels n windows of the last supervised frame.  LRV_ERR_STATE if the last
- * frame was not supervised (every label is then SUP_NONE). */
+ * frame was not supervised (every label is then LRV_CLASS_NONE). */
 lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, sup_label_t *labels);
 
 /* The default window grid of the last supervised frame: rows of windows from
@@ -221,10 +239,15 @@ lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, s
  * half-overlapping, so their central w/2 x h/2 tiles cover the image. */
 lrv_status_t sup_window_grid(const sup_state_t *s, sup_window_t *win, int max_windows, int *n_windows);
 
-/* Views of the last frame's maps (width*height each). */
-const int16_t *sup_disparity(const sup_state_t *s);
-const uint8_t *sup_flags(const sup_state_t *s);
-const uint8_t *sup_plane_of_pixel(const sup_state_t *s);
+/* Copies of the last frame's maps, width*height elements each into dst,
+ * which holds n: the disparity (disp_q11_4), the SUP_PIX_* flags, the plane
+ * of each pixel's ground point (255 none).  LRV_ERR_ARG on NULL,
+ * LRV_ERR_STATE before sup_init, LRV_ERR_SIZE when n is too small. */
+lrv_status_t sup_disparity_copy(const sup_state_t *s, int16_t *dst, size_t n);
+lrv_status_t sup_flags_copy(const sup_state_t *s, uint8_t *dst, size_t n);
+lrv_status_t sup_plane_of_pixel_copy(const sup_state_t *s, uint8_t *dst, size_t n);
+/* A copy of the supervisor's telemetry (sup_step) and its plane fit's. */
+lrv_status_t sup_telemetry(const sup_state_t *s, lrv_telemetry_t *sup, lrv_telemetry_t *gp);
 
 /* Band (0..6) of a ground range: the k whose bands.h [near_m, far_m) holds
  * it (below 4 m band 0, NaN band 6), and band k's window size in image
@@ -233,9 +256,5 @@ const uint8_t *sup_plane_of_pixel(const sup_state_t *s);
 int sup_band_of_range(float range_m);
 void sup_band_window(int band, int *w, int *h);
 
-/* Binarised lethality of a class: footline, obstacle, super-obstacle = 1;
- * ground, super-ground = 0; none = -1. */
-int sup_class_lethal(int cls);
-const char *sup_class_name(int cls);
 
 #endif

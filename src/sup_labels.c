@@ -24,24 +24,6 @@ void sup_band_window(int band, int *w, int *h)
     *h = (int)floorf(12.0f * band_table[band].sub + 0.5f);
 }
 
-int sup_class_lethal(int cls)
-{
-    switch (cls) {
-    case SUP_SUPER_GROUND:
-    case SUP_GROUND: return 0;
-    case SUP_FOOTLINE:
-    case SUP_OBSTACLE:
-    case SUP_SUPER_OBSTACLE: return 1;
-    default: return -1;
-    }
-}
-
-const char *sup_class_name(int cls)
-{
-    static const char *names[] = { "none", "super-ground", "ground", "footline", "obstacle", "super-obstacle" };
-    return cls >= 0 && cls <= SUP_CLASSES ? names[cls] : "invalid";
-}
-
 /* Taps of a window side (sigma = side / 4), computed once per side length
  * and cached; with the cache full, computed into scratch row `spare`. */
 static const uint16_t *taps_for(sup_state_t *s, int len, int spare)
@@ -87,7 +69,7 @@ static int32_t footline_share(const sup_state_t *s, const sup_rect_t *r, const u
 static void apply_rules(const sup_cfg_t *cfg, int32_t g_raw, int32_t f, int32_t o_raw, sup_label_t *lb)
 {
     memset(lb->p_uq1_15, 0, sizeof lb->p_uq1_15);
-    lb->cls = SUP_NONE;
+    lb->cls = LRV_CLASS_NONE;
     const int32_t cover = g_raw + o_raw;
     lb->cover_uq1_15 = (uint16_t)(cover > 32768 ? 32768 : cover);
     lb->f_uq1_15 = (uint16_t)f;
@@ -100,30 +82,30 @@ static void apply_rules(const sup_cfg_t *cfg, int32_t g_raw, int32_t f, int32_t 
     const int32_t o = 32768 - g;
     lb->g_uq1_15 = (uint16_t)g;
     lb->o_uq1_15 = (uint16_t)o;
-    int32_t y[SUP_CLASSES + 1] = { 0 };
-    if (gt(g, 8, 10) && lt(o, 1, 10) && lt(f, 1, 100)) y[SUP_SUPER_GROUND] = 32768;
-    if (gt(g, 4, 10) && lt(f, 1, 10)) y[SUP_GROUND] = g;
-    if (gt(f, 6, 10) && gt(g, 1, 10)) y[SUP_FOOTLINE] = 32768;
-    if (gt(o, 4, 10) && lt(f, 1, 10)) y[SUP_OBSTACLE] = o;
-    if (gt(o, 8, 10) && lt(g, 1, 10) && lt(f, 1, 100)) y[SUP_SUPER_OBSTACLE] = 32768;
+    int32_t y[LRV_CLASSES] = { 0 };
+    if (gt(g, 8, 10) && lt(o, 1, 10) && lt(f, 1, 100)) y[LRV_CLASS_SUPER_GROUND] = 32768;
+    if (gt(g, 4, 10) && lt(f, 1, 10)) y[LRV_CLASS_GROUND] = g;
+    if (gt(f, 6, 10) && gt(g, 1, 10)) y[LRV_CLASS_FOOTLINE] = 32768;
+    if (gt(o, 4, 10) && lt(f, 1, 10)) y[LRV_CLASS_OBSTACLE] = o;
+    if (gt(o, 8, 10) && lt(g, 1, 10) && lt(f, 1, 100)) y[LRV_CLASS_SUPER_OBSTACLE] = 32768;
     /* arg-max, ties to the more specific class */
-    static const uint8_t order[SUP_CLASSES] = { SUP_FOOTLINE, SUP_SUPER_OBSTACLE, SUP_SUPER_GROUND,
-                                                SUP_OBSTACLE, SUP_GROUND };
-    int best = 0;
+    static const uint8_t order[LRV_CLASSES] = { LRV_CLASS_FOOTLINE, LRV_CLASS_SUPER_OBSTACLE,
+                                                LRV_CLASS_SUPER_GROUND, LRV_CLASS_OBSTACLE, LRV_CLASS_GROUND };
+    int best = -1;
     int64_t sum = 0;
-    for (int i = 0; i < SUP_CLASSES; i++) {
+    for (int i = 0; i < LRV_CLASSES; i++) {
         const int c = order[i];
         sum += y[c];
-        if (y[c] > 0 && (best == 0 || y[c] > y[best])) best = c;
+        if (y[c] > 0 && (best < 0 || y[c] > y[best])) best = c;
     }
-    if (best == 0) return;
+    if (best < 0) return;
     lb->cls = (uint8_t)best;
     int32_t total = 0;
-    for (int c = 1; c <= SUP_CLASSES; c++) {
-        lb->p_uq1_15[c - 1] = (uint16_t)(((int64_t)y[c] * 32768 + sum / 2) / sum);
-        total += lb->p_uq1_15[c - 1];
+    for (int c = 0; c < LRV_CLASSES; c++) {
+        lb->p_uq1_15[c] = (uint16_t)(((int64_t)y[c] * 32768 + sum / 2) / sum);
+        total += lb->p_uq1_15[c];
     }
-    lb->p_uq1_15[best - 1] = (uint16_t)(lb->p_uq1_15[best - 1] + (32768 - total));   /* exact sum */
+    lb->p_uq1_15[best] = (uint16_t)(lb->p_uq1_15[best] + (32768 - total));   /* exact sum */
 }
 
 lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, sup_label_t *labels)
@@ -132,6 +114,7 @@ lrv_status_t sup_label_windows(sup_state_t *s, const sup_rect_t *rects, int n, s
     for (int i = 0; i < n; i++) {
         memset(&labels[i], 0, sizeof labels[i]);
         labels[i].rect = rects[i];
+        labels[i].cls = LRV_CLASS_NONE;
     }
     if (!s->supervised) return LRV_ERR_STATE;
     const int W = s->cfg.cam.width, H = s->cfg.cam.height;

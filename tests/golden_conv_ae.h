@@ -26,7 +26,7 @@
 #define GOLDEN_CONV_N 32
 #define GOLDEN_CONV_REF_MAX_ERR 0.0214843750   /* 22 / 1024 */
 
-/* Validation-split labels (sup_class_t, 1..5) of the windows. */
+/* Validation-split labels of the windows, the datasets' numbering (lrv_class_t + 1: 1..5). */
 static const int golden_conv_label[GOLDEN_CONV_N] = { 1, 5, 5, 5, 5, 4, 5, 4, 4, 1, 5, 5, 5, 5, 5, 5, 5, 5, 1, 2, 5, 5, 4, 5, 2, 5, 4, 3, 2, 3, 5, 4 };
 
 static const int16_t golden_conv_windows[GOLDEN_CONV_N][K_CONVFEAT_IN_C * K_CONVFEAT_IN_H * K_CONVFEAT_WIN_W] = {

@@ -86,19 +86,19 @@ static void test_bands_pyramid_rows(void **state)
     static pyr_state_t s;
     static uint8_t img[512 * 384 * 3];
     pyr_cfg_t cfg;
-    pyr_out_t out;
+    static pyr_out_t out;
     const k_plane_t flat = { { 0.0f, 0.0f, 1.0f }, 0.0f };
     pyr_cfg_default(&cfg);
     lrv_test_rig_cam(&cfg.cam);
     assert_int_equal(pyr_init(&s, &cfg), LRV_OK);
-    assert_int_equal(pyr_step(&s, img, &flat, &out), LRV_OK);
+    const pyr_in_t in = { { 0, 0, 0 }, 512, 384, img, flat };
+    assert_int_equal(pyr_step(&s, &in, &out), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
-        const pyr_row_t *r = pyr_row(&s, k);
-        assert_non_null(r);
+        const pyr_row_t *r = &out.rows[k];
         assert_true(r->scale == band_table[k].sub);
         assert_int_equal(sup_band_of_range(r->anchor_depth_m), k);
     }
-    assert_true(pyr_row(&s, PYR_ROWS - 1)->anchor_depth_m == band_table[PYR_ROWS - 1].near_m);
+    assert_true(out.rows[PYR_ROWS - 1].anchor_depth_m == band_table[PYR_ROWS - 1].near_m);
 }
 
 int main(void)

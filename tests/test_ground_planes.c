@@ -1489,13 +1489,13 @@ static void test_gp_init_errors(void **state)
     assert_int_equal(gp_init(&g_gp, NULL), LRV_ERR_ARG);
     assert_int_equal(gp_fit(&g_gp, g_pts, 10, &res), LRV_ERR_STATE);   /* not ready */
 #define BAD(field, value) do { c = good; c.field = value; \
-        assert_int_equal(gp_init(&g_gp, &c), LRV_ERR_ARG); } while (0)
+        assert_int_equal(gp_init(&g_gp, &c), LRV_ERR_RANGE); } while (0)
     BAD(max_planes, 0); BAD(max_planes, 4); BAD(subset, 15); BAD(subset, GP_MAX_SUBSET + 1);
     BAD(slope_max, 0.0f); BAD(slope_max, 1.01f); BAD(slope_max, NAN);
     BAD(off_min_mm, 3000); BAD(off_max_mm, 70000);
     BAD(refit_thresh_mm, 0); BAD(refine_thresh_mm, 0); BAD(remove_thresh_mm, -1);
     BAD(min_points, 2); BAD(min_inliers, 2); BAD(min_votes, 0);
-    BAD(refine_passes, -1); BAD(refine_passes, GP_MAX_REFINE_PASSES + 1);
+    BAD(refine_passes, -1); BAD(refine_passes, GP_MAX_REFINE_PASSES + 1); BAD(period_ns, -1);
 #undef BAD
     assert_int_equal(gp_fit(&g_gp, g_pts, 10, &res), LRV_ERR_STATE);
     c = good;

@@ -82,12 +82,12 @@ static uint8_t img[TW * TH];
  * centre line is image v 106, row 1's v 100, both 6 pixels half height, so
  * v + 0.5 - 100 vs 106: rows 94..102 to row 1 where it reaches (u <= 24),
  * 103..111 to row 0; rows 100..102 of u 25..32 only row 0 reaches.
- * A row-2 window of class SUP_NONE owns pixels and paints none. */
+ * A row-2 window of class LRV_CLASS_NONE owns pixels and paints none. */
 static void test_paint_owner(void **state)
 {
     (void)state;
     pyr_window_t win[5];
-    uint8_t cls[5] = { SUP_GROUND, SUP_OBSTACLE, SUP_SUPER_GROUND, SUP_FOOTLINE, SUP_NONE };
+    uint8_t cls[5] = { LRV_CLASS_GROUND, LRV_CLASS_OBSTACLE, LRV_CLASS_SUPER_GROUND, LRV_CLASS_FOOTLINE, LRV_CLASS_NONE };
     for (int j = 0; j < 3; j++) axis_window(&win[j], 0, j, 0.0f, 100.0f);
     axis_window(&win[3], 1, 0, 0.0f, 94.0f);
     axis_window(&win[4], 2, 0, 30.0f, 10.0f);
@@ -96,23 +96,23 @@ static void test_paint_owner(void **state)
     for (int v = 0; v < TH; v++)
         for (int u = 0; u < TW; u++) {
             const uint8_t c = img[v * TW + u];
-            uint8_t want = SUP_NONE;
-            const uint8_t row0 = u <= 14 ? SUP_GROUND : u <= 18 ? SUP_OBSTACLE : SUP_SUPER_GROUND;
-            if (v >= 94 && v <= 102 && u <= 24) want = SUP_FOOTLINE;
+            uint8_t want = LRV_CLASS_NONE;
+            const uint8_t row0 = u <= 14 ? LRV_CLASS_GROUND : u <= 18 ? LRV_CLASS_OBSTACLE : LRV_CLASS_SUPER_GROUND;
+            if (v >= 94 && v <= 102 && u <= 24) want = LRV_CLASS_FOOTLINE;
             else if (v >= 100 && v <= 111 && u <= 32) want = row0;
             if (c != want) fail_msg("pixel (%d, %d) is %d, not %d", u, v, c, want);
-            painted += c != SUP_NONE;
+            painted += c != LRV_CLASS_NONE;
         }
     assert_int_equal(painted, 9 * 25 + 3 * 8 + 9 * 33);
     /* an owner without a class leaves its pixels unpainted: no fall-back to a neighbour */
-    cls[1] = SUP_NONE;
+    cls[1] = LRV_CLASS_NONE;
     lrv_rp_paint(win, cls, 4, TW, TH, img);
-    for (int u = 0; u < TW; u++) assert_int_equal(img[108 * TW + u], u <= 14 ? SUP_GROUND : u <= 18 ? SUP_NONE : u <= 32 ? SUP_SUPER_GROUND : SUP_NONE);
+    for (int u = 0; u < TW; u++) assert_int_equal(img[108 * TW + u], u <= 14 ? LRV_CLASS_GROUND : u <= 18 ? LRV_CLASS_NONE : u <= 32 ? LRV_CLASS_SUPER_GROUND : LRV_CLASS_NONE);
     /* the table order does not matter: the row of lowest col gives the map */
     pyr_window_t rev[3] = { win[2], win[1], win[0] };
-    const uint8_t rc[3] = { SUP_SUPER_GROUND, SUP_OBSTACLE, SUP_GROUND };
+    const uint8_t rc[3] = { LRV_CLASS_SUPER_GROUND, LRV_CLASS_OBSTACLE, LRV_CLASS_GROUND };
     lrv_rp_paint(rev, rc, 3, TW, TH, img);
-    for (int u = 0; u < TW; u++) assert_int_equal(img[104 * TW + u], u <= 14 ? SUP_GROUND : u <= 18 ? SUP_OBSTACLE : u <= 32 ? SUP_SUPER_GROUND : SUP_NONE);
+    for (int u = 0; u < TW; u++) assert_int_equal(img[104 * TW + u], u <= 14 ? LRV_CLASS_GROUND : u <= 18 ? LRV_CLASS_OBSTACLE : u <= 32 ? LRV_CLASS_SUPER_GROUND : LRV_CLASS_NONE);
     /* the farthest row's anchor is its bottom edge (the 112 m line): row 6 at
      * (0, 80) (rows 80..91, line at v 92, extent 12 above it), row 5 at
      * (0, 88) (rows 88..99, centre line v 94, half height 6).  Over the
@@ -122,17 +122,17 @@ static void test_paint_owner(void **state)
     pyr_window_t far[2];
     axis_window(&far[0], 6, 0, 0.0f, 80.0f);
     axis_window(&far[1], 5, 0, 0.0f, 88.0f);
-    const uint8_t fc[2] = { SUP_SUPER_OBSTACLE, SUP_GROUND };
+    const uint8_t fc[2] = { LRV_CLASS_SUPER_OBSTACLE, LRV_CLASS_GROUND };
     lrv_rp_paint(far, fc, 2, TW, TH, img);
     for (int v = 70; v < 110; v++)
-        assert_int_equal(img[v * TW + 3], v < 80 ? SUP_NONE : v <= 91 ? SUP_SUPER_OBSTACLE : v <= 99 ? SUP_GROUND : SUP_NONE);
+        assert_int_equal(img[v * TW + 3], v < 80 ? LRV_CLASS_NONE : v <= 91 ? LRV_CLASS_SUPER_OBSTACLE : v <= 99 ? LRV_CLASS_GROUND : LRV_CLASS_NONE);
     /* NULL and empty inputs: all unclassified */
     memset(img, 7, sizeof img);
     lrv_rp_paint(NULL, cls, 3, TW, TH, img);
-    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], LRV_CLASS_NONE);
     memset(img, 7, sizeof img);
     lrv_rp_paint(win, cls, 0, TW, TH, img);
-    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], LRV_CLASS_NONE);
 }
 
 /* The painting's floor and the all-traversable reference on a hand-counted
@@ -198,20 +198,20 @@ static void test_paint_rotated(void **state)
     memset(&w, 0, sizeof w);
     const float q[4][2] = { { 40, 0 }, { 40, 25 }, { 28, 25 }, { 28, 0 } };
     memcpy(w.quad, q, sizeof q);
-    const uint8_t c = SUP_SUPER_OBSTACLE;
+    const uint8_t c = LRV_CLASS_SUPER_OBSTACLE;
     lrv_rp_paint(&w, &c, 1, TW, TH, img);
     int n = 0;
     for (int v = 0; v < TH; v++)
         for (int u = 0; u < TW; u++) {
             const int in = v <= 24 && u >= 28 && u <= 39;
-            assert_int_equal(img[v * TW + u], in ? SUP_SUPER_OBSTACLE : SUP_NONE);
+            assert_int_equal(img[v * TW + u], in ? LRV_CLASS_SUPER_OBSTACLE : LRV_CLASS_NONE);
             n += in;
         }
     assert_int_equal(n, 300);
     /* a degenerate quad paints nothing */
     memset(w.quad, 0, sizeof w.quad);
     lrv_rp_paint(&w, &c, 1, TW, TH, img);
-    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], SUP_NONE);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(img[i], LRV_CLASS_NONE);
 }
 
 static void rect_window(pyr_window_t *w, int row, int j, int x, int y, int rw, int rh)
@@ -252,7 +252,7 @@ static float tile_dist[TW * TH];
  * (28, 48).  Same sizes, so the overlap 20..23 splits at the midpoint 22:
  * u + 0.5 < 22 -> A (u 20, 21), > 22 -> B (u 22, 23).  Window C of another
  * row, rect (40, 0, 300, 30): capped to x 62, w 255 -> tile 125.. : off this
- * 64-wide image; rows 7..21 hold nothing either.  Window D: SUP_NONE, no
+ * 64-wide image; rows 7..21 hold nothing either.  Window D: LRV_CLASS_NONE, no
  * tile.  Window E rect (-20, 100, 40, 20): tile -10..9 clipped to 0..9,
  * rows 105..114. */
 static void test_paint_label_tiles(void **state)
@@ -264,27 +264,27 @@ static void test_paint_label_tiles(void **state)
     rect_window(&win[2], 1, 0, 40, 0, 300, 30);
     rect_window(&win[3], 1, 1, 0, 60, 32, 16);
     rect_window(&win[4], 2, 0, -20, 100, 40, 20);
-    const uint8_t cls[5] = { SUP_OBSTACLE, SUP_GROUND, SUP_FOOTLINE, SUP_NONE, SUP_SUPER_GROUND };
+    const uint8_t cls[5] = { LRV_CLASS_OBSTACLE, LRV_CLASS_GROUND, LRV_CLASS_FOOTLINE, LRV_CLASS_NONE, LRV_CLASS_SUPER_GROUND };
     lrv_rp_paint_tiles(win, cls, 5, TW, TH, lab_tile, tile_dist);
     int n = 0;
     for (int v = 0; v < TH; v++)
         for (int u = 0; u < TW; u++) {
-            uint8_t want = SUP_NONE;
-            if (v >= 44 && v <= 51 && u >= 8 && u <= 21) want = SUP_OBSTACLE;
-            else if (v >= 44 && v <= 51 && u >= 22 && u <= 35) want = SUP_GROUND;
-            else if (v >= 105 && v <= 114 && u <= 9) want = SUP_SUPER_GROUND;
+            uint8_t want = LRV_CLASS_NONE;
+            if (v >= 44 && v <= 51 && u >= 8 && u <= 21) want = LRV_CLASS_OBSTACLE;
+            else if (v >= 44 && v <= 51 && u >= 22 && u <= 35) want = LRV_CLASS_GROUND;
+            else if (v >= 105 && v <= 114 && u <= 9) want = LRV_CLASS_SUPER_GROUND;
             if (lab_tile[v * TW + u] != want) fail_msg("pixel (%d, %d) is %d, not %d", u, v, lab_tile[v * TW + u], want);
-            n += want != SUP_NONE;
+            n += want != LRV_CLASS_NONE;
         }
     assert_int_equal(n, 8 * 28 + 10 * 10);
     /* an exact tie (tile centres 16 and 19, pixel 17 at 17.5): the earlier window */
     rect_window(&win[1], 0, 1, 3, 40, 32, 16);
     lrv_rp_paint_tiles(win, cls, 2, TW, TH, lab_tile, tile_dist);
     for (int u = 0; u < TW; u++)
-        assert_int_equal(lab_tile[48 * TW + u], u >= 8 && u <= 17 ? SUP_OBSTACLE : u >= 18 && u <= 26 ? SUP_GROUND : SUP_NONE);
+        assert_int_equal(lab_tile[48 * TW + u], u >= 8 && u <= 17 ? LRV_CLASS_OBSTACLE : u >= 18 && u <= 26 ? LRV_CLASS_GROUND : LRV_CLASS_NONE);
     /* NULL scratch: nothing */
     lrv_rp_paint_tiles(win, cls, 5, TW, TH, lab_tile, NULL);
-    for (int i = 0; i < TW * TH; i++) assert_int_equal(lab_tile[i], SUP_NONE);
+    for (int i = 0; i < TW * TH; i++) assert_int_equal(lab_tile[i], LRV_CLASS_NONE);
 }
 
 /* Level rig: camera 1.5 m above the body origin looking along body x;
@@ -350,14 +350,14 @@ static void test_error_counts(void **state)
             const int i = b * TW + u;
             gtc[i] = u < 10 + b ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
             range_img[i] = rb[b];
-            cls_img[i] = u < 40 ? (u & 1 ? SUP_SUPER_GROUND : SUP_GROUND) : SUP_NONE;
-            lab_img[i] = u < 10 + b ? (b == 4 ? SUP_GROUND : SUP_FOOTLINE) : SUP_NONE;
+            cls_img[i] = u < 40 ? (u & 1 ? LRV_CLASS_SUPER_GROUND : LRV_CLASS_GROUND) : LRV_CLASS_NONE;
+            lab_img[i] = u < 10 + b ? (b == 4 ? LRV_CLASS_GROUND : LRV_CLASS_FOOTLINE) : LRV_CLASS_NONE;
         }
     for (int u = 0; u < TW; u++) {
         gtc[5 * TW + u] = LRV_GT_SKY; range_img[5 * TW + u] = 30.0f;
-        cls_img[5 * TW + u] = SUP_OBSTACLE; lab_img[5 * TW + u] = SUP_OBSTACLE;
+        cls_img[5 * TW + u] = LRV_CLASS_OBSTACLE; lab_img[5 * TW + u] = LRV_CLASS_OBSTACLE;
         gtc[6 * TW + u] = LRV_GT_LETHAL; range_img[6 * TW + u] = -1.0f;
-        cls_img[6 * TW + u] = SUP_GROUND; lab_img[6 * TW + u] = SUP_GROUND;
+        cls_img[6 * TW + u] = LRV_CLASS_GROUND; lab_img[6 * TW + u] = LRV_CLASS_GROUND;
     }
     lrv_rp_eval_t acc;
     memset(&acc, 0, sizeof acc);
@@ -383,16 +383,16 @@ static void test_error_counts(void **state)
     assert_float_equal(lrv_rp_error(&acc.lab, -3, 99), 14.0 / 60.0, 1e-12);   /* clamped */
     /* by painted class: ground in even columns, super-ground in odd ones, wrong
      * on the lethal columns 0 .. 9 + b: 31 even and 29 odd of them over b */
-    assert_int_equal(acc.cls.class_px[SUP_GROUND], 2 * 5 * 20);
-    assert_int_equal(acc.cls.class_wrong[SUP_GROUND], 2 * 31);
-    assert_int_equal(acc.cls.class_px[SUP_SUPER_GROUND], 2 * 5 * 20);
-    assert_int_equal(acc.cls.class_wrong[SUP_SUPER_GROUND], 2 * 29);
-    assert_float_equal(lrv_rp_class_error(&acc.cls, SUP_GROUND), 31.0 / 100.0, 1e-12);
-    assert_float_equal(lrv_rp_class_error(&acc.cls, SUP_OBSTACLE), 0.0, 0.0);
+    assert_int_equal(acc.cls.class_px[LRV_CLASS_GROUND], 2 * 5 * 20);
+    assert_int_equal(acc.cls.class_wrong[LRV_CLASS_GROUND], 2 * 31);
+    assert_int_equal(acc.cls.class_px[LRV_CLASS_SUPER_GROUND], 2 * 5 * 20);
+    assert_int_equal(acc.cls.class_wrong[LRV_CLASS_SUPER_GROUND], 2 * 29);
+    assert_float_equal(lrv_rp_class_error(&acc.cls, LRV_CLASS_GROUND), 31.0 / 100.0, 1e-12);
+    assert_float_equal(lrv_rp_class_error(&acc.cls, LRV_CLASS_OBSTACLE), 0.0, 0.0);
     assert_float_equal(lrv_rp_class_error(&acc.cls, 9), 0.0, 0.0);
-    assert_int_equal(acc.lab.class_px[SUP_FOOTLINE], 2 * 46);
-    assert_int_equal(acc.lab.class_wrong[SUP_FOOTLINE], 0);
-    assert_int_equal(acc.lab.class_wrong[SUP_GROUND], 2 * 14);
+    assert_int_equal(acc.lab.class_px[LRV_CLASS_FOOTLINE], 2 * 46);
+    assert_int_equal(acc.lab.class_wrong[LRV_CLASS_FOOTLINE], 0);
+    assert_int_equal(acc.lab.class_wrong[LRV_CLASS_GROUND], 2 * 14);
     /* the classifier on the label pixels: ground on lethal pixels, all wrong */
     assert_int_equal(acc.cls_on_lab.px, 2 * 60);
     assert_int_equal(acc.cls_on_lab.wrong, 2 * 60);
@@ -404,7 +404,7 @@ static void test_error_counts(void **state)
     assert_int_equal(sum.frames, 4);
     assert_int_equal(sum.gt_px, 4 * 5 * TW);
     assert_int_equal(sum.cls.band_wrong[3], 4 * 13);
-    assert_int_equal(sum.lab.class_px[SUP_GROUND], 4 * 14);
+    assert_int_equal(sum.lab.class_px[LRV_CLASS_GROUND], 4 * 14);
     assert_int_equal(sum.cls_on_lab.wrong, 4 * 60);
     /* nothing covered: error 0, not NaN */
     lrv_rp_eval_t none;
@@ -430,14 +430,14 @@ static void test_label_error_known(void **state)
     pyr_window_t win[2];
     rect_window(&win[0], 0, 0, 0, 40, 32, 16);
     rect_window(&win[1], 0, 1, 32, 40, 32, 16);
-    const uint8_t cls[2] = { SUP_OBSTACLE, SUP_GROUND };
+    const uint8_t cls[2] = { LRV_CLASS_OBSTACLE, LRV_CLASS_GROUND };
     lrv_rp_paint_tiles(win, cls, 2, TW, TH, lab_tile, tile_dist);
     for (int v = 0; v < TH; v++)
         for (int u = 0; u < TW; u++) {
             const int lethal = v >= 44 && v <= 51 && ((u >= 8 && u <= 15) || (u >= 52 && u <= 55));
             gtc[v * TW + u] = lethal ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
             range_img[v * TW + u] = 5.0f;
-            cls_img[v * TW + u] = SUP_OBSTACLE;
+            cls_img[v * TW + u] = LRV_CLASS_OBSTACLE;
         }
     lrv_rp_eval_t acc;
     memset(&acc, 0, sizeof acc);
@@ -446,9 +446,9 @@ static void test_label_error_known(void **state)
     assert_int_equal(acc.lab.wrong, 96);
     assert_float_equal(lrv_rp_error(&acc.lab, 0, 4), 96.0 / 256.0, 1e-12);
     assert_int_equal(acc.lab.band_px[0], 256);
-    assert_int_equal(acc.lab.class_px[SUP_OBSTACLE], 128);
-    assert_int_equal(acc.lab.class_wrong[SUP_OBSTACLE], 64);
-    assert_int_equal(acc.lab.class_wrong[SUP_GROUND], 32);
+    assert_int_equal(acc.lab.class_px[LRV_CLASS_OBSTACLE], 128);
+    assert_int_equal(acc.lab.class_wrong[LRV_CLASS_OBSTACLE], 64);
+    assert_int_equal(acc.lab.class_wrong[LRV_CLASS_GROUND], 32);
     assert_int_equal(acc.gt_px, TW * TH);
     assert_int_equal(acc.cls_on_lab.px, 256);
     assert_int_equal(acc.cls_on_lab.wrong, 160);
@@ -619,6 +619,15 @@ static void write_log(const char *path, int frames, int corrupt, float fx_delta)
 }
 
 static lrv_rp_run_t g_run;
+
+/* A copy of eye e's current weights (the slow loop copies out). */
+static const k_logreg_weights_t *weights_of(int e)
+{
+    static k_logreg_weights_t w;
+    assert_int_equal(sl_weights_copy(&g_run.sl[e], &w), LRV_OK);
+    return &w;
+}
+
 static k_rbf_model_t g_rbf;
 
 typedef struct {
@@ -758,7 +767,7 @@ static void test_run_carry_over(void **state)
     assert_int_equal(lrv_rp_run_log(&g_run, tmp_path("missing.lrv"), on_frame, &s), LRV_ERR_IO);
     assert_int_equal(g_run.n_logs, 2);
     static k_logreg_weights_t w_ab;
-    memcpy(&w_ab, sl_weights(&g_run.sl[0]), sizeof w_ab);
+    assert_int_equal(sl_weights_copy(&g_run.sl[0], &w_ab), LRV_OK);
 
     /* B alone: a fresh loop */
     run_init(0);
@@ -769,7 +778,7 @@ static void test_run_carry_over(void **state)
     assert_int_equal(s.loop_frame[0], 0);
     assert_int_equal(s.live[2], 3 * s.live[0]);
     assert_int_equal(g_run.total.bad_records, 2);
-    assert_true(memcmp(&w_ab, sl_weights(&g_run.sl[0]), sizeof w_ab) != 0);   /* A's training carried */
+    assert_true(memcmp(&w_ab, weights_of(0), sizeof w_ab) != 0);   /* A's training carried */
     assert_int_equal(lrv_rp_run_adapt(&g_run, 1, &ad), -1);                  /* one log: no change */
 
     /* fixed W0: no training, the weights stay W0 */
@@ -778,7 +787,7 @@ static void test_run_carry_over(void **state)
     s.run = &g_run;
     assert_int_equal(lrv_rp_run_log(&g_run, pa, on_frame, &s), LRV_OK);
     assert_int_equal(g_run.total.frames_trained, 0);
-    assert_memory_equal(sl_weights(&g_run.sl[0]), &lrv_w0_rbf, sizeof lrv_w0_rbf);
+    assert_memory_equal(weights_of(0), &lrv_w0_rbf, sizeof lrv_w0_rbf);
     remove(pa);
     remove(pb);
     remove(pc);

@@ -354,7 +354,7 @@ static void test_logreg_sgd_hand_step(void **state)
     wa.b[3] = -(3 << 23);
     cfg.lr_q0_31 = 0;
     cfg.decay_q0_31 = 1 << 30;
-    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, NULL, &wa), LRV_OK);
     assert_int_equal(wa.w[3][7], 1 << 22);
     assert_int_equal(wa.b[3], -(3 << 22));
 }
@@ -410,7 +410,7 @@ static void test_logreg_sgd_vs_model(void **state)
     wb = wa;
     for (it = 0; it < 20000; it++) {
         k_logreg_sgd_params_t cfg;
-        unsigned mask = rnd() & K_LOGREG_ALL_MASK;
+        unsigned mask = rnd() & LRV_CLASS_ALL_MASK;
         int extreme = it % 7 == 0;
         if (it % 5000 == 4999) {                    /* any int32 weights: exact, clamped on output */
             rand_weights(&wa, INT32_MAX);
@@ -490,7 +490,7 @@ static void test_logreg_decay_to_w0(void **state)
             d0[c][j] = j < NF ? (int64_t)wa.w[c][j] - w0a.w[c][j] : (int64_t)wa.b[c] - w0a.b[c];
     for (k = 1; k <= 1500; k++) {
         wb = wa;
-        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, NULL, &wa), LRV_OK);
         for (c = 0; c < NC; c++)
             for (j = 0; j <= NF; j++) {
                 int64_t before = j < NF ? (int64_t)wb.w[c][j] - w0a.w[c][j] : (int64_t)wb.b[c] - w0a.b[c];
@@ -509,16 +509,16 @@ static void test_logreg_decay_to_w0(void **state)
             assert_true(d >= -31 && d <= 31);
         }
     wb = wa;                                        /* stationary */
-    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, NULL, &wa), LRV_OK);
     assert_memory_equal(&wa, &wb, sizeof wa);
 
     /* decay 1 - 2^-31: onto W0 in one step for |d| < 2^30, two at most */
     cfg.decay_q0_31 = INT32_MAX;
     rand_weights(&wa, WMAX);
     wa.w[0][0] = WMAX;
-    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, NULL, &wa), LRV_OK);
     assert_true(wa.w[0][0] - w0a.w[0][0] <= 1);
-    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, NULL, &wa), LRV_OK);
+    assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, NULL, &wa), LRV_OK);
     assert_memory_equal(&wa, &w0a, sizeof wa);
 
     /* an empty mask touches nothing, decay included */
@@ -545,14 +545,14 @@ static void test_logreg_target_and_mask(void **state)
             assert_int_equal(t[c], c == label ? 40000u : 0u);
     }
     /* the pairs are never each other's negatives */
-    assert_int_equal(k_logreg_target(K_LOGREG_SUPER_GROUND, 65536u, t, &mask), LRV_OK);
-    assert_false(mask & (1u << K_LOGREG_GROUND));
-    assert_int_equal(k_logreg_target(K_LOGREG_GROUND, 65536u, t, &mask), LRV_OK);
-    assert_false(mask & (1u << K_LOGREG_SUPER_GROUND));
-    assert_int_equal(k_logreg_target(K_LOGREG_OBSTACLE, 65536u, t, &mask), LRV_OK);
-    assert_false(mask & (1u << K_LOGREG_SUPER_OBSTACLE));
-    assert_int_equal(k_logreg_target(K_LOGREG_SUPER_OBSTACLE, 65536u, t, &mask), LRV_OK);
-    assert_false(mask & (1u << K_LOGREG_OBSTACLE));
+    assert_int_equal(k_logreg_target(LRV_CLASS_SUPER_GROUND, 65536u, t, &mask), LRV_OK);
+    assert_false(mask & (1u << LRV_CLASS_GROUND));
+    assert_int_equal(k_logreg_target(LRV_CLASS_GROUND, 65536u, t, &mask), LRV_OK);
+    assert_false(mask & (1u << LRV_CLASS_SUPER_GROUND));
+    assert_int_equal(k_logreg_target(LRV_CLASS_OBSTACLE, 65536u, t, &mask), LRV_OK);
+    assert_false(mask & (1u << LRV_CLASS_SUPER_OBSTACLE));
+    assert_int_equal(k_logreg_target(LRV_CLASS_SUPER_OBSTACLE, 65536u, t, &mask), LRV_OK);
+    assert_false(mask & (1u << LRV_CLASS_OBSTACLE));
 
     /* a super-ground sample: super-ground moves toward it, footline,
      * obstacle and super-obstacle away, ground not at all */
@@ -560,7 +560,7 @@ static void test_logreg_target_and_mask(void **state)
         x[j] = (int16_t)(4000 + 100 * j);
     memset(&wa, 0, sizeof wa);
     memset(&w0a, 0, sizeof w0a);
-    assert_int_equal(k_logreg_target(K_LOGREG_SUPER_GROUND, 65536u, t, &mask), LRV_OK);
+    assert_int_equal(k_logreg_target(LRV_CLASS_SUPER_GROUND, 65536u, t, &mask), LRV_OK);
     assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
     for (j = 0; j < NF; j++) {
         assert_true(wa.w[0][j] > 0);
@@ -570,7 +570,7 @@ static void test_logreg_target_and_mask(void **state)
     assert_int_equal(wa.b[1], 0);
     /* an obstacle sample afterwards: super-obstacle untouched, ground now a negative */
     wb = wa;
-    assert_int_equal(k_logreg_target(K_LOGREG_OBSTACLE, 65536u, t, &mask), LRV_OK);
+    assert_int_equal(k_logreg_target(LRV_CLASS_OBSTACLE, 65536u, t, &mask), LRV_OK);
     assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
     assert_memory_equal(wa.w[4], wb.w[4], sizeof wa.w[4]);
     assert_int_equal(wa.b[4], wb.b[4]);
@@ -636,7 +636,7 @@ static void test_logreg_saturation_million(void **state)
             for (c = 0; c < NC; c++)
                 t[c] = c < 3 ? 65536u : 0u;
         }
-        if (k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, K_LOGREG_ALL_MASK, p, &wa) != LRV_OK)
+        if (k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, LRV_CLASS_ALL_MASK, p, &wa) != LRV_OK)
             fail_msg("step %lld failed", (long long)it);
         for (c = 0; c < NC; c++) {
             for (j = 0; j < NF; j++)
@@ -898,7 +898,7 @@ static void test_logreg_no_heap(void **state)
     rand_x(x, 0);
     rand_weights(&wa, 1 << 22);
     lrv_heap_guard_arm();
-    assert_int_equal(k_logreg_target(K_LOGREG_FOOTLINE, 65536u, t, &mask), LRV_OK);
+    assert_int_equal(k_logreg_target(LRV_CLASS_FOOTLINE, 65536u, t, &mask), LRV_OK);
     assert_int_equal(k_logreg_sgd_s16(&g_ctx, &cfg, &w0a, x, t, mask, p, &wa), LRV_OK);
     assert_int_equal(k_logreg_forward_s16(&g_ctx, &wa, 1, x, p), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);

@@ -136,7 +136,7 @@ static void test_logreg_paths_hand_step(void **state)
         const k_ctx_t cq = ctx_on(g_paths[q]);
         memset(&w, 0, sizeof w);
         memset(&w0, 0, sizeof w0);
-        assert_int_equal(k_logreg_sgd_s16(&cq, &cfg, &w0, x, t, K_LOGREG_ALL_MASK, p, &w), LRV_OK);
+        assert_int_equal(k_logreg_sgd_s16(&cq, &cfg, &w0, x, t, LRV_CLASS_ALL_MASK, p, &w), LRV_OK);
         for (int c = 0; c < NC; c++) {
             assert_int_equal(p[c], 32768);
             for (int j = 0; j < NF; j++) assert_int_equal(w.w[c][j], c == 0 ? 32768 : -32768);
@@ -223,7 +223,7 @@ static void test_logreg_paths_sgd_random(void **state)
         for (int c = 0; c < NC; c++) t[c] = rnd_t();
         cfg.lr_q0_31 = rnd_rate();
         cfg.decay_q0_31 = rnd_rate();
-        one_step_all_paths(&cfg, &w0, &w, x, t, (uint8_t)(rnd() & K_LOGREG_ALL_MASK), it % 7 == 0, it);
+        one_step_all_paths(&cfg, &w0, &w, x, t, (uint8_t)(rnd() & LRV_CLASS_ALL_MASK), it % 7 == 0, it);
     }
 }
 
@@ -247,7 +247,7 @@ static void test_logreg_paths_sgd_overflow_lanes(void **state)
             t[c] = rnd_t();
         }
         for (int k = 0; k < NF; k++) x[k] = rnd_x();
-        one_step_all_paths(&cfg, &w0, &w, x, t, K_LOGREG_ALL_MASK, 0, j);
+        one_step_all_paths(&cfg, &w0, &w, x, t, LRV_CLASS_ALL_MASK, 0, j);
     }
     /* the edges of no overflow: w = +-2^30, w0 = -+2^30 (|w - w0| = 2^31) */
     for (int j = 0; j < NF; j++) {
@@ -262,7 +262,7 @@ static void test_logreg_paths_sgd_overflow_lanes(void **state)
             t[c] = c == 2 ? K_LOGREG_ONE_UQ1_16 : 0;
         }
         for (int k = 0; k < NF; k++) x[k] = k % 3 ? INT16_MIN : INT16_MAX;
-        one_step_all_paths(&cfg, &w0, &w, x, t, K_LOGREG_ALL_MASK, 0, 1000 + j);
+        one_step_all_paths(&cfg, &w0, &w, x, t, LRV_CLASS_ALL_MASK, 0, 1000 + j);
     }
 }
 

@@ -32,6 +32,35 @@ static pyr_state_t g_s;
 static uint8_t g_img[W * H * 3];
 static pyr_out_t g_out;
 
+/* pyr_step on an image and a plane (the tests' old call shape); a NULL
+ * plane stands for a NULL input. */
+static lrv_status_t pstep(pyr_state_t *s, const uint8_t *rgb, const k_plane_t *pl, pyr_out_t *out)
+{
+    pyr_in_t in = { { 0, 0, 0 }, 512, 384, rgb, { { 0, 0, 1 }, 0 } };
+    if (s && s->ready) {
+        in.width = s->cfg.cam.width;
+        in.height = s->cfg.cam.height;
+    }
+    if (!pl) return pyr_step(s, NULL, out);
+    in.plane = *pl;
+    return pyr_step(s, &in, out);
+}
+
+/* Row k's planes and width from an output, NULL (0) without rows. */
+static const int16_t *out_row_yuv(const pyr_out_t *o, int k, int *w)
+{
+    *w = 0;
+    if (o->n_rows != PYR_ROWS || k < 0 || k >= PYR_ROWS) return NULL;
+    *w = o->rows[k].width;
+    return o->yuv[k];
+}
+
+static const pyr_window_t *out_windows(const pyr_out_t *o, int *n)
+{
+    *n = o->n_windows;
+    return o->n_rows == PYR_ROWS ? o->win : NULL;
+}
+
 static void test_cam(sup_cam_t *c) { lrv_test_rig_cam(c); }
 
 static void init_default(void)
@@ -99,7 +128,7 @@ static void test_pyr_flat_rows(void **state)
     memset(g_img, 128, sizeof g_img);
     init_default();
     lrv_heap_guard_arm();
-    assert_int_equal(pyr_step(&g_s, g_img, &flat, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &flat, &g_out), LRV_OK);
     assert_int_equal(lrv_heap_guard_disarm(), 0);
     assert_int_equal(g_out.n_rows, PYR_ROWS);
     assert_true(fabs(g_out.height_m - 1.0) < 1e-6);
@@ -139,7 +168,7 @@ static void test_pyr_flat_rows(void **state)
         assert_true(r->support > 0.999999f);   /* every flat-ground row is inside the image */
         assert_int_equal(r->flags, 0);
         int wd = 0;
-        assert_non_null(pyr_row_yuv(&g_s, k, &wd));
+        assert_non_null(out_row_yuv(&g_out, k, &wd));
         assert_int_equal(wd, r->width);
     }
     /* widths 76, 105, 144, 198, 272, 373, 512 */
@@ -156,9 +185,9 @@ static void test_pyr_flat_windows(void **state)
     (void)state;
     memset(g_img, 128, sizeof g_img);
     init_default();
-    assert_int_equal(pyr_step(&g_s, g_img, &flat, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &flat, &g_out), LRV_OK);
     int n = 0;
-    const pyr_window_t *win = pyr_windows(&g_s, &n);
+    const pyr_window_t *win = out_windows(&g_out, &n);
     assert_non_null(win);
     assert_int_equal(n, g_out.n_windows);
     double worst_foot = 0.0, worst_centre = 0.0, worst_proj = 0.0;
@@ -261,7 +290,7 @@ static void test_pyr_rolled(void **state)
     cam_plane(&pl, m, &e);
     init_default();
     memset(g_img, 90, sizeof g_img);
-    assert_int_equal(pyr_step(&g_s, g_img, &pl, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &pl, &g_out), LRV_OK);
     double worst_theta = 0.0;
     for (int k = 0; k < PYR_ROWS; k++) {
         const pyr_row_t *r = &g_out.rows[k];
@@ -291,9 +320,9 @@ static void test_pyr_rolled(void **state)
     for (int k = 0; k < 6; k++) {
         const double s = sub_exact[k];
         render_stripe(m, e, row_depth(k), 2.0 * s * grad);
-        assert_int_equal(pyr_step(&g_s, g_img, &pl, &g_out), LRV_OK);
+        assert_int_equal(pstep(&g_s, g_img, &pl, &g_out), LRV_OK);
         int w = 0;
-        const int16_t *yuv = pyr_row_yuv(&g_s, k, &w);
+        const int16_t *yuv = out_row_yuv(&g_out, k, &w);
         assert_non_null(yuv);
         const int16_t *V = yuv + 2 * 12 * w;
         double cmin = 1e9, cmax = -1e9, mass_min = 1e9, mass_max = 0.0, peak = 0.0, csum = 0.0;
@@ -332,9 +361,9 @@ static void test_pyr_rolled_windows(void **state)
     cam_plane(&pl, m, &e);
     init_default();
     memset(g_img, 90, sizeof g_img);
-    assert_int_equal(pyr_step(&g_s, g_img, &pl, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &pl, &g_out), LRV_OK);
     int n = 0;
-    const pyr_window_t *win = pyr_windows(&g_s, &n);
+    const pyr_window_t *win = out_windows(&g_out, &n);
     int n_exp = 0;
     for (int k = 0; k < PYR_ROWS; k++) n_exp += (g_out.rows[k].width - 5) / 4 - 4;
     assert_int_equal(n, n_exp);
@@ -397,10 +426,10 @@ static void test_pyr_constant_colour(void **state)
     assert_int_equal(yq, 1017);
     init_default();
     const k_plane_t pl = rolled_plane();
-    assert_int_equal(pyr_step(&g_s, g_img, &pl, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &pl, &g_out), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
         int w = 0;
-        const int16_t *yuv = pyr_row_yuv(&g_s, k, &w);
+        const int16_t *yuv = out_row_yuv(&g_out, k, &w);
         assert_non_null(yuv);
         int bad = 0;
         for (int i = 0; i < 12 * w; i++) {
@@ -421,7 +450,7 @@ static void test_pyr_off_image(void **state)
     init_default();
     /* camera 5 m above the plane: the nearest row's centre line (6.6 m) is below the image */
     const k_plane_t high = { { 0.0f, 0.0f, 1.0f }, 4.0f };
-    assert_int_equal(pyr_step(&g_s, g_img, &high, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &high, &g_out), LRV_OK);
     assert_true(fabs(g_out.height_m - 5.0) < 1e-6);
     const pyr_row_t *r0 = &g_out.rows[0];
     /* row 0 spans 192 + 390 (5/6.633 - sin)/cos -+ 40.2: 369.4 .. 449.8; support counts
@@ -438,17 +467,17 @@ static void test_pyr_off_image(void **state)
     assert_true(r0->flags & PYR_ROW_OFF_IMAGE);
     assert_true(g_out.n_off_image_rows >= 1);
     int w = 0;
-    const int16_t *yuv = pyr_row_yuv(&g_s, 0, &w);
+    const int16_t *yuv = out_row_yuv(&g_out, 0, &w);
     assert_non_null(yuv);   /* still produced, from replicated borders */
     assert_int_equal(w, 76);
     int n = 0;
-    const pyr_window_t *win = pyr_windows(&g_s, &n);
+    const pyr_window_t *win = out_windows(&g_out, &n);
     assert_true(win[0].flags & PYR_WIN_OFF_IMAGE);
     assert_false(g_out.rows[3].flags & PYR_ROW_OFF_IMAGE);
     /* a 20 deg downhill: its horizon drops to 8 deg below the optical axis,
      * v = 192 + 390 tan 8 deg, and every row crowds above it, inside the image */
     const k_plane_t down = { { 0.34202014f, 0.0f, 0.93969262f }, 0.0f };
-    assert_int_equal(pyr_step(&g_s, g_img, &down, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &down, &g_out), LRV_OK);
     print_message("downhill 20 deg: horizon v %.3f (analytic %.3f)\n", g_out.horizon_v, 192.0 + 390.0 * 0.14054083);
     assert_true(fabs(g_out.horizon_v - (192.0 + 390.0 * 0.14054083)) < 1e-2);
     for (int k = 0; k < PYR_ROWS; k++) {
@@ -459,7 +488,7 @@ static void test_pyr_off_image(void **state)
     /* a 20 deg uphill: its horizon rises to 32 deg above the axis, v = 192 - 390 tan 32 deg
      * = -51.7, and the far rows leave the top of the image */
     const k_plane_t up = { { -0.34202014f, 0.0f, 0.93969262f }, 0.0f };
-    assert_int_equal(pyr_step(&g_s, g_img, &up, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &up, &g_out), LRV_OK);
     print_message("uphill 20 deg: horizon v %.3f (analytic %.3f)\n", g_out.horizon_v, 192.0 - 390.0 * 0.62486935);
     assert_true(fabs(g_out.horizon_v - (192.0 - 390.0 * 0.62486935)) < 1e-2);
     for (int k = 0; k < PYR_ROWS; k++)
@@ -468,8 +497,8 @@ static void test_pyr_off_image(void **state)
     assert_false(g_out.rows[0].flags & PYR_ROW_OFF_IMAGE);
     assert_true(g_out.rows[6].flags & PYR_ROW_OFF_IMAGE);
     assert_true(g_out.rows[6].support == 0.0f);
-    assert_non_null(pyr_row_yuv(&g_s, 6, &w));
-    win = pyr_windows(&g_s, &n);
+    assert_non_null(out_row_yuv(&g_out, 6, &w));
+    win = out_windows(&g_out, &n);
     for (int i = g_out.rows[6].first_window; i < n; i++) assert_true(win[i].flags & PYR_WIN_OFF_IMAGE);
 }
 
@@ -482,7 +511,7 @@ static void test_pyr_bad_input(void **state)
     static pyr_state_t s2;
     memset(&s2, 0, sizeof s2);
     memset(g_img, 90, sizeof g_img);
-    assert_int_equal(pyr_step(&s2, g_img, &flat, &g_out), LRV_ERR_STATE);
+    assert_int_equal(pstep(&s2, g_img, &flat, &g_out), LRV_ERR_STATE);
     assert_int_equal(pyr_init(NULL, &cfg), LRV_ERR_ARG);
     assert_int_equal(pyr_init(&s2, NULL), LRV_ERR_ARG);
     {
@@ -504,10 +533,10 @@ static void test_pyr_bad_input(void **state)
         assert_int_equal(pyr_init(&s2, &c), LRV_ERR_RANGE);
     }
     assert_int_equal(pyr_init(&s2, &cfg), LRV_OK);
-    assert_int_equal(pyr_step(NULL, g_img, &flat, &g_out), LRV_ERR_ARG);
-    assert_int_equal(pyr_step(&s2, NULL, &flat, &g_out), LRV_ERR_ARG);
-    assert_int_equal(pyr_step(&s2, g_img, NULL, &g_out), LRV_ERR_ARG);
-    assert_int_equal(pyr_step(&s2, g_img, &flat, NULL), LRV_ERR_ARG);
+    assert_int_equal(pstep(NULL, g_img, &flat, &g_out), LRV_ERR_ARG);
+    assert_int_equal(pstep(&s2, NULL, &flat, &g_out), LRV_ERR_ARG);
+    assert_int_equal(pstep(&s2, g_img, NULL, &g_out), LRV_ERR_ARG);
+    assert_int_equal(pstep(&s2, g_img, &flat, NULL), LRV_ERR_ARG);
     const k_plane_t bad[] = {
         { { 0.0f, 0.0f, -1.0f }, 0.0f },            /* n_z < 0 */
         { { 1.0f, 0.0f, 0.0f }, -5.0f },            /* a vertical plane (a wall 5 m ahead) */
@@ -521,20 +550,21 @@ static void test_pyr_bad_input(void **state)
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         /* a good frame first: a failed step must invalidate it */
-        assert_int_equal(pyr_step(&s2, g_img, &flat, &g_out), LRV_OK);
-        assert_int_equal(pyr_step(&s2, g_img, &bad[i], &g_out), LRV_ERR_RANGE);
+        assert_int_equal(pstep(&s2, g_img, &flat, &g_out), LRV_OK);
+        assert_int_equal(pstep(&s2, g_img, &bad[i], &g_out), LRV_ERR_RANGE);
         assert_int_equal(g_out.n_rows, 0);
         assert_int_equal(g_out.n_windows, 0);
         int w = 1, n = 1;
-        assert_null(pyr_row_yuv(&s2, 0, &w));
+        assert_null(out_row_yuv(&g_out, 0, &w));
         assert_int_equal(w, 0);
-        assert_null(pyr_windows(&s2, &n));
+        assert_null(out_windows(&g_out, &n));
         assert_int_equal(n, 0);
-        assert_null(pyr_row(&s2, 0));
     }
-    assert_int_equal(pyr_step(&s2, g_img, &flat, &g_out), LRV_OK);
-    assert_null(pyr_row_yuv(&s2, 7, NULL));
-    assert_null(pyr_row(&s2, -1));
+    assert_int_equal(pstep(&s2, g_img, &flat, &g_out), LRV_OK);
+    {
+        int w7 = 1;
+        assert_null(out_row_yuv(&g_out, 7, &w7));
+    }
     assert_true(pyr_band_scale(0) == 6.7f && pyr_band_scale(6) == 1.0f && pyr_band_scale(7) == 0.0f);
     assert_true(pyr_band_near_m(3) == 27.8f && pyr_band_far_m(3) == 44.2f);
 }
@@ -602,16 +632,17 @@ static uint32_t pyr_hash(const pyr_state_t *s, const pyr_out_t *out)
     uint32_t h = 2166136261u;
     for (int k = 0; k < PYR_ROWS; k++) {
         const pyr_row_t *r = &out->rows[k];
-        int w = 0;
-        const int16_t *yuv = pyr_row_yuv(s, k, &w);
+        const int w = r->width;
+        const int16_t *yuv = out->yuv[k];
         for (int i = 0; i < 36 * w; i++) h = fnv_i(h, yuv[i]);
         for (int i = 0; i < 2; i++) h = fnv_f(fnv_f(h, r->E[i]), r->F[i]);
         for (int i = 0; i < 8; i++) h = fnv_f(h, r->corner[i / 2][i % 2]);
         h = fnv_f(fnv_f(fnv_f(h, r->cos_t), r->sin_t), r->support);
         h = fnv_i(fnv_i(fnv_i(h, r->width), r->n_windows), r->flags);
     }
-    int n = 0;
-    const pyr_window_t *win = pyr_windows(s, &n);
+    (void)s;
+    const int n = out->n_windows;
+    const pyr_window_t *win = out->win;
     for (int i = 0; i < n; i++) {
         const pyr_window_t *w = &win[i];
         h = fnv_i(fnv_i(fnv_i(h, w->row), w->col), w->flags);
@@ -631,11 +662,11 @@ static void test_pyr_golden(void **state)
     render_textured();
     init_default();
     const k_plane_t rolled = rolled_plane();
-    assert_int_equal(pyr_step(&g_s, g_img, &flat, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &flat, &g_out), LRV_OK);
     const uint32_t h1 = pyr_hash(&g_s, &g_out);
-    assert_int_equal(pyr_step(&g_s, g_img, &rolled, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &rolled, &g_out), LRV_OK);
     const uint32_t h2 = pyr_hash(&g_s, &g_out);
-    assert_int_equal(pyr_step(&g_s, g_img, &flat, &g_out), LRV_OK);
+    assert_int_equal(pstep(&g_s, g_img, &flat, &g_out), LRV_OK);
     assert_int_equal(pyr_hash(&g_s, &g_out), h1);   /* deterministic, no state carried over */
     /* the image itself, to tell an input difference from a pyramid one */
     const uint32_t hi = fnv(2166136261u, g_img, sizeof g_img);

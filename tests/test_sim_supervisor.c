@@ -55,7 +55,7 @@ static void run_biome(sim_biome_t biome, uint64_t seed, lrv_sup_eval_t ev[2])
                     cfg.moments_filter = 0;
                 }
                 assert_int_equal(sup_init(&g_sup[k], &cfg), LRV_OK);
-                const sup_in_t in = { g_l, g_r, W, H };
+                const sup_in_t in = { .width = W, .height = H, .left_rgb = g_l, .right_rgb = g_r };
                 sup_out_t out;
                 assert_int_equal(sup_step(&g_sup[k], &in, &out), LRV_OK);
                 assert_true(out.supervised);

@@ -130,15 +130,51 @@ static void init_with(const sl_cfg_t *cfg)
     assert_int_equal(sl_init(&g_s, cfg), LRV_OK);
 }
 
+/* Capture times of the frames step() feeds: 2 Hz from 1 s, so the default
+ * 10 s lifetime is the seed's 20 frames and the 5 s plane hold 10 frames. */
+#define FRAME_NS INT64_C(500000000)
+static int64_t g_t_ns;
+
 static lrv_status_t step(const uint8_t *l, const uint8_t *r)
 {
-    const sl_in_t in = { l, r, W, H };
-    return sl_step(&g_s, &in, &g_out);
+    sl_in_t in = { { 0, 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, l, r };
+    if (g_s.ready && g_s.frame == 0) g_t_ns = INT64_C(1000000000);
+    in.stamp.t_ns = g_t_ns;
+    in.stamp.seq = (uint32_t)g_s.frame;
+    in.pose.t_ns = g_t_ns;
+    in.pose.pos_m[0] = 0.25 * (double)g_s.frame;
+    in.pose.valid = 1;
+    const lrv_status_t st = sl_step(&g_s, &in, &g_out);
+    if (st == LRV_OK) g_t_ns += FRAME_NS;
+    return st;
+}
+
+/* Copies of the state's weights and samples (the accessors copy out). */
+static const k_logreg_weights_t *weights(void)
+{
+    static k_logreg_weights_t w;
+    assert_int_equal(sl_weights_copy(&g_s, &w), LRV_OK);
+    return &w;
+}
+
+static const sl_sample_t *sample(int c, int i)
+{
+    static sl_sample_t sm[4];
+    static int k;
+    k = (k + 1) & 3;
+    if (sl_ring_sample_copy(&g_s, c, i, &sm[k]) != LRV_OK) return NULL;
+    return &sm[k];
+}
+
+/* The frame number a sample was added at, from its capture time. */
+static int sample_frame(const sl_sample_t *sm)
+{
+    return (int)((sm->t_ns - INT64_C(1000000000)) / FRAME_NS);
 }
 
 static void weights_bounded(void)
 {
-    const k_logreg_weights_t *w = sl_weights(&g_s);
+    const k_logreg_weights_t *w = weights();
     assert_non_null(w);
     for (int c = 0; c < K_LOGREG_CLASSES; c++) {
         for (int j = 0; j < K_LOGREG_FEATURES; j++)
@@ -150,14 +186,13 @@ static void weights_bounded(void)
 /* Output invariants of any frame with a pyramid. */
 static void check_points(void)
 {
-    int n_tab = 0;
-    const pyr_window_t *win = pyr_windows(&g_s.pyr, &n_tab);
-    assert_non_null(win);
+    const int n_tab = g_s.pyr_out.n_windows;
+    const pyr_window_t *win = g_s.pyr_out.win;
+    assert_int_equal(g_s.pyr_out.n_rows, PYR_ROWS);
     /* the window count from the rows' widths (pyramid.h: max(0, (W_k - 5) / 4 - 4)) */
     int expect = 0;
     for (int k = 0; k < PYR_ROWS; k++) {
-        int w = 0;
-        assert_non_null(pyr_row_yuv(&g_s.pyr, k, &w));
+        const int w = g_s.pyr_out.rows[k].width;
         const int nk = (w - 5) / 4 - 4;
         expect += nk > 0 ? nk : 0;
     }
@@ -166,8 +201,8 @@ static void check_points(void)
     const k_plane_t *p = &g_out.plane;
     for (int i = 0; i < g_out.n_points; i++) {
         const sl_point_t *o = &g_out.pts[i];
-        assert_true(o->cls >= 1 && o->cls <= 5);
-        const int lethal = sup_class_lethal(o->cls) == 1;
+        assert_true(lrv_class_valid(o->cls));
+        const int lethal = lrv_class_lethal(o->cls) == 1;
         assert_int_equal(o->used_ground, lethal);
         const float *g = lethal ? win[i].ground : win[i].centre;
         assert_memory_equal(o->xyz, g, sizeof o->xyz);
@@ -179,7 +214,7 @@ static void check_points(void)
         int b = 0;
         for (int c = 1; c < 5; c++)
             if (o->p_uq0_16[c] > o->p_uq0_16[b]) b = c;
-        assert_int_equal(o->cls, b + 1);
+        assert_int_equal(o->cls, b);
         assert_int_equal(o->row, win[i].row);
         assert_int_equal(o->col, win[i].col);
     }
@@ -203,12 +238,15 @@ static void test_sl_samples_enter_buffers(void **state)
     assert_int_equal(lrv_heap_guard_disarm(), 0);
     assert_true(g_out.supervised);
     assert_int_equal(g_out.frame, 0);
-    assert_int_equal(g_out.plane_source, 0);
+    assert_int_equal(g_out.plane_source, SL_PLANE_FITTED);
     assert_int_equal(g_out.pyr_status, LRV_OK);
+    /* the output carries the input's stamp and pose */
+    assert_true(g_out.stamp.t_ns == INT64_C(1000000000) && g_out.stamp.seq == 0);
+    assert_true(g_out.pose.valid == 1 && g_out.pose.t_ns == g_out.stamp.t_ns);
     assert_true(g_out.trained);
     check_points();
-    int n_tab = 0;
-    const pyr_window_t *win = pyr_windows(&g_s.pyr, &n_tab);
+    const int n_tab = g_s.pyr_out.n_windows;
+    const pyr_window_t *win = g_s.pyr_out.win;
     /* the test's own labels for the same rectangles (capped like the module) */
     static sup_rect_t rect[SL_MAX_POINTS];
     static sup_label_t lab[SL_MAX_POINTS];
@@ -224,21 +262,21 @@ static void test_sl_samples_enter_buffers(void **state)
     k_ctx_t kctx;
     assert_int_equal(k_ctx_init(&kctx, scratch, sizeof scratch), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
-        int w = 0;
         int32_t n_out = 0;
-        const int16_t *yuv = pyr_row_yuv(&g_s.pyr, k, &w);
-        const pyr_row_t *row = pyr_row(&g_s.pyr, k);
+        const pyr_row_t *row = &g_s.pyr_out.rows[k];
+        const int w = row->width;
+        const int16_t *yuv = g_s.pyr_out.yuv[k];
         if (row->n_windows == 0) continue;
         assert_int_equal(k_convfeat_s16(&kctx, &g_conv, (k_dims_t){ w, PYR_ROW_H }, yuv, feat, &n_out), LRV_OK);
         assert_int_equal(n_out, row->n_windows);
         assert_memory_equal(feat, g_s.feat[row->first_window], (size_t)n_out * 100 * sizeof(int16_t));
     }
-    int seen[6] = { 0 }, labelled = 0, lethal = 0, beyond = 0;
+    int seen[LRV_CLASSES] = { 0 }, labelled = 0, lethal = 0, beyond = 0;
     assert_true(cfg.label_max_range_m == 15.0f);
     for (int i = 0; i < n_tab; i++) {
         const int c = lab[i].cls;
         assert_int_equal(g_out.pts[i].label, c);
-        if (c == SUP_NONE) continue;
+        if (c == LRV_CLASS_NONE) continue;
         labelled++;
         if (win[i].flags & PYR_WIN_OFF_IMAGE) continue;
         /* windows whose centre ground point is beyond 15 m (or off the plane) give no sample */
@@ -247,40 +285,47 @@ static void test_sl_samples_enter_buffers(void **state)
             beyond++;
             continue;
         }
-        lethal += sup_class_lethal(c) == 1;
-        const sl_sample_t *sm = sl_ring_sample(&g_s, c, seen[c]++);
+        lethal += lrv_class_lethal(c) == 1;
+        const sl_sample_t *sm = sample(c, seen[c]++);
         assert_non_null(sm);
         assert_int_equal(sm->label, c);
-        assert_int_equal(sm->frame, 0);
+        assert_int_equal(sample_frame(sm), 0);
         assert_memory_equal(sm->p_uq1_15, lab[i].p_uq1_15, sizeof sm->p_uq1_15);
         assert_memory_equal(sm->x, g_s.feat[i], sizeof sm->x);
-        const uint32_t t = c == SUP_GROUND ? 2u * lab[i].g_uq1_15 : c == SUP_OBSTACLE ? 2u * lab[i].o_uq1_15 : 65536u;
+        const uint32_t t = c == LRV_CLASS_GROUND     ? 2u * lab[i].g_uq1_15
+                         : c == LRV_CLASS_OBSTACLE   ? 2u * lab[i].o_uq1_15
+                                                     : 65536u;
         assert_int_equal(sm->t_uq1_16, t);
     }
     assert_int_equal(g_out.n_labelled, labelled);
     int total = 0;
-    for (int c = 1; c <= 5; c++) {
+    for (int c = 0; c < LRV_CLASSES; c++) {
         assert_int_equal(sl_ring_count(&g_s, c), seen[c]);
-        assert_int_equal(g_out.n_added[c - 1], seen[c]);
-        assert_int_equal(g_out.n_live[c - 1], seen[c]);
-        assert_null(sl_ring_sample(&g_s, c, seen[c]));
+        assert_int_equal(g_out.n_added[c], seen[c]);
+        assert_int_equal(g_out.n_live[c], seen[c]);
+        assert_null(sample(c, seen[c]));
         total += seen[c];
     }
     print_message("box frame 0: %d windows, %d labelled (%d beyond 15 m), samples sg %d g %d f %d o %d so %d "
-                  "(%d lethal)\n", n_tab, labelled, beyond, seen[1], seen[2], seen[3], seen[4], seen[5], lethal);
+                  "(%d lethal)\n", n_tab, labelled, beyond, seen[0], seen[1], seen[2], seen[3], seen[4], lethal);
     assert_true(beyond > 0);
-    assert_true(seen[1] + seen[2] >= 10);
+    assert_true(seen[LRV_CLASS_SUPER_GROUND] + seen[LRV_CLASS_GROUND] >= 10);
     assert_true(lethal >= 2);
     assert_int_equal(g_out.conf_samples, total);
     assert_int_equal(g_out.conf_frame, 0);
+    assert_true(g_out.conf_t_ns == INT64_C(1000000000));
     /* bad arguments of the accessors */
-    assert_int_equal(sl_ring_count(&g_s, 0), -1);
-    assert_int_equal(sl_ring_count(&g_s, 6), -1);
-    assert_null(sl_ring_sample(&g_s, 1, -1));
+    sl_sample_t sm;
+    assert_int_equal(sl_ring_count(&g_s, -1), -1);
+    assert_int_equal(sl_ring_count(&g_s, LRV_CLASSES), -1);
+    assert_int_equal(sl_ring_sample_copy(&g_s, 1, -1, &sm), LRV_ERR_RANGE);
+    assert_int_equal(sl_ring_sample_copy(&g_s, LRV_CLASSES, 0, &sm), LRV_ERR_RANGE);
+    assert_int_equal(sl_ring_sample_copy(&g_s, 1, 0, NULL), LRV_ERR_ARG);
 }
 
-/* Samples added at frame f live through frame f + 19 and are gone at f + 20;
- * unsupervised frames train nothing but are classified. */
+/* Samples added from the frame captured at t live through every frame
+ * captured before t + 10 s (19 frames later at 2 Hz) and are gone at
+ * t + 10 s; unsupervised frames train nothing but are classified. */
 static void test_sl_expiry_exact(void **state)
 {
     (void)state;
@@ -298,7 +343,7 @@ static void test_sl_expiry_exact(void **state)
     for (int c = 0; c < 5; c++) added1 += g_out.n_added[c];
     assert_true(added0 > 0 && added1 > 0);
     static k_logreg_weights_t w_before;
-    w_before = *sl_weights(&g_s);
+    w_before = *weights();
     for (int f = 2; f <= 22; f++) {
         lrv_heap_guard_arm();
         assert_int_equal(step(g_nl, g_nl), LRV_OK);
@@ -308,8 +353,8 @@ static void test_sl_expiry_exact(void **state)
         assert_false(g_out.trained);
         assert_int_equal(g_out.conf_samples, 0);
         assert_int_equal(g_out.conf_frame, 1);
-        assert_int_equal(g_out.plane_source, f - 1 <= cfg.plane_hold_frames ? 1 : 2);
-        assert_memory_equal(sl_weights(&g_s), &w_before, sizeof w_before);
+        assert_int_equal(g_out.plane_source, (f - 1) * FRAME_NS <= cfg.plane_hold_ns ? SL_PLANE_HELD : SL_PLANE_DEFAULT);
+        assert_memory_equal(weights(), &w_before, sizeof w_before);
         assert_true(g_out.n_points > 0);   /* still classified */
         check_points();
         int live = 0;
@@ -342,19 +387,19 @@ static void test_sl_ring_cap(void **state)
     cfg.ring_cap = 7;
     init_with(&cfg);
     assert_int_equal(step(g_l, g_r), LRV_OK);
-    int n0[6];
-    for (int c = 1; c <= 5; c++) n0[c] = g_out.n_added[c - 1];
-    assert_true(n0[1] > 7 || n0[2] > 7);
+    int n0[LRV_CLASSES];
+    for (int c = 0; c < LRV_CLASSES; c++) n0[c] = g_out.n_added[c];
+    assert_true(n0[LRV_CLASS_SUPER_GROUND] > 7 || n0[LRV_CLASS_GROUND] > 7);
     assert_int_equal(step(g_l, g_r), LRV_OK);
-    for (int c = 1; c <= 5; c++) {
+    for (int c = 0; c < LRV_CLASSES; c++) {
         const int total = 2 * n0[c];
         const int live = total < 7 ? total : 7;
         assert_int_equal(sl_ring_count(&g_s, c), live);
         /* the newest `live` of the 2 n0 pushes: frame 1's last ones, then frame 0's */
         for (int i = 0; i < live; i++) {
-            const sl_sample_t *sm = sl_ring_sample(&g_s, c, i);
+            const sl_sample_t *sm = sample(c, i);
             const int push = total - live + i;
-            assert_int_equal(sm->frame, push >= n0[c] ? 1 : 0);
+            assert_int_equal(sample_frame(sm), push >= n0[c] ? 1 : 0);
             assert_int_equal(sm->label, c);
         }
     }
@@ -373,7 +418,7 @@ static void test_sl_learns(void **state)
     cfg_for(&cfg, SL_FEATURES_CONV);
     init_with(&cfg);
     int agree = 0, labelled = 0, agree_lethal = 0;
-    int conf[6][6] = { { 0 } };
+    int conf[LRV_CLASSES][LRV_CLASSES] = { { 0 } };
     int capped_at = -1;
     uint16_t conf0 = 0;
     cfg.sgd.lr_q0_31 = INT32_C(1) << 27;    /* 2^-4: the random features spread only ~0.1 */
@@ -388,23 +433,23 @@ static void test_sl_learns(void **state)
         /* the same scene every frame: each buffer holds min(1000, (f + 1) x
          * its frame's samples) (none expire before frame 20), and the
          * super-obstacle buffer reaches the 1000 cap */
-        for (int c = 1; c <= 5; c++) {
-            const int want = (f + 1) * g_out.n_added[c - 1];
+        for (int c = 0; c < LRV_CLASSES; c++) {
+            const int want = (f + 1) * g_out.n_added[c];
             assert_int_equal(sl_ring_count(&g_s, c), want < SL_RING_CAP ? want : SL_RING_CAP);
             if (want >= SL_RING_CAP) capped_at = capped_at < 0 ? f : capped_at;
         }
         if (f == NF - 1) {
             for (int i = 0; i < g_out.n_points; i++) {
                 const sl_point_t *o = &g_out.pts[i];
-                if (o->label == SUP_NONE || (o->pyr_flags & PYR_WIN_OFF_IMAGE)) continue;
+                if (o->label == LRV_CLASS_NONE || (o->pyr_flags & PYR_WIN_OFF_IMAGE)) continue;
                 labelled++;
                 agree += o->cls == o->label;
-                agree_lethal += sup_class_lethal(o->cls) == sup_class_lethal(o->label);
+                agree_lethal += lrv_class_lethal(o->cls) == lrv_class_lethal(o->label);
                 conf[o->label][o->cls]++;
             }
-            for (int a = 1; a <= 5; a++)
-                print_message("  label %d classified as 1..5: %d %d %d %d %d\n", a, conf[a][1], conf[a][2], conf[a][3],
-                              conf[a][4], conf[a][5]);
+            for (int a = 0; a < LRV_CLASSES; a++)
+                print_message("  label %d classified as 0..4: %d %d %d %d %d\n", a, conf[a][0], conf[a][1], conf[a][2],
+                              conf[a][3], conf[a][4]);
         }
     }
     print_message("learning: after %d frames %d of %d labelled windows agree (%d lethality), confidence %u -> %u "
@@ -437,7 +482,7 @@ static void test_sl_fixed_w0(void **state)
         assert_int_equal(step(g_l, g_r), LRV_OK);
         assert_true(g_out.supervised);
         assert_false(g_out.trained);
-        assert_memory_equal(sl_weights(&g_s), &g_w0, sizeof g_w0);
+        assert_memory_equal(weights(), &g_w0, sizeof g_w0);
         int live = 0;
         for (int c = 0; c < 5; c++) live += g_out.n_live[c];
         assert_true(live > 0);
@@ -469,9 +514,9 @@ static void test_sl_rbf_features(void **state)
     k_ctx_t kctx;
     assert_int_equal(k_ctx_init(&kctx, NULL, 0), LRV_OK);
     for (int k = 0; k < PYR_ROWS; k++) {
-        int w = 0;
-        const int16_t *yuv = pyr_row_yuv(&g_s.pyr, k, &w);
-        const pyr_row_t *row = pyr_row(&g_s.pyr, k);
+        const pyr_row_t *row = &g_s.pyr_out.rows[k];
+        const int w = row->width;
+        const int16_t *yuv = g_s.pyr_out.yuv[k];
         const int n = PYR_ROW_H * w;
         for (int i = 0; i < n; i++) {
             /* Y' * 128 rounded, clamped; U, V back to u8 exactly */
@@ -547,12 +592,12 @@ static void test_sl_adversarial(void **state)
         if (!g_out.supervised) assert_false(g_out.trained);
         weights_bounded();
         if (g_out.pyr_status == LRV_OK) check_points();
-        for (int c = 1; c <= 5; c++) {
+        for (int c = 0; c < LRV_CLASSES; c++) {
             const int n = sl_ring_count(&g_s, c);
             assert_true(n >= 0 && n <= SL_RING_CAP);
             for (int i = 0; i < n; i++) {
-                const sl_sample_t *sm = sl_ring_sample(&g_s, c, i);
-                assert_true(f - sm->frame >= 0 && f - sm->frame < 20);
+                const sl_sample_t *sm = sample(c, i);
+                assert_true(f - sample_frame(sm) >= 0 && f - sample_frame(sm) < 20);
                 assert_int_equal(sm->label, c);
             }
         }
@@ -560,7 +605,7 @@ static void test_sl_adversarial(void **state)
     int32_t wmax = 0;
     for (int c = 0; c < K_LOGREG_CLASSES; c++)
         for (int j = 0; j < K_LOGREG_FEATURES; j++) {
-            const int32_t a = sl_weights(&g_s)->w[c][j] < 0 ? -sl_weights(&g_s)->w[c][j] : sl_weights(&g_s)->w[c][j];
+            const int32_t a = weights()->w[c][j] < 0 ? -weights()->w[c][j] : weights()->w[c][j];
             if (a > wmax) wmax = a;
         }
     print_message("adversarial: 100 frames, %d supervised, %d trained, %d without a pyramid, max |w| %.3f\n",
@@ -599,13 +644,17 @@ static void test_sl_golden(void **state)
             const sl_point_t *o = &g_out.pts[i];
             h = fnv1a(h, o->xyz, sizeof o->xyz);
             h = fnv1a(h, o->p_uq0_16, sizeof o->p_uq0_16);
-            h = fnv1a(h, &o->cls, 1);
-            h = fnv1a(h, &o->label, 1);
+            /* classes hashed in the numbering the hash was taken in
+             * (1..5, 0 none): the datasets' label encoding */
+            const uint8_t cls_old = lrv_class_to_dataset_label(o->cls);
+            const uint8_t label_old = lrv_class_to_dataset_label(o->label);
+            h = fnv1a(h, &cls_old, 1);
+            h = fnv1a(h, &label_old, 1);
         }
         h = fnv1a(h, &g_out.conf_uq0_16, sizeof g_out.conf_uq0_16);
         h = fnv1a(h, g_out.n_live, sizeof g_out.n_live);
     }
-    h = fnv1a(h, sl_weights(&g_s), sizeof(k_logreg_weights_t));
+    h = fnv1a(h, weights(), sizeof(k_logreg_weights_t));
     print_message("golden: 3 frames, %d points, hash 0x%08x\n", g_out.n_points, h);
     assert_int_equal(h, 0xcc0a4b3au);
 }
@@ -634,7 +683,11 @@ static void test_sl_bad_args(void **state)
     assert_int_equal(sl_init(&g_s, &cfg), LRV_ERR_RANGE);
     assert_string_equal(sl_cfg_check(&cfg), "ring_cap");
     cfg_for(&cfg, SL_FEATURES_CONV);
-    cfg.expire_frames = 0;
+    cfg.expire_ns = 0;
+    assert_int_equal(sl_init(&g_s, &cfg), LRV_ERR_RANGE);
+    assert_string_equal(sl_cfg_check(&cfg), "expire_ns");
+    cfg_for(&cfg, SL_FEATURES_CONV);
+    cfg.plane_hold_ns = -1;
     assert_int_equal(sl_init(&g_s, &cfg), LRV_ERR_RANGE);
     cfg_for(&cfg, SL_FEATURES_CONV);
     cfg.features = 7;
@@ -655,7 +708,7 @@ static void test_sl_bad_args(void **state)
 
     cfg_for(&cfg, SL_FEATURES_CONV);
     init_with(&cfg);
-    sl_in_t in = { g_l, g_r, W, H };
+    sl_in_t in = { { INT64_C(1000000000), 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, g_l, g_r };
     assert_int_equal(sl_step(NULL, &in, &g_out), LRV_ERR_ARG);
     assert_int_equal(sl_step(&g_s, NULL, &g_out), LRV_ERR_ARG);
     assert_int_equal(sl_step(&g_s, &in, NULL), LRV_ERR_ARG);
@@ -679,7 +732,24 @@ static void test_sl_bad_args(void **state)
     /* none of the refused calls counted a frame */
     assert_int_equal(step(g_l, g_r), LRV_OK);
     assert_int_equal(g_out.frame, 0);
-    assert_null(sl_weights(NULL));
+    /* time must run forward: the same or an earlier capture time is refused
+     * and changes nothing */
+    in.height = H;
+    in.stamp.t_ns = g_s.last_t_ns;
+    assert_int_equal(sl_step(&g_s, &in, &g_out), LRV_ERR_RANGE);
+    in.stamp.t_ns = g_s.last_t_ns - 1;
+    assert_int_equal(sl_step(&g_s, &in, &g_out), LRV_ERR_RANGE);
+    assert_int_equal(g_s.frame, 1);
+    {
+        k_logreg_weights_t w;
+        sl_telemetry_t t;
+        assert_int_equal(sl_weights_copy(NULL, &w), LRV_ERR_ARG);
+        assert_int_equal(sl_weights_copy(&g_s, NULL), LRV_ERR_ARG);
+        assert_int_equal(sl_telemetry(&g_s, NULL), LRV_ERR_ARG);
+        assert_int_equal(sl_telemetry(&g_s, &t), LRV_OK);
+        assert_int_equal(t.sl.steps, 1);          /* the refused calls are not steps */
+        assert_int_equal(t.sl.assert_failures, 0);
+    }
     /* an unsupervised frame with no plane held and a default plane the
      * pyramid refuses (a wall): empty output, nothing trained, status OK */
     cfg_for(&cfg, SL_FEATURES_CONV);
@@ -689,7 +759,7 @@ static void test_sl_bad_args(void **state)
     memset(g_nl, 128, sizeof g_nl);
     assert_int_equal(step(g_nl, g_nl), LRV_OK);
     assert_false(g_out.supervised);
-    assert_int_equal(g_out.plane_source, 2);
+    assert_int_equal(g_out.plane_source, SL_PLANE_DEFAULT);
     assert_int_equal(g_out.pyr_status, LRV_ERR_RANGE);
     assert_int_equal(g_out.n_points, 0);
     assert_false(g_out.trained);

@@ -141,7 +141,7 @@ static void init_default(void)
 
 static int run(sup_out_t *out, int *n)
 {
-    const sup_in_t in = { g_l, g_r, W, H };
+    const sup_in_t in = { .width = W, .height = H, .left_rgb = g_l, .right_rgb = g_r };
     assert_int_equal(sup_step(&g_s, &in, out), LRV_OK);
     *n = 0;
     if (!out->supervised) return 0;
@@ -152,13 +152,29 @@ static int run(sup_out_t *out, int *n)
     return 1;
 }
 
+/* Copies of the supervisor's last maps (the accessors copy out). */
+static const uint8_t *flags_now(void)
+{
+    static uint8_t f[W * H];
+    assert_int_equal(sup_flags_copy(&g_s, f, sizeof f), LRV_OK);
+    return f;
+}
+
+static const uint8_t *plane_px_now(void)
+{
+    static uint8_t p[W * H];
+    assert_int_equal(sup_plane_of_pixel_copy(&g_s, p, sizeof p), LRV_OK);
+    return p;
+}
+
 static void check_label_sane(const sup_label_t *lb)
 {
-    if (lb->cls == SUP_NONE) return;
+    if (lb->cls == LRV_CLASS_NONE) return;
     uint32_t sum = 0;
-    for (int k = 0; k < SUP_CLASSES; k++) sum += lb->p_uq1_15[k];
+    for (int k = 0; k < LRV_CLASSES; k++) sum += lb->p_uq1_15[k];
     assert_int_equal(sum, 32768);
-    assert_true(lb->p_uq1_15[lb->cls - 1] > 0);
+    assert_true(lrv_class_valid(lb->cls));
+    assert_true(lb->p_uq1_15[lb->cls] > 0);
 }
 
 /* ---- tests ------------------------------------------------------------------ */
@@ -192,7 +208,7 @@ static void test_sup_flat_ground(void **state)
         const double x = g_s.xyz[3 * i], y = g_s.xyz[3 * i + 1];
         if (x * x + y * y > 12000.0 * 12000.0) continue;
         near++;
-        near_obst += (sup_flags(&g_s)[g_s.pix_of[i]] & SUP_PIX_OBST) != 0;
+        near_obst += (flags_now()[g_s.pix_of[i]] & SUP_PIX_OBST) != 0;
     }
     print_message("flat ground: %d of %d points within 12 m are obstacles\n", near_obst, near);
     assert_true(near > 50000);
@@ -201,8 +217,8 @@ static void test_sup_flat_ground(void **state)
     for (int i = 0; i < n; i++) {
         check_label_sane(&g_lab[i]);
         if (g_win[i].range_m > 12.0f) continue;
-        lethal += sup_class_lethal(g_lab[i].cls) == 1;
-        ground += sup_class_lethal(g_lab[i].cls) == 0;
+        lethal += lrv_class_lethal(g_lab[i].cls) == 1;
+        ground += lrv_class_lethal(g_lab[i].cls) == 0;
     }
     print_message("flat ground: windows within 12 m: %d ground, %d lethal\n", ground, lethal);
     assert_true(ground >= 20);
@@ -228,7 +244,7 @@ static void test_sup_box_obstacle(void **state)
     const double pr = PITCH_DEG * M_PI / 180.0;
     const double foot_row = 191.5 + 390.0 * tan(atan(1.0 / 7.0) - pr);
     const double top_row = 191.5 + 390.0 * tan(atan(-0.5 / 7.0) - pr);
-    const uint8_t *f = sup_flags(&g_s);
+    const uint8_t *f = flags_now();
     int obst_on_box = 0, pts_on_box = 0, foot_near = 0, foot_far = 0;
     for (int v = (int)top_row + 3; v < (int)foot_row - 3; v++)
         for (int u = 200; u < 310; u++) {
@@ -259,11 +275,11 @@ static void test_sup_box_obstacle(void **state)
         const double cu = r->x + r->w / 2.0, cv = r->y + r->h / 2.0;
         if (cu > 225 && cu < 285 && cv > top_row + 15 && cv < foot_row - 15) {
             box_windows++;
-            box_lethal += sup_class_lethal(g_lab[i].cls) == 1;
+            box_lethal += lrv_class_lethal(g_lab[i].cls) == 1;
         }
-        if (cv > foot_row + 45 && g_lab[i].cls != SUP_NONE) {
+        if (cv > foot_row + 45 && g_lab[i].cls != LRV_CLASS_NONE) {
             near_windows++;
-            near_ground += sup_class_lethal(g_lab[i].cls) == 0;
+            near_ground += lrv_class_lethal(g_lab[i].cls) == 0;
         }
     }
     print_message("box: %d of %d windows on the face lethal; %d of %d labelled near windows traversable\n",
@@ -293,7 +309,7 @@ static void rise_counts(int min_facet_permille, int *far_pts, int *far_obst, int
     assert_true(run(&out, &n));
     *n_planes = out.planes.n_planes;
     *far_pts = *far_obst = *near_other = *near_ground = 0;
-    const uint8_t *f = sup_flags(&g_s), *pl = sup_plane_of_pixel(&g_s);
+    const uint8_t *f = flags_now(), *pl = plane_px_now();
     for (int32_t i = 0; i < g_s.n_points; i++) {
         const double x = g_s.xyz[3 * i] / 1000.0;
         const int32_t px = g_s.pix_of[i];
@@ -345,16 +361,16 @@ static void expect_unsupervised(const char *what, const char *reason_part)
     sup_out_t out;
     int n;
     assert_false(run(&out, &n));
-    print_message("%s: not supervised (%s), %d valid disparities, %d points\n", what, out.reason,
+    print_message("%s: not supervised (%s), %d valid disparities, %d points\n", what, sup_reason_name(out.reason),
                   (int)out.n_valid_disp, (int)out.n_points);
-    assert_non_null(strstr(out.reason, reason_part));
+    assert_non_null(strstr(sup_reason_name(out.reason), reason_part));
     assert_int_equal(out.planes.n_planes, 0);
     for (int i = 0; i < 4; i++) g_rect[i] = (sup_rect_t){ (int16_t)(i * 100), 200, 80, 40 };
     assert_int_equal(sup_label_windows(&g_s, g_rect, 4, g_lab), LRV_ERR_STATE);
-    for (int i = 0; i < 4; i++) assert_int_equal(g_lab[i].cls, SUP_NONE);
+    for (int i = 0; i < 4; i++) assert_int_equal(g_lab[i].cls, LRV_CLASS_NONE);
     assert_int_equal(sup_window_grid(&g_s, g_win, SUP_MAX_WINDOWS, &n), LRV_ERR_STATE);
     assert_int_equal(n, 0);
-    const uint8_t *f = sup_flags(&g_s);
+    const uint8_t *f = flags_now();
     for (int i = 0; i < W * H; i++) assert_int_equal(f[i], 0);
 }
 
@@ -380,7 +396,7 @@ static void test_sup_bad_frames(void **state)
     int n;
     const int sup = run(&out, &n);
     print_message("uncorrelated noise: %d valid disparities, %d points, %d on plane 0, supervised %d (%s)\n",
-                  (int)out.n_valid_disp, (int)out.n_points, (int)out.n_plane0, sup, out.reason);
+                  (int)out.n_valid_disp, (int)out.n_points, (int)out.n_plane0, sup, sup_reason_name(out.reason));
     for (int k = 0; k < out.planes.n_planes; k++)
         print_message("  plane %d n %.3f %.3f %.3f d %.3f inliers %d votes %u\n", k, out.planes.planes[k].plane.n[0],
                       out.planes.planes[k].plane.n[1], out.planes.planes[k].plane.n[2], out.planes.planes[k].plane.d,
@@ -412,11 +428,12 @@ static void test_sup_deterministic(void **state)
         int n;
         assert_true(run(&out, &n));
         uint64_t x = 1469598103934665603ull;
-        const uint8_t *f = sup_flags(&g_s);
+        const uint8_t *f = flags_now();
         for (int i = 0; i < W * H; i++) x = (x ^ f[i]) * 1099511628211ull;
         for (int i = 0; i < n; i++) {
-            x = (x ^ g_lab[i].cls) * 1099511628211ull;
-            for (int k = 0; k < SUP_CLASSES; k++) x = (x ^ g_lab[i].p_uq1_15[k]) * 1099511628211ull;
+            /* the class in the numbering the hash was taken in (1..5, 0 none) */
+            x = (x ^ lrv_class_to_dataset_label(g_lab[i].cls)) * 1099511628211ull;
+            for (int k = 0; k < LRV_CLASSES; k++) x = (x ^ g_lab[i].p_uq1_15[k]) * 1099511628211ull;
         }
         for (int k = 0; k < out.planes.n_planes; k++) {
             uint32_t b[4];
@@ -461,16 +478,16 @@ static void test_sup_bad_args(void **state)
     assert_non_null(strstr(sup_cfg_check(&bad), "facet_near_pct"));
     assert_int_equal(sup_init(&g_s, &cfg), LRV_OK);
     sup_out_t out;
-    sup_in_t in = { g_l, g_r, W, H };
+    sup_in_t in = { .width = W, .height = H, .left_rgb = g_l, .right_rgb = g_r };
     assert_int_equal(sup_step(&g_s, NULL, &out), LRV_ERR_ARG);
     in.width = 320;
     assert_int_equal(sup_step(&g_s, &in, &out), LRV_ERR_SIZE);
     in.width = W;
     in.left_rgb = NULL;
     assert_int_equal(sup_step(&g_s, &in, &out), LRV_ERR_ARG);
-    assert_int_equal(sup_class_lethal(SUP_FOOTLINE), 1);
-    assert_int_equal(sup_class_lethal(SUP_SUPER_GROUND), 0);
-    assert_int_equal(sup_class_lethal(SUP_NONE), -1);
+    assert_int_equal(lrv_class_lethal(LRV_CLASS_FOOTLINE), 1);
+    assert_int_equal(lrv_class_lethal(LRV_CLASS_SUPER_GROUND), 0);
+    assert_int_equal(lrv_class_lethal(LRV_CLASS_NONE), -1);
     assert_int_equal(sup_band_of_range(3.0f), 0);
     assert_int_equal(sup_band_of_range(11.0f), 1);
     assert_int_equal(sup_band_of_range(500.0f), 6);

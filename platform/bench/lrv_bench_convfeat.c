@@ -48,7 +48,7 @@ static lrv_status_t make_row(cf_ctx_t *c)
     static sup_state_t sup;
     static sup_out_t so;
     static pyr_state_t pyr;
-    pyr_out_t po;
+    static pyr_out_t po;
     lrv_cam_calib_t calib;
     sup_cfg_t scfg;
     pyr_cfg_t pcfg;
@@ -61,18 +61,20 @@ static lrv_status_t make_row(cf_ctx_t *c)
     pcfg.cam = scfg.cam;
     if ((st = sup_init(&sup, &scfg)) != LRV_OK) return st;
     {
-        const sup_in_t in = { left, right, FW, FH };
+        const sup_in_t in = { .width = FW, .height = FH, .left_rgb = left, .right_rgb = right };
         if ((st = sup_step(&sup, &in, &so)) != LRV_OK) return st;
     }
     if (!so.supervised || so.planes.n_planes < 1) return LRV_ERR_STATE;
     if ((st = pyr_init(&pyr, &pcfg)) != LRV_OK) return st;
-    if ((st = pyr_step(&pyr, left, &so.planes.planes[0].plane, &po)) != LRV_OK) return st;
+    const pyr_in_t pin = { .width = FW, .height = FH, .rgb = left, .plane = so.planes.planes[0].plane };
+    if ((st = pyr_step(&pyr, &pin, &po)) != LRV_OK) return st;
     for (k = 0; k < PYR_ROWS; k++)
         if (best < 0 || po.rows[k].n_windows > po.rows[best].n_windows) best = k;
     {
-        const int16_t *yuv = pyr_row_yuv(&pyr, best, &c->w);
+        const int16_t *yuv = po.yuv[best];
         size_t i, len;
-        if (!yuv || c->w < K_CONVFEAT_WIN_W || c->w > PYR_MAX_W) return LRV_ERR_STATE;
+        c->w = po.rows[best].width;
+        if (c->w < K_CONVFEAT_WIN_W || c->w > PYR_MAX_W) return LRV_ERR_STATE;
         len = (size_t)3 * PYR_ROW_H * (size_t)c->w;
         memcpy(c->yuv, yuv, len * sizeof c->yuv[0]);
         for (i = 0; i < len; i++) c->yuv_f[i] = (float)ldexp(c->yuv[i], -K_CONVFEAT_IN_FRAC);   /* exact */

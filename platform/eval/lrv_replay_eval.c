@@ -111,14 +111,14 @@ static int owner_at(const row_map_t rows[PYR_ROWS], int u, int v)
 void lrv_rp_paint(const pyr_window_t *win, const uint8_t *cls, int n, int width, int height, uint8_t *cls_img)
 {
     if (!cls_img || width <= 0 || height <= 0) return;
-    memset(cls_img, SUP_NONE, (size_t)width * height);
+    memset(cls_img, LRV_CLASS_NONE, (size_t)width * height);
     if (!win || !cls || n <= 0) return;
     row_map_t rows[PYR_ROWS];
     build_rows(win, n, rows);
     for (int v = 0; v < height; v++)
         for (int u = 0; u < width; u++) {
             const int i = owner_at(rows, u, v);
-            if (i >= 0 && cls[i] >= 1 && cls[i] <= SUP_CLASSES) cls_img[(size_t)v * width + u] = cls[i];
+            if (i >= 0 && lrv_class_valid(cls[i])) cls_img[(size_t)v * width + u] = cls[i];
         }
 }
 
@@ -153,9 +153,9 @@ void lrv_rp_eval_floor(const uint8_t *gt_cls, const float *range_m, const int16_
         if (w < 0 || w >= n_win || (g != LRV_GT_TRAVERSABLE && g != LRV_GT_LETHAL) || b < 0) continue;
         const int gl = g == LRV_GT_LETHAL;
         /* the best single class of the window: its GT majority, ties traversable */
-        const int best = scratch[2 * w + 1] > scratch[2 * w] ? SUP_OBSTACLE : SUP_GROUND;
+        const int best = scratch[2 * w + 1] > scratch[2 * w] ? LRV_CLASS_OBSTACLE : LRV_CLASS_GROUND;
         add_px(&acc->floor, b, (uint8_t)best, gl);
-        add_px(&acc->trav, b, SUP_GROUND, gl);
+        add_px(&acc->trav, b, LRV_CLASS_GROUND, gl);
     }
 }
 
@@ -170,11 +170,11 @@ void lrv_rp_paint_tiles(const pyr_window_t *win, const uint8_t *cls, int n, int 
                         float *dist)
 {
     if (!lab_img || width <= 0 || height <= 0) return;
-    memset(lab_img, SUP_NONE, (size_t)width * height);
+    memset(lab_img, LRV_CLASS_NONE, (size_t)width * height);
     if (!win || !cls || !dist || n <= 0) return;
     for (size_t i = 0; i < (size_t)width * height; i++) dist[i] = INFINITY;
     for (int i = 0; i < n; i++) {
-        if (cls[i] < 1 || cls[i] > SUP_CLASSES) continue;
+        if (!lrv_class_valid(cls[i])) continue;
         const sup_rect_t r = lrv_rp_label_rect(win[i].rect);
         const int tx = r.x + r.w / 4, ty = r.y + r.h / 4, tw = r.w / 2, th = r.h / 2;
         if (tw < 1 || th < 1) continue;
@@ -226,7 +226,7 @@ int64_t lrv_rp_gt_range(const sup_cam_t *c, const lrv_gt_frame_t *gt, float *ran
 
 static void add_px(lrv_rp_err_t *e, int band, int cls, int gt_lethal)
 {
-    const int lethal = sup_class_lethal(cls);
+    const int lethal = lrv_class_lethal(cls);
     if (lethal < 0) return;
     const int wrong = lethal != gt_lethal;
     e->px++;
@@ -252,7 +252,7 @@ void lrv_rp_eval_frame(const uint8_t *gt_cls, const float *range_m, const uint8_
         const int gl = g == LRV_GT_LETHAL;
         if (cls_img) add_px(&acc->cls, b, cls_img[i], gl);
         if (lab_img) add_px(&acc->lab, b, lab_img[i], gl);
-        if (cls_img && lab_img && sup_class_lethal(lab_img[i]) >= 0) add_px(&acc->cls_on_lab, b, cls_img[i], gl);
+        if (cls_img && lab_img && lrv_class_lethal(lab_img[i]) >= 0) add_px(&acc->cls_on_lab, b, cls_img[i], gl);
     }
 }
 
@@ -264,7 +264,7 @@ static void err_add(lrv_rp_err_t *a, const lrv_rp_err_t *b)
         a->band_px[k] += b->band_px[k];
         a->band_wrong[k] += b->band_wrong[k];
     }
-    for (int c = 0; c <= SUP_CLASSES; c++) {
+    for (int c = 0; c < LRV_CLASSES; c++) {
         a->class_px[c] += b->class_px[c];
         a->class_wrong[c] += b->class_wrong[c];
     }
@@ -305,7 +305,7 @@ double lrv_rp_error(const lrv_rp_err_t *e, int lo, int hi)
 
 double lrv_rp_class_error(const lrv_rp_err_t *e, int cls)
 {
-    if (cls < 1 || cls > SUP_CLASSES || e->class_px[cls] <= 0) return 0.0;
+    if (!lrv_class_valid(cls) || e->class_px[cls] <= 0) return 0.0;
     return (double)e->class_wrong[cls] / (double)e->class_px[cls];
 }
 

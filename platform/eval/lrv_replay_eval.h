@@ -23,7 +23,7 @@
  * the one whose centre column 4j + 12.5 is nearest x_row, ties to the lower
  * j, clamped to the row's first and last window (so a row's end pixels
  * belong to its end windows).  The owner's class is painted; an owner with
- * SUP_NONE (or a missing col) leaves the pixel SUP_NONE.  The pyramid's
+ * LRV_CLASS_NONE (or a missing col) leaves the pixel LRV_CLASS_NONE.  The pyramid's
  * nearest row is one 12-pixel window (80 image pixels) high around its
  * 6.6 m line: under the simulator's rig (f 390, 1 m up, 12 degrees down)
  * its bottom edge is at 4.0 m camera depth, so the image below it, the
@@ -47,7 +47,7 @@
  * ((u + 0.5 - cx) / (tw / 2))^2 + ((v + 0.5 - cy) / (th / 2))^2 (cx, cy the
  * tile's centre, pixel-edge), ties to the window earlier in the table (the
  * nearer row); every covered pixel is counted once.
- * Windows with class SUP_NONE have no tile.
+ * Windows with class LRV_CLASS_NONE have no tile.
  *
  * Ground truth (lrv_rp_gt_range).  A pixel counts when its GT class is
  * traversable or lethal (not sky, not unknown) and its depth is finite and
@@ -59,9 +59,9 @@
  * Bands of that range: [0, 12), [12, 30), [30, 60), [60, 100), [100, inf) m.
  *
  * Error (lrv_rp_eval_frame): binarised, footline, obstacle, super-obstacle
- * = lethal, ground, super-ground = traversable (sup_class_lethal), against
+ * = lethal, ground, super-ground = traversable (lrv_class_lethal), against
  * the GT class, over the counted GT pixels that the image covers (class
- * 1..5); coverage = covered / counted GT pixels of the frames.  Three
+ * 0..4); coverage = covered / counted GT pixels of the frames.  Three
  * figures: the classifier image (cls), the stereo-label image (lab), and the
  * classifier on exactly the pixels the stereo labels cover (cls_on_lab: the
  * same pixels, so the two compare like for like).  Accumulated over frames
@@ -85,7 +85,7 @@
 typedef struct {
     int64_t px, wrong;                /* covered GT pixels, of them binarised wrong */
     int64_t band_px[LRV_RP_BANDS], band_wrong[LRV_RP_BANDS];
-    int64_t class_px[SUP_CLASSES + 1], class_wrong[SUP_CLASSES + 1];   /* by painted class 1..5 */
+    int64_t class_px[LRV_CLASSES], class_wrong[LRV_CLASSES];   /* by painted class 0..4 */
 } lrv_rp_err_t;
 
 typedef struct {
@@ -104,9 +104,9 @@ int lrv_rp_band(double range_m);
 /* "0-12", "12-30", "30-60", "60-100", "100+"; "?" out of range. */
 const char *lrv_rp_band_name(int band);
 
-/* Classifier image: paints width x height cls_img (SUP_NONE first) from n
+/* Classifier image: paints width x height cls_img (LRV_CLASS_NONE first) from n
  * windows and their classes cls[i] (win[i] and cls[i] belong together) by
- * ownership as above.  n <= 0 or NULL win/cls leaves it all SUP_NONE. */
+ * ownership as above.  n <= 0 or NULL win/cls leaves it all LRV_CLASS_NONE. */
 void lrv_rp_paint(const pyr_window_t *win, const uint8_t *cls, int n, int width, int height, uint8_t *cls_img);
 
 /* The owning window of every pixel (index into win, -1 none): the same
@@ -132,7 +132,7 @@ sup_rect_t lrv_rp_label_rect(sup_rect_t r);
 
 /* Stereo-label image: the central tiles of the labelled windows' label
  * rectangles as above.  dist is width * height floats of scratch.  n <= 0
- * or NULL win/cls/dist leaves it all SUP_NONE. */
+ * or NULL win/cls/dist leaves it all LRV_CLASS_NONE. */
 void lrv_rp_paint_tiles(const pyr_window_t *win, const uint8_t *cls, int n, int width, int height, uint8_t *lab_img,
                         float *dist);
 
@@ -152,7 +152,7 @@ void lrv_rp_eval_add(lrv_rp_eval_t *acc, const lrv_rp_eval_t *one);
  * whole), 0 when nothing is covered there; and that pixel count. */
 double lrv_rp_error(const lrv_rp_err_t *e, int lo, int hi);
 int64_t lrv_rp_pixels(const lrv_rp_err_t *e, int lo, int hi);
-/* Error of the pixels painted class cls (1..5), 0 when none or out of range. */
+/* Error of the pixels painted class cls (0..4), 0 when none or out of range. */
 double lrv_rp_class_error(const lrv_rp_err_t *e, int cls);
 
 /* Median of n values (n <= LRV_RP_MEDIAN_MAX; even n: the mean of the

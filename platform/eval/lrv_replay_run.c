@@ -21,6 +21,7 @@ lrv_status_t lrv_rp_run_init(lrv_rp_run_t *r, const lrv_rp_run_cfg_t *cfg)
         return LRV_ERR_ARG;
     memset(r, 0, sizeof *r);
     r->cfg = *cfg;
+    r->t_last_ns = INT64_MIN;
     return LRV_OK;
 }
 
@@ -35,6 +36,7 @@ static lrv_status_t init_eye(lrv_rp_run_t *r, int eye, const sup_cam_t *cam)
     cfg.rbf = r->cfg.rbf;
     cfg.conv = r->cfg.conv;
     cfg.w0 = r->cfg.w0;
+    cfg.clock = lrv_clock_monotonic();        /* the loops' telemetry times their steps */
     if (r->cfg.lr_q0_31 > 0) cfg.sgd.lr_q0_31 = r->cfg.lr_q0_31;
     if (r->cfg.decay_q0_31 > 0) cfg.sgd.decay_q0_31 = r->cfg.decay_q0_31;
     if (r->cfg.label_max_m > 0.0f) cfg.label_max_range_m = r->cfg.label_max_m;
@@ -96,11 +98,12 @@ static void totals_add_frame(lrv_rp_totals_t *t, const sl_out_t *o, lrv_status_t
 }
 
 /* Runs one frame-eye from r->left/right[eye]; 0, or -1 to stop the run. */
-static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, const lrv_gt_frame_t *gt, lrv_rp_frame_fn fn,
-                   void *ctx)
+static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, int64_t t_ns, const lrv_gt_frame_t *gt,
+                   lrv_rp_frame_fn fn, void *ctx)
 {
     sl_state_t *s = &r->sl[eye];
-    const sl_in_t in = { r->left[eye], r->right[eye], W, H };
+    sl_in_t in = { .stamp = { t_ns, frame, 0 }, .pose = r->pose, .width = W, .height = H,
+                   .left_rgb = r->left[eye], .right_rgb = r->right[eye] };
     const uint64_t t0 = lrv_timing_now_ns();
     const lrv_status_t st = sl_step(s, &in, &r->out);
     const double ms = (double)(lrv_timing_now_ns() - t0) * 1e-6;
@@ -110,7 +113,8 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, const lrv_
     const pyr_window_t *win = NULL;
     if (st == LRV_OK) {
         if (r->n_times < LRV_RP_MAX_TIMES) r->times[r->n_times++] = ms;
-        win = r->out.pyr_status == LRV_OK ? pyr_windows(&s->pyr, &n_win) : NULL;
+        n_win = r->out.pyr_status == LRV_OK ? s->pyr_out.n_windows : 0;
+        win = n_win > 0 ? s->pyr_out.win : NULL;
         if (!win || n_win != r->out.n_points) {
             win = NULL;
             n_win = 0;
@@ -122,9 +126,9 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, const lrv_
             }
             r->wcls[i] = r->out.pts[i].cls;
             /* the labels the loop learns from: off-image windows never give samples */
-            r->wlab[i] = (win[i].flags & PYR_WIN_OFF_IMAGE) ? SUP_NONE : r->out.pts[i].label;
+            r->wlab[i] = (win[i].flags & PYR_WIN_OFF_IMAGE) ? LRV_CLASS_NONE : r->out.pts[i].label;
         }
-        for (int c = 0; c < SUP_CLASSES; c++) live += r->out.n_live[c];
+        for (int c = 0; c < LRV_CLASSES; c++) live += r->out.n_live[c];
     }
     lrv_rp_paint(win, r->wcls, n_win, W, H, r->cls_img);
     lrv_rp_paint_tiles(win, r->wlab, n_win, W, H, r->lab_img, r->dist);
@@ -189,8 +193,34 @@ static void bad_record(lrv_rp_run_t *r, int log, const char *what)
 typedef struct {
     int pending;
     uint32_t frame;
+    int64_t t_ns;                        /* on the loop's clock */
     int done;
 } eye_q_t;
+
+/* A stereo record's time on the loop's clock (lrv_replay_run.h). */
+static int64_t loop_time(lrv_rp_run_t *r, uint64_t rec_t_ns)
+{
+    if (!r->t_log_set) {
+        const int64_t first = r->t_last_ns == INT64_MIN ? 0 : r->t_last_ns + LRV_RP_LOG_GAP_NS;
+        r->t_offset_ns = first - (int64_t)rec_t_ns;
+        r->t_log_set = 1;
+    }
+    const int64_t t = (int64_t)rec_t_ns + r->t_offset_ns;
+    if (t > r->t_last_ns) r->t_last_ns = t;
+    return t;
+}
+
+static void note_pose(lrv_rp_run_t *r, const lrv_log_record_t *rec)
+{
+    lrv_pose_t p;
+    if (lrv_log_decode_pose(rec, &p) != LRV_OK) return;
+    r->pose.t_ns = (int64_t)rec->t_ns + r->t_offset_ns;
+    for (int k = 0; k < 3; k++) {
+        r->pose.pos_m[k] = p.measured.pos[k];
+        r->pose.att_rad[k] = (float)p.measured.att[k];
+    }
+    r->pose.valid = 1;
+}
 
 lrv_status_t lrv_rp_run_log(lrv_rp_run_t *r, const char *path, lrv_rp_frame_fn fn, void *ctx)
 {
@@ -239,6 +269,8 @@ lrv_status_t lrv_rp_run_log(lrv_rp_run_t *r, const char *path, lrv_rp_frame_fn f
     }
     const int log = r->n_logs++;
     r->logs[log] = path;
+    r->t_log_set = 0;
+    memset(&r->pose, 0, sizeof r->pose);
     memset(&r->per_log[log], 0, sizeof r->per_log[log]);
     eye_q_t q[2];
     memset(q, 0, sizeof q);
@@ -274,13 +306,14 @@ lrv_status_t lrv_rp_run_log(lrv_rp_run_t *r, const char *path, lrv_rp_frame_fn f
             if (e->pending) {   /* the previous frame had no ground truth */
                 e->pending = 0;
                 e->done++;
-                if (process(r, log, sf.eye, e->frame, NULL, fn, ctx)) { stop = 1; break; }
+                if (process(r, log, sf.eye, e->frame, e->t_ns, NULL, fn, ctx)) { stop = 1; break; }
             }
             if (maxf > 0 && e->done >= maxf) continue;
             memcpy(r->left[sf.eye], sf.left, sizeof r->left[0]);
             memcpy(r->right[sf.eye], sf.right, sizeof r->right[0]);
             e->pending = 1;
             e->frame = sf.frame;
+            e->t_ns = loop_time(r, rec.t_ns);
         } else if (rec.type == LRV_REC_GT) {
             lrv_gt_frame_t gt;
             if (lrv_log_decode_gt(&rec, &gt) != LRV_OK) {
@@ -294,14 +327,16 @@ lrv_status_t lrv_rp_run_log(lrv_rp_run_t *r, const char *path, lrv_rp_frame_fn f
             if (!e->pending || gt.frame != e->frame) continue;
             e->pending = 0;
             e->done++;
-            if (process(r, log, gt.eye, e->frame, &gt, fn, ctx)) { stop = 1; break; }
+            if (process(r, log, gt.eye, e->frame, e->t_ns, &gt, fn, ctx)) { stop = 1; break; }
+        } else if (rec.type == LRV_REC_POSE && r->t_log_set) {
+            note_pose(r, &rec);
         }
         if (maxf > 0 && (!(mask & 1) || q[0].done >= maxf) && (!(mask & 2) || q[1].done >= maxf)) break;
     }
     for (int eye = 0; eye < 2 && !stop; eye++)
         if (q[eye].pending) {
             q[eye].pending = 0;
-            if (process(r, log, eye, q[eye].frame, NULL, fn, ctx)) stop = 1;
+            if (process(r, log, eye, q[eye].frame, q[eye].t_ns, NULL, fn, ctx)) stop = 1;
         }
     lrv_log_reader_close(rd);
     if (stop) {

@@ -18,9 +18,13 @@
  * State across logs.  The first log's calibration initialises each eye's
  * loop; every later log must carry the same calibration (lrv_rig_cam of its
  * header equal field for field) or it is refused (LRV_ERR_ARG, nothing
- * run): the loop's rig cannot change under it.  Frame numbers of the loop
- * run on across logs (sample expiry counts sl_step calls), the log's own
- * frame numbers are kept for the report.
+ * run): the loop's rig cannot change under it.  The loop's clock runs on
+ * across logs: a log's capture times (its stereo records' t_ns) are shifted
+ * so that its first long-range frame comes LRV_RP_LOG_GAP_NS after the last
+ * frame of the log before (samples expire and planes are held by time,
+ * slowloop.h), and the log's own frame numbers are kept for the report.
+ * Each frame's pose is the log's last measured pose record before it
+ * (LRV_REC_POSE .measured, never the truth; invalid until one is seen).
  *
  * Per-frame series (lrv_rp_frame_stat_t): one entry per log and frame
  * number, the eyes of that frame pooled (pixel counts added), in the order
@@ -48,6 +52,7 @@
 #define LRV_RP_ADAPT_FACTOR 1.2          /* "back within 1.2x" */
 #define LRV_RP_ADAPT_LEVEL 5             /* level = median of the last 5 frames */
 #define LRV_RP_ADAPT_SUSTAIN 3           /* sustained: 3 consecutive frames within */
+#define LRV_RP_LOG_GAP_NS INT64_C(500000000)  /* from one log's last frame to the next's first: 2 Hz */
 
 typedef struct {
     int features;                        /* sl_features_t */
@@ -119,6 +124,10 @@ typedef struct {
     sl_state_t sl[2];
     sl_out_t out;
     uint8_t left[2][LRV_RP_W * LRV_RP_H * 3], right[2][LRV_RP_W * LRV_RP_H * 3];
+    int64_t t_offset_ns;                 /* added to this log's record times */
+    int64_t t_last_ns;                   /* the loop's latest capture time, INT64_MIN before any */
+    int t_log_set;                       /* this log's offset is fixed (its first frame seen) */
+    lrv_vehicle_pose_t pose;             /* the log's last measured pose record */
     uint8_t cls_img[LRV_RP_W * LRV_RP_H], lab_img[LRV_RP_W * LRV_RP_H];
     float dist[LRV_RP_W * LRV_RP_H], range[LRV_RP_W * LRV_RP_H];
     uint8_t wcls[SL_MAX_POINTS], wlab[SL_MAX_POINTS];

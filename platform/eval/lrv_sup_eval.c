@@ -40,7 +40,9 @@ void lrv_sup_eval_frame(const sup_state_t *s, const sup_out_t *out, const sup_wi
     const int W = c->width, H = c->height;
     acc->frames++;
     if (!gt || gt->width != W || gt->height != H) return;
-    const uint8_t *flags = sup_flags(s);
+    static uint8_t flags[SUP_MAX_PIX], plane_px[SUP_MAX_PIX];   /* host tool: one frame at a time */
+    if (sup_flags_copy(s, flags, SUP_MAX_PIX) != LRV_OK || sup_plane_of_pixel_copy(s, plane_px, SUP_MAX_PIX) != LRV_OK)
+        return;
     /* ground-truth pixels within range, and the point split */
     for (int v = 0; v < H; v++) {
         for (int u = 0; u < W; u++) {
@@ -66,7 +68,7 @@ void lrv_sup_eval_frame(const sup_state_t *s, const sup_out_t *out, const sup_wi
                 if (flags[i] & SUP_PIX_GROUND) {
                     acc->pts_lethal_ground++;
                     if (flags[i] & SUP_PIX_FILTERED) acc->missed_filtered++;
-                    else if (sup_plane_of_pixel(s)[i] == 0) acc->missed_plane0++;
+                    else if (plane_px[i] == 0) acc->missed_plane0++;
                     else acc->missed_facet++;
                 }
             }
@@ -84,7 +86,7 @@ void lrv_sup_eval_frame(const sup_state_t *s, const sup_out_t *out, const sup_wi
         if (!(win[k].range_m >= 0.0f && win[k].range_m <= range_m)) continue;
         acc->windows++;
         const int cls = labels[k].cls;
-        const int lethal = sup_class_lethal(cls);
+        const int lethal = lrv_class_lethal(cls);
         if (lethal < 0) continue;
         acc->windows_labelled++;
         acc->class_windows[cls]++;
@@ -112,7 +114,7 @@ void lrv_sup_eval_frame(const sup_state_t *s, const sup_out_t *out, const sup_wi
 void lrv_sup_paint_labels(const sup_window_t *win, const sup_label_t *labels, int n, int width, int height,
                           uint8_t *cls_img)
 {
-    memset(cls_img, SUP_NONE, (size_t)width * height);
+    memset(cls_img, LRV_CLASS_NONE, (size_t)width * height);
     for (int k = 0; k < n; k++) {
         const sup_rect_t *r = &win[k].rect;
         for (int y = r->y + r->h / 4; y < r->y + r->h / 4 + r->h / 2; y++) {
@@ -120,7 +122,7 @@ void lrv_sup_paint_labels(const sup_window_t *win, const sup_label_t *labels, in
             for (int x = r->x + r->w / 4; x < r->x + r->w / 4 + r->w / 2; x++) {
                 if (x < 0 || x >= width) continue;
                 uint8_t *o = &cls_img[y * width + x];
-                if (*o == SUP_NONE) *o = labels[k].cls;
+                if (*o == LRV_CLASS_NONE) *o = labels[k].cls;
             }
         }
     }
@@ -136,12 +138,13 @@ static void blend(const uint8_t *base, const uint8_t col[3], double a, uint8_t *
 
 void lrv_sup_vis_classes(const uint8_t *cls_img, const uint8_t *base_rgb, int n_pixels, uint8_t *rgb)
 {
-    static const uint8_t col[SUP_CLASSES + 1][3] = {
-        { 0, 0, 0 }, { 0, 150, 0 }, { 120, 230, 120 }, { 255, 60, 220 }, { 255, 140, 120 }, { 200, 0, 0 } };
+    static const uint8_t none[3] = { 0, 0, 0 };
+    static const uint8_t col[LRV_CLASSES][3] = {
+        { 0, 150, 0 }, { 120, 230, 120 }, { 255, 60, 220 }, { 255, 140, 120 }, { 200, 0, 0 } };
     for (int i = 0; i < n_pixels; i++) {
         const uint8_t *b = base_rgb ? &base_rgb[3 * i] : NULL;
-        const int c = cls_img[i] <= SUP_CLASSES ? cls_img[i] : 0;
-        blend(b, col[c], c ? 0.7 : 0.0, &rgb[3 * i]);
+        const int c = cls_img[i];
+        blend(b, lrv_class_valid(c) ? col[c] : none, lrv_class_valid(c) ? 0.7 : 0.0, &rgb[3 * i]);
     }
 }
 

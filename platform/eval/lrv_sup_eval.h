@@ -29,8 +29,8 @@ typedef struct {
     int64_t missed_plane0, missed_facet, missed_filtered;   /* ... ground by plane 0, a further plane, the filter */
     int64_t label_px, label_px_wrong;              /* labelled tile pixels */
     int64_t windows, windows_labelled, windows_wrong;
-    int64_t class_windows[SUP_CLASSES + 1];
-    int64_t class_px[SUP_CLASSES + 1], class_px_wrong[SUP_CLASSES + 1];   /* labelled tile pixels by class */
+    int64_t class_windows[LRV_CLASSES];
+    int64_t class_px[LRV_CLASSES], class_px_wrong[LRV_CLASSES];   /* labelled tile pixels by class 0..4 */
     int64_t gt_px;                                 /* GT traversable+lethal pixels within range */
 } lrv_sup_eval_t;
 
@@ -42,7 +42,7 @@ void lrv_sup_eval_frame(const sup_state_t *s, const sup_out_t *out, const sup_wi
 
 double lrv_sup_eval_ratio(int64_t num, int64_t den);   /* num/den, 0 when den is 0 */
 
-/* Paints each window's central tile with its class (SUP_NONE elsewhere),
+/* Paints each window's central tile with its class (LRV_CLASS_NONE elsewhere),
  * bottom rows first so nearer windows win overlaps. */
 void lrv_sup_paint_labels(const sup_window_t *win, const sup_label_t *labels, int n, int width, int height,
                           uint8_t *cls_img);

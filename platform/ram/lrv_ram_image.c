@@ -55,7 +55,7 @@ int main(void)
     cfg.w0 = &lrv_w0_conv;
     if (sl_init(&g_eye, &cfg) != LRV_OK) return 1;
     memset(g_pair, 128, sizeof g_pair);
-    const sl_in_t in = { g_pair[0], g_pair[1], W, H };
+    const sl_in_t in = { .stamp = { 1, 0, 0 }, .width = W, .height = H, .left_rgb = g_pair[0], .right_rgb = g_pair[1] };
     if (sl_step(&g_eye, &in, &g_out) != LRV_OK) return 2;
     return g_out.supervised ? 3 : 0;
 }

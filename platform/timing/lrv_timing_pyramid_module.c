@@ -56,7 +56,9 @@ lrv_status_t lrv_tm_pyr_module_setup(void **ctx)
 lrv_status_t lrv_tm_pyr_module_step(void *ctx)
 {
     pyr_module_ctx_t *c = ctx;
-    return pyr_step(&c->pyr, c->left, &c->plane, &c->out);
+    const pyr_in_t in = { .width = c->pyr.cfg.cam.width, .height = c->pyr.cfg.cam.height, .rgb = c->left,
+                          .plane = c->plane };
+    return pyr_step(&c->pyr, &in, &c->out);
 }
 
 void lrv_tm_pyr_module_teardown(void *ctx)

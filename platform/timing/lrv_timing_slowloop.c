@@ -2,6 +2,7 @@
  * simulated frame, whole and stage by stage; see lrv_timing_slowloop.h. */
 #include "timing/lrv_timing_slowloop.h"
 #include "timing/lrv_timing_fixture.h"
+#include "timing/lrv_timing.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -28,18 +29,28 @@ typedef struct {
     sl_out_t out;
     pyr_out_t pyr_out;
     k_plane_t plane;
+    int64_t t_ns;                     /* capture time of the next frame: 2 Hz */
 } sl_tm_ctx_t;
+
+/* The fixture's frame as the next input: the same pair, 500 ms later. */
+static sl_in_t next_in(sl_tm_ctx_t *c)
+{
+    sl_in_t in = { .width = SL_TM_W, .height = SL_TM_H, .left_rgb = c->left, .right_rgb = c->right };
+    c->t_ns += INT64_C(500000000);
+    in.stamp.t_ns = c->t_ns;
+    return in;
+}
 
 /* Tops every ring up to cfg.ring_cap live samples: copies of the ring's own
  * samples, oldest first, or for an empty ring the frame's window features
- * with that label (a hard target).  Stamped with the last frame, so the
- * ring stays in frame order. */
+ * with that label (a hard target).  Stamped with the last frame's capture
+ * time, so the ring stays in capture order. */
 static lrv_status_t fill_rings(sl_state_t *s)
 {
     const int cap = s->cfg.ring_cap;
-    const int32_t stamp = s->frame - 1;
+    const int64_t stamp = s->last_t_ns;
     if (s->n_win < 1) return LRV_ERR_STATE;
-    for (int c = 0; c < SUP_CLASSES; c++) {
+    for (int c = 0; c < LRV_CLASSES; c++) {
         sl_ring_t *r = &s->ring[c];
         const int32_t have = r->count;
         for (int32_t i = 0; r->count < cap && i < SL_RING_CAP; i++) {
@@ -51,9 +62,9 @@ static lrv_status_t fill_rings(sl_state_t *s)
                 memcpy(d->x, s->feat[i % s->n_win], sizeof d->x);
                 d->p_uq1_15[c] = 32768;
                 d->t_uq1_16 = K_LOGREG_ONE_UQ1_16;
-                d->label = (uint8_t)(c + 1);
+                d->label = (uint8_t)c;
             }
-            d->frame = stamp;
+            d->t_ns = stamp;
             r->count++;
         }
         if (r->count != cap) return LRV_ERR_STATE;
@@ -72,7 +83,8 @@ static lrv_status_t setup(void **ctx, int features)
     sl_cfg_default(&cfg);
     lrv_rig_cam(&calib, &cfg.sup.cam);
     cfg.features = features;
-    cfg.expire_frames = SL_MAX_EXPIRE;
+    cfg.expire_ns = SL_MAX_EXPIRE_NS;       /* the topped-up samples never expire while timed */
+    cfg.clock = lrv_clock_monotonic();      /* the module's own telemetry times its steps too */
     cfg.ring_cap = SL_RING_CAP;
     if (features == SL_FEATURES_RBF) {
         if (st == LRV_OK) st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
@@ -85,7 +97,7 @@ static lrv_status_t setup(void **ctx, int features)
     }
     if (st == LRV_OK) st = sl_init(&c->s, &cfg);
     for (int i = 0; st == LRV_OK && i < SL_TM_WARMUP; i++) {
-        const sl_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
+        const sl_in_t in = next_in(c);
         st = sl_step(&c->s, &in, &c->out);
     }
     if (st == LRV_OK && (!c->out.supervised || !c->out.trained || c->out.n_points == 0))
@@ -114,7 +126,7 @@ lrv_status_t lrv_tm_slowloop_rbf_setup(void **ctx)
 lrv_status_t lrv_tm_slowloop_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
-    const sl_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
+    const sl_in_t in = next_in(c);
     const lrv_status_t st = sl_step(&c->s, &in, &c->out);
     if (st != LRV_OK) return st;
     /* a full frame: supervised, trained over every buffer full */
@@ -138,14 +150,15 @@ lrv_status_t lrv_tm_slowloop_stereo_step(void *ctx)
 lrv_status_t lrv_tm_slowloop_sup_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
-    const sup_in_t in = { c->left, c->right, SL_TM_W, SL_TM_H };
+    const sup_in_t in = { .width = SL_TM_W, .height = SL_TM_H, .left_rgb = c->left, .right_rgb = c->right };
     return sup_step(&c->s.sup, &in, &c->s.sup_out);
 }
 
 lrv_status_t lrv_tm_slowloop_pyr_step(void *ctx)
 {
     sl_tm_ctx_t *c = ctx;
-    return pyr_step(&c->s.pyr, c->left, &c->plane, &c->pyr_out);
+    const pyr_in_t in = { .width = SL_TM_W, .height = SL_TM_H, .rgb = c->left, .plane = c->plane };
+    return pyr_step(&c->s.pyr, &in, &c->pyr_out);
 }
 
 lrv_status_t lrv_tm_slowloop_features_step(void *ctx)

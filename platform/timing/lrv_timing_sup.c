@@ -45,7 +45,7 @@ lrv_status_t lrv_tm_sup_setup(void **ctx)
 lrv_status_t lrv_tm_sup_step(void *ctx)
 {
     sup_ctx_t *c = ctx;
-    const sup_in_t in = { c->left, c->right, 512, 384 };
+    const sup_in_t in = { .width = 512, .height = 384, .left_rgb = c->left, .right_rgb = c->right };
     return sup_step(&c->sup, &in, &c->out);
 }
 

@@ -63,7 +63,7 @@ static void usage_files(FILE *f)
             "                   1..10, columns 7..16 as u8: Y = clamp(round(q / 8), 0, 255)\n"
             "                   (round(Y' * 128), ties away from zero), U, V = clamp(q / 4 + 128)\n"
             "  label.npy        uint8 (N,)         0 none, 1 super-ground, 2 ground, 3 footline,\n"
-            "                   4 obstacle, 5 super-obstacle (sup_class_t)\n"
+            "                   4 obstacle, 5 super-obstacle (lrv_class_t + 1)\n"
             "  p_q15.npy        uint16 (N,5)       the label's probability vector, Q15, the five\n"
             "                   classes in order (all 0 for none)\n"
             "  gfoc_q15.npy     uint16 (N,4)       the window's G, F, O and stereo cover, Q15\n"

@@ -78,8 +78,8 @@ static const file_spec_t g_spec[F_COUNT] = {
 typedef struct {
     long frames_seen, frame_eyes, supervised, pyr_failed, windows, labelled, unlabelled_kept, unlabelled_total,
         off_image, bad_records;
-    long cls[SUP_CLASSES + 1];
-    long band_cls[PYR_ROWS][SUP_CLASSES + 1];
+    long cls[LRV_CLASSES + 1];                 /* by dataset label: 0 none, 1..5 = class + 1 */
+    long band_cls[PYR_ROWS][LRV_CLASSES + 1];
 } counts_t;
 
 typedef struct {
@@ -112,6 +112,7 @@ typedef struct {
 static lrv_npy_t g_out[F_COUNT];
 static sup_state_t g_sup[2];
 static pyr_state_t g_pyr;
+static pyr_out_t g_po;                    /* the last frame's pyramid: rows, windows, planes */
 static sup_rect_t g_rect[PYR_MAX_WINDOWS];
 static sup_label_t g_lab[PYR_MAX_WINDOWS];
 static log_summary_t g_logsum[DS_MAX_LOGS];
@@ -167,9 +168,10 @@ static int write_window(const pyr_window_t *w, const int16_t *row_yuv, int row_w
 {
     uint8_t b[32];
     if (write_pixels(w, row_yuv, row_w)) return -1;
-    b[0] = lb->cls;
+    b[0] = lrv_class_to_dataset_label(lb->cls);   /* the file format's numbering (lrv_class.h) */
     if (lrv_npy_row(&g_out[F_LABEL], b)) return -1;
-    for (int c = 0; c < SUP_CLASSES; c++) lrv_le_put_u16(b + 2 * c, lb->cls != SUP_NONE ? lb->p_uq1_15[c] : 0);
+    for (int c = 0; c < LRV_CLASSES; c++)
+        lrv_le_put_u16(b + 2 * c, lrv_class_valid(lb->cls) ? lb->p_uq1_15[c] : 0);
     if (lrv_npy_row(&g_out[F_P], b)) return -1;
     lrv_le_put_u16(b, lb->g_uq1_15);
     lrv_le_put_u16(b + 2, lb->f_uq1_15);
@@ -223,7 +225,7 @@ static int write_windows(run_t *r, const ds_frame_id_t *id, const ds_pose_t *pc,
         const pyr_window_t *w = &win[i];
         const sup_label_t *lb = &g_lab[i];
         if (w->flags & PYR_WIN_OFF_IMAGE) { ct->off_image++; continue; }
-        if (lb->cls == SUP_NONE) {
+        if (!lrv_class_valid(lb->cls)) {
             ct->unlabelled_total++;
             if (!keep_unlabelled(r->o->unl_every, id->name_hash, id->frame, id->eye, w->row, w->col)) continue;
             ct->unlabelled_kept++;
@@ -231,13 +233,13 @@ static int write_windows(run_t *r, const ds_frame_id_t *id, const ds_pose_t *pc,
             ct->labelled++;
             g_logsum[r->li].labelled++;
         }
-        int rw = 0;
-        const int16_t *yuv = pyr_row_yuv(&g_pyr, w->row, &rw);
-        if (!yuv) { fprintf(stderr, PROG ": internal: no row %d\n", w->row); return -1; }
+        if (w->row < 0 || w->row >= g_po.n_rows) { fprintf(stderr, PROG ": internal: no row %d\n", w->row); return -1; }
+        const int rw = g_po.rows[w->row].width;
+        const int16_t *yuv = g_po.yuv[w->row];
         if (write_window(w, yuv, rw, lb, id->fidx)) return -1;
         if (r->o->pairs && ds_pairs_add(id, w, pc)) return -1;
-        ct->cls[lb->cls]++;
-        ct->band_cls[w->row][lb->cls]++;
+        ct->cls[lrv_class_to_dataset_label(lb->cls)]++;
+        ct->band_cls[w->row][lrv_class_to_dataset_label(lb->cls)]++;
         ct->windows++;
         g_logsum[r->li].windows++;
         written++;
@@ -251,7 +253,8 @@ static int process_frame(run_t *r, const lrv_stereo_frame_t *sf, uint64_t t_ns, 
 {
     const char *log = r->o->logs[r->li];
     const int eye = sf->eye;
-    const sup_in_t in = { sf->left, sf->right, W, H };
+    const sup_in_t in = { .stamp = { (int64_t)t_ns, sf->frame, 0 }, .width = W, .height = H,
+                          .left_rgb = sf->left, .right_rgb = sf->right };
     const ds_frame_id_t id = { r->name_hash, sf->frame, eye, r->li, (int32_t)g_out[F_FID].n, t_ns };
     sup_out_t so;
     lrv_status_t st = sup_step(&g_sup[eye], &in, &so);
@@ -263,8 +266,8 @@ static int process_frame(run_t *r, const lrv_stereo_frame_t *sf, uint64_t t_ns, 
     r->ct.supervised++;
     g_logsum[r->li].supervised++;
     const k_plane_t *pl = &so.planes.planes[0].plane;
-    pyr_out_t po;
-    st = pyr_step(&g_pyr, sf->left, pl, &po);
+    const pyr_in_t pin = { in.stamp, W, H, sf->left, *pl };
+    st = pyr_step(&g_pyr, &pin, &g_po);
     if (st != LRV_OK) {
         r->ct.pyr_failed++;
         if (!r->o->quiet)
@@ -272,8 +275,8 @@ static int process_frame(run_t *r, const lrv_stereo_frame_t *sf, uint64_t t_ns, 
                     eye, lrv_status_str(st));
         return write_frame(r->li, sf->frame, eye, 1, 0, t_ns, pc, pl);
     }
-    int nw = 0;
-    const pyr_window_t *win = pyr_windows(&g_pyr, &nw);
+    const int nw = g_po.n_windows;
+    const pyr_window_t *win = g_po.win;
     for (int i = 0; i < nw; i++) g_rect[i] = sl_label_rect(win[i].rect);   /* the slow loop's label rectangle */
     st = sup_label_windows(&g_sup[eye], g_rect, nw, g_lab);
     if (st != LRV_OK) {
@@ -494,7 +497,7 @@ static void meta_counts(FILE *f, const counts_t *ct)
             ct->cls[4], ct->cls[5]);
     for (int r = 0; r < PYR_ROWS; r++) {
         fprintf(f, "%s[", r ? ", " : "");
-        for (int c = 0; c <= SUP_CLASSES; c++) fprintf(f, "%s%ld", c ? ", " : "", ct->band_cls[r][c]);
+        for (int c = 0; c <= LRV_CLASSES; c++) fprintf(f, "%s%ld", c ? ", " : "", ct->band_cls[r][c]);
         fprintf(f, "]");
     }
     fprintf(f, "]},\n");

@@ -281,7 +281,7 @@ static int on_frame(void *vctx, const lrv_rp_frame_t *f)
                "(stereo labels %7s, classifier there %7s)  %.1f ms\n",
                logtag, eye_name(f->eye), f->frame, out->supervised ? "supervised" : "not supervised", f->live, conf,
                e_all, e_near, e_far, e_lab, e_cl, f->ms);
-        if (!out->supervised && out->sup_reason && *out->sup_reason) printf("  (%s)\n", out->sup_reason);
+        if (!out->supervised && out->sup_reason != SUP_REASON_OK) printf("  (%s)\n", sup_reason_name(out->sup_reason));
         fflush(stdout);
     }
     if (o->png && f->frame % (uint32_t)o->png_every == 0) {
@@ -348,10 +348,10 @@ static void print_eval(const char *title, const lrv_rp_totals_t *t)
                100.0 * lrv_sup_eval_ratio(e->lab.band_px[b], e->gt_band_px[b]), eq);
     }
     printf("  by painted class (super-ground, ground, footline, obstacle, super-obstacle):\n    classifier   ");
-    for (int c = 1; c <= SUP_CLASSES; c++)
+    for (int c = 0; c < LRV_CLASSES; c++)
         printf(" %6.2f%% of %-9lld", 100.0 * lrv_rp_class_error(&e->cls, c), (long long)e->cls.class_px[c]);
     printf("\n    stereo labels");
-    for (int c = 1; c <= SUP_CLASSES; c++)
+    for (int c = 0; c < LRV_CLASSES; c++)
         printf(" %6.2f%% of %-9lld", 100.0 * lrv_rp_class_error(&e->lab, c), (long long)e->lab.class_px[c]);
     printf("\n");
 }
@@ -429,11 +429,11 @@ static void band_obj(FILE *f, const char *ind, const char *key, const lrv_rp_err
 static void class_obj(FILE *f, const char *ind, const char *key, const lrv_rp_err_t *e, int pixels)
 {
     fprintf(f, "%s\"%s\": {", ind, key);
-    for (int c = 1; c <= SUP_CLASSES; c++) {
-        fprintf(f, "\"%s\": ", sup_class_name(c));
+    for (int c = 0; c < LRV_CLASSES; c++) {
+        fprintf(f, "\"%s\": ", lrv_class_name(c));
         if (pixels) fprintf(f, "%lld", (long long)e->class_px[c]);
         else fprintf(f, "%.6f", lrv_rp_class_error(e, c));
-        fprintf(f, "%s", c < SUP_CLASSES ? ", " : "");
+        fprintf(f, "%s", c + 1 < LRV_CLASSES ? ", " : "");
     }
     fprintf(f, "},\n");
 }

@@ -215,7 +215,9 @@ static int g_ntimes;
 /* One eye's frame through one configuration; labels into g_lab/g_win. */
 static int run_one(sup_state_t *s, int eye, sup_out_t *out, int *n_win)
 {
-    const sup_in_t in = { g_left[eye], g_right[eye], W, H };
+    static uint32_t seq[2];
+    const sup_in_t in = { .stamp = { 0, seq[eye]++, 0 }, .width = W, .height = H,
+                          .left_rgb = g_left[eye], .right_rgb = g_right[eye] };
     lrv_status_t st = sup_step(s, &in, out);
     *n_win = 0;
     if (st != LRV_OK) {
@@ -254,8 +256,11 @@ static int process(const opts_t *o, int eye, uint32_t frame, const lrv_gt_frame_
     if (run_one(&g_sup[eye][0], eye, &out, &n_win)) return -1;
     const double ms = now_ms() - t0;
     if (g_ntimes < MAX_TIMES) g_times[g_ntimes++] = ms;
-    int counts[SUP_CLASSES + 1] = { 0 };
-    for (int i = 0; i < n_win; i++) counts[g_lab[i].cls]++;
+    int counts[LRV_CLASSES] = { 0 }, none = 0;
+    for (int i = 0; i < n_win; i++) {
+        if (lrv_class_valid(g_lab[i].cls)) counts[g_lab[i].cls]++;
+        else none++;
+    }
     lrv_sup_eval_t one;
     memset(&one, 0, sizeof one);
     if (gt) {
@@ -267,13 +272,13 @@ static int process(const opts_t *o, int eye, uint32_t frame, const lrv_gt_frame_
     }
     if (!o->quiet) {
         printf("%-5s frame %4u  %s%s  points %d  ground %d  obstacle %d  filtered %d  unfaced %d  foot cells %d  %.1f ms\n",
-               eye_name[eye], frame, out.supervised ? "supervised" : "NOT SUPERVISED: ", out.reason,
+               eye_name[eye], frame, out.supervised ? "supervised" : "NOT SUPERVISED: ", sup_reason_name(out.reason),
                (int)out.n_points, (int)out.n_ground, (int)out.n_obstacle, (int)out.n_filtered, (int)out.n_unfaced,
                (int)out.n_foot_cells, ms);
         print_planes(&out);
         if (out.supervised)
             printf("  windows %d: super-ground %d ground %d footline %d obstacle %d super-obstacle %d none %d\n",
-                   n_win, counts[1], counts[2], counts[3], counts[4], counts[5], counts[0]);
+                   n_win, counts[0], counts[1], counts[2], counts[3], counts[4], none);
         if (gt && out.supervised)
             printf("  vs ground truth (%.0f m): plane error %.3f m, false obstacles %.2f%%, missed obstacles %.2f%% "
                    "of %lld, label error %.2f%% of %lld px\n",
@@ -285,10 +290,15 @@ static int process(const opts_t *o, int eye, uint32_t frame, const lrv_gt_frame_
     if (o->png) {
         char cap[128], path[4096];
         put_tile(g_left[eye], 0, 0, "input");
-        lrv_sup_vis_disparity(sup_disparity(&g_sup[eye][0]), W * H, g_sup[eye][0].cfg.stereo.num_disp, g_tile);
+        static int16_t disp[W * H];
+        static uint8_t flags[W * H], plane_px[W * H];
+        if (sup_disparity_copy(&g_sup[eye][0], disp, W * H) != LRV_OK ||
+            sup_flags_copy(&g_sup[eye][0], flags, W * H) != LRV_OK ||
+            sup_plane_of_pixel_copy(&g_sup[eye][0], plane_px, W * H) != LRV_OK)
+            return -1;
+        lrv_sup_vis_disparity(disp, W * H, g_sup[eye][0].cfg.stereo.num_disp, g_tile);
         put_tile(g_tile, 1, 0, "disparity (SAD, LR-checked)");
-        lrv_sup_vis_points(sup_flags(&g_sup[eye][0]), sup_plane_of_pixel(&g_sup[eye][0]), g_left[eye], W * H,
-                           g_tile);
+        lrv_sup_vis_points(flags, plane_px, g_left[eye], W * H, g_tile);
         snprintf(cap, sizeof cap, "%d planes (blue, cyan, yellow), obstacles red, filtered white, footlines magenta",
                  out.planes.n_planes);
         put_tile(g_tile, 0, 1, out.supervised ? cap : "not supervised");
@@ -340,13 +350,13 @@ static void summary(FILE *f, const char *name, const lrv_sup_eval_t *e, int json
                 lrv_sup_eval_ratio(e->label_px_wrong, e->label_px), (long long)e->label_px,
                 lrv_sup_eval_ratio(e->windows_wrong, e->windows_labelled), (long long)e->windows,
                 (long long)e->windows_labelled, (long long)e->gt_px, lrv_sup_eval_ratio(e->label_px, e->gt_px),
-                (long long)e->class_windows[1], (long long)e->class_windows[2], (long long)e->class_windows[3],
-                (long long)e->class_windows[4], (long long)e->class_windows[5],
+                (long long)e->class_windows[0], (long long)e->class_windows[1], (long long)e->class_windows[2],
+                (long long)e->class_windows[3], (long long)e->class_windows[4],
+                lrv_sup_eval_ratio(e->class_px_wrong[0], e->class_px[0]),
                 lrv_sup_eval_ratio(e->class_px_wrong[1], e->class_px[1]),
                 lrv_sup_eval_ratio(e->class_px_wrong[2], e->class_px[2]),
                 lrv_sup_eval_ratio(e->class_px_wrong[3], e->class_px[3]),
-                lrv_sup_eval_ratio(e->class_px_wrong[4], e->class_px[4]),
-                lrv_sup_eval_ratio(e->class_px_wrong[5], e->class_px[5]), last ? "" : ",");
+                lrv_sup_eval_ratio(e->class_px_wrong[4], e->class_px[4]), last ? "" : ",");
         return;
     }
     fprintf(f, "%s: %lld frames, %lld supervised\n", name, (long long)e->frames, (long long)e->frames_supervised);
@@ -367,11 +377,11 @@ static void summary(FILE *f, const char *name, const lrv_sup_eval_t *e, int json
             (long long)e->windows);
     fprintf(f, "  pixel error by class: super-ground %.2f%%, ground %.2f%%, footline %.2f%%, obstacle %.2f%%, "
                "super-obstacle %.2f%%\n",
+            100.0 * lrv_sup_eval_ratio(e->class_px_wrong[0], e->class_px[0]),
             100.0 * lrv_sup_eval_ratio(e->class_px_wrong[1], e->class_px[1]),
             100.0 * lrv_sup_eval_ratio(e->class_px_wrong[2], e->class_px[2]),
             100.0 * lrv_sup_eval_ratio(e->class_px_wrong[3], e->class_px[3]),
-            100.0 * lrv_sup_eval_ratio(e->class_px_wrong[4], e->class_px[4]),
-            100.0 * lrv_sup_eval_ratio(e->class_px_wrong[5], e->class_px[5]));
+            100.0 * lrv_sup_eval_ratio(e->class_px_wrong[4], e->class_px[4]));
 }
 
 int main(int argc, char **argv)
