@@ -46,6 +46,17 @@ DEFS     := -DLRV_FLIGHT -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
 # #include of a platform/ or tests/ header from it does not compile.
 INCS_FLIGHT := -Ikernels -Isrc -Iweights
 INCS     := $(INCS_FLIGHT) -Iplatform -Itests
+# Flight functions keep at most 4 KiB of stack each (scratch goes through
+# the caller's buffers, README "Adding a kernel"): a larger frame is a
+# compile error.  This bounds each frame, not a whole call chain (the
+# deepest chains, sl_step down to a kernel, are a handful of frames).
+# (Not under the sanitizers, whose redzones grow every frame.)
+STACK_BOUND := 4096
+ifeq ($(T),asan)
+  FLIGHT_WARN :=
+else
+  FLIGHT_WARN := -Wstack-usage=$(STACK_BOUND)
+endif
 OPT      := -O2 -g -ffp-contract=off $(ARCH)
 ifeq ($(T),asan)
   OPT    := -O1 -g -ffp-contract=off -fno-omit-frame-pointer
@@ -157,7 +168,10 @@ LRV_DATA ?= $(firstword $(wildcard ../shared/data /work/shared/data))
 export LRV_DATA
 # Builds this configuration's tests and runs them all.
 check-tests: $(TESTS) $(FLIGHT_LIB) $(OUT)/obj/tests/heap_symbol_probe.o
-	@NM=$(NM) PROBE_OBJ=$(OUT)/obj/tests/heap_symbol_probe.o scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
+	@NM=$(NM) PROBE_OBJ=$(OUT)/obj/tests/heap_symbol_probe.o \
+	    INCLUDE_PROBE_FLIGHT="$(CC) $(filter-out -MMD -MP,$(CFLAGS_BASE)) $(INCS_FLIGHT) -fsyntax-only tests/flight_include_probe.c" \
+	    INCLUDE_PROBE_HOST="$(CC) $(filter-out -MMD -MP,$(CFLAGS)) -fsyntax-only tests/flight_include_probe.c" \
+	    scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
 	    $(call obj,$(FLIGHT_SRC))
 
 asan: deps
@@ -271,13 +285,13 @@ $(OUT)/obj/%.o: %.c
 # Flight objects: the flight-only include path.
 $(OUT)/obj/kernels/%.o: kernels/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
+	$(CC) $(CFLAGS_BASE) $(FLIGHT_WARN) $(INCS_FLIGHT) -c $< -o $@
 $(OUT)/obj/src/%.o: src/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
+	$(CC) $(CFLAGS_BASE) $(FLIGHT_WARN) $(INCS_FLIGHT) -c $< -o $@
 $(OUT)/obj/weights/%.o: weights/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(INCS_FLIGHT) -c $< -o $@
+	$(CC) $(CFLAGS_BASE) $(FLIGHT_WARN) $(INCS_FLIGHT) -c $< -o $@
 
 $(OUT)/obj/%.o: %.cpp
 	@mkdir -p $(@D)

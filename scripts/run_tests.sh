@@ -70,6 +70,20 @@ if (( sym_pass + sym_fail > 0 )); then
 fi
 total_pass=$((total_pass + sym_pass)); total_fail=$((total_fail + sym_fail))
 
+# Flight code compiles with kernels/, src/ and weights/ on its include path
+# only: a flight file that includes a platform/ header must not compile,
+# while the same file compiles with host code's path (Makefile INCS_FLIGHT).
+if [[ -n "${INCLUDE_PROBE_FLIGHT:-}" && -n "${INCLUDE_PROBE_HOST:-}" ]]; then
+  inc_pass=0; inc_fail=0
+  if $INCLUDE_PROBE_FLIGHT >/dev/null 2>&1; then
+    inc_fail=$((inc_fail + 1)); echo "    flight include path: a flight file could include platform/log/lrv_log.h"
+  else inc_pass=$((inc_pass + 1)); fi
+  if $INCLUDE_PROBE_HOST >/dev/null 2>&1; then inc_pass=$((inc_pass + 1))
+  else inc_fail=$((inc_fail + 1)); echo "    flight include path: the probe does not compile even with the host path"; fi
+  printf '[%s] %-28s %4d passed, %d failed\n' "$cfg" "flight-include-path" "$inc_pass" "$inc_fail"
+  total_pass=$((total_pass + inc_pass)); total_fail=$((total_fail + inc_fail))
+fi
+
 mkdir -p build
 echo "$cfg $total_pass $total_fail" > "build/test-summary-$cfg.txt"
 (( total_skip > 0 )) && echo "$cfg: $total_skip skipped (see the suites above)"

@@ -414,7 +414,7 @@ static void plane_domains(sup_state_t *s)
  * plane or the moments filter made ground, but that is not within
  * ground_thresh of plane 0, goes back to obstacle: what rises behind a face
  * is the obstacle's top, not a facet of the ground. */
-#define FACE_HIST 512   /* >= image height: the window deque never overflows */
+_Static_assert(SUP_FACE_HIST >= SUP_MAX_H, "the face deque holds a whole image column");
 static void obstacle_faces(sup_state_t *s, sup_out_t *out)
 {
     const int w = s->cfg.cam.width, h = s->cfg.cam.height, rows = s->cfg.face_rows;
@@ -423,7 +423,7 @@ static void obstacle_faces(sup_state_t *s, sup_out_t *out)
     for (int x = 0; x < w; x++) {
         /* deque of the points of the last `rows` rows with increasing height
          * (each the lowest since it was seen): the candidate bases of a face */
-        int32_t qz[FACE_HIST], qr[FACE_HIST], qv[FACE_HIST];
+        int32_t *qz = s->face_qz, *qr = s->face_qr, *qv = s->face_qv;   /* scratch of the state */
         int q0 = 0, q1 = 0, blocked = 0, face_v = -1;
         for (int v = h - 1; v >= 0 && !blocked; v--) {
             const int32_t i = s->pt_of_px[v * w + x];

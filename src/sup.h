@@ -59,6 +59,7 @@
 #define SUP_FOOT_CELL_MAX 8
 #define SUP_MAX_WINDOWS 2048
 #define SUP_BANDS 7
+#define SUP_FACE_HIST 512   /* obstacle-face deque per image column, >= SUP_MAX_H */
 
 /* Classes: lrv_class.h (0..4, LRV_CLASS_NONE = no label). */
 
@@ -214,6 +215,7 @@ typedef struct {
     int32_t t_mm[3];
     int64_t fx_q15_8, fy_q15_8, cx_q15_8, cy_q15_8;
     sup_taps_cache_t taps;
+    int32_t face_qz[SUP_FACE_HIST], face_qr[SUP_FACE_HIST], face_qv[SUP_FACE_HIST];   /* obstacle_faces scratch */
     uint8_t stereo_scratch[K_SAD_STEREO_U8_BUFFER_SIZE(SUP_MAX_W, SUP_MAX_H, SUP_MAX_DISP, SUP_MAX_BLOCK)];
     k_ctx_t stereo_ctx;                     /* over stereo_scratch, path chosen in sup_init */
 } sup_state_t;

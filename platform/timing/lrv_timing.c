@@ -114,11 +114,17 @@ lrv_status_t lrv_timing_measure(const lrv_timing_entry_t *e, lrv_timing_stats_t 
         st = e->step(ctx);
         samples[i] = lrv_timing_now_ns() - t0;
     }
+    lrv_telemetry_t tel;
+    const int has_tel = st == LRV_OK && e->telemetry && e->telemetry(ctx, &tel) == LRV_OK;
     e->teardown(ctx);
     if (st != LRV_OK)
         return st;
     if (failed_in) *failed_in = NULL;
     lrv_timing_stats(samples, e->runs, out);
+    if (has_tel) {
+        out->has_telemetry = 1;
+        out->telemetry = tel;
+    }
     return LRV_OK;
 }
 

@@ -57,6 +57,9 @@ typedef struct {
     lrv_status_t (*setup)(void **ctx);
     lrv_status_t (*step)(void *ctx);
     void (*teardown)(void *ctx);
+    /* Module entries: the module's own telemetry after the timed steps (its
+     * x_telemetry copy), for the report; NULL for a kernel. */
+    lrv_status_t (*telemetry)(void *ctx, lrv_telemetry_t *out);
 } lrv_timing_entry_t;
 
 /* The registry (lrv_timing_registry.c) and its length. */
@@ -71,6 +74,8 @@ extern const lrv_timing_entry_t lrv_timing_selftest[2];
 typedef struct {
     uint32_t runs;
     double median_ms, p99_ms, max_ms;
+    int has_telemetry;                /* the entry's module reported its telemetry */
+    lrv_telemetry_t telemetry;        /* ... over warm-up and timed steps */
 } lrv_timing_stats_t;
 
 /* Entry called name in the registry or the self-check table, or NULL. */

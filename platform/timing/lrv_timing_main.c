@@ -174,6 +174,27 @@ static void write_ir_cell(FILE *f, const row_t *r, const char *valgrind_note)
     }
 }
 
+/* The modules' own telemetry (lrv_telemetry.h) over each module entry's
+ * warm-up and timed steps: what the flight code records of itself. */
+static void write_telemetry(FILE *f, const row_t *rows, size_t n)
+{
+    size_t k, shown = 0;
+    for (k = 0; k < n; k++) shown += rows[k].st == LRV_OK && rows[k].s.has_telemetry;
+    if (!shown) return;
+    fprintf(f, "\nModule telemetry: each module's own lrv_telemetry_t after the entry's warm-up and timed "
+               "steps, timed by its cfg clock (CLOCK_MONOTONIC) around its step, against the period it was "
+               "given.\n\n");
+    fprintf(f, "| entry | module steps | last ms | worst ms | period ms | overruns | failed assertions |\n");
+    fprintf(f, "|---|---:|---:|---:|---:|---:|---:|\n");
+    for (k = 0; k < n; k++) {
+        const lrv_telemetry_t *tl = &rows[k].s.telemetry;
+        if (rows[k].st != LRV_OK || !rows[k].s.has_telemetry) continue;
+        fprintf(f, "| `%s` | %u | %.3f | %.3f | %.0f | %u | %u |\n", rows[k].e->name, tl->steps,
+                (double)tl->last_ns * 1e-6, (double)tl->worst_ns * 1e-6, (double)tl->period_ns * 1e-6, tl->overruns,
+                tl->assert_failures);
+    }
+}
+
 static int write_report(const char *path, const row_t *rows, size_t n, const selftest_t *t,
                         const char *valgrind_note)
 {
@@ -223,6 +244,7 @@ static int write_report(const char *path, const row_t *rows, size_t n, const sel
                 (unsigned long long)t->ir_n, (unsigned long long)t->ir_2n, t->ratio);
     else
         fprintf(f, "Callgrind self-check: FAILED: %s.  The Ir column cannot be trusted.\n", t->why);
+    write_telemetry(f, rows, n);
     if (fclose(f) != 0) {
         fprintf(stderr, "lrv-timing: error writing %s\n", path);
         return 0;

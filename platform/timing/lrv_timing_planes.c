@@ -2,6 +2,7 @@
  * of a three-facet terrain; see lrv_timing_planes.h for the fixture. */
 #include "timing/lrv_timing_planes.h"
 #include "timing/lrv_timing_fixture.h"
+#include "timing/lrv_timing.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -103,6 +104,7 @@ typedef struct {
 lrv_status_t lrv_tm_gp_fit_setup(void **ctx)
 {
     gp_cfg_t cfg = GP_CFG_DEFAULT;
+    cfg.clock = lrv_clock_monotonic();        /* the module times its own steps too */
     gp_ctx_t *c;
     lrv_status_t st;
     if (!ctx)
@@ -237,4 +239,12 @@ lrv_status_t lrv_tm_plane_dist_step(void *ctx)
 void lrv_tm_plane_dist_teardown(void *ctx)
 {
     free(ctx);
+}
+
+lrv_status_t lrv_tm_gp_fit_telemetry(void *ctx, lrv_telemetry_t *out)
+{
+    const gp_ctx_t *c = ctx;
+    if (!c || !out) return LRV_ERR_ARG;
+    *out = c->gp.tel;
+    return LRV_OK;
 }

@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "lrv_status.h"
+#include "lrv_telemetry.h"
 
 /* Fills xyz_mm (room for max_points interleaved points) with the fixture
  * cloud; returns the number of points (at most max_points). */
@@ -27,6 +28,7 @@ int lrv_tm_planes_scene(int16_t *xyz_mm, int max_points);
 lrv_status_t lrv_tm_gp_fit_setup(void **ctx);
 lrv_status_t lrv_tm_gp_fit_step(void *ctx);
 void lrv_tm_gp_fit_teardown(void *ctx);
+lrv_status_t lrv_tm_gp_fit_telemetry(void *ctx, lrv_telemetry_t *out);
 
 /* k_hough_vote_s16 of 1024 fixture points into a cleared tensor (the clear
  * is part of the step, as in gp_fit). */

@@ -58,7 +58,7 @@ static void st_teardown(void *ctx)
 
 const lrv_timing_entry_t lrv_timing_selftest[2] = {
     { "selftest_crc_64k",  LRV_LOOP_FAST, 20, "CRC of 64 KiB (harness check)",
-      st_setup, st_step_n,  st_teardown },
+      st_setup, st_step_n,  st_teardown, NULL },
     { "selftest_crc_128k", LRV_LOOP_FAST, 20, "CRC of 128 KiB (harness check)",
-      st_setup, st_step_2n, st_teardown },
+      st_setup, st_step_2n, st_teardown, NULL },
 };

@@ -191,3 +191,13 @@ void lrv_tm_slowloop_teardown(void *ctx)
 {
     free(ctx);
 }
+
+lrv_status_t lrv_tm_slowloop_telemetry(void *ctx, lrv_telemetry_t *out)
+{
+    const sl_tm_ctx_t *c = ctx;
+    sl_telemetry_t t;
+    if (!c || !out) return LRV_ERR_ARG;
+    const lrv_status_t st = sl_telemetry(&c->s, &t);
+    if (st == LRV_OK) *out = t.sl;
+    return st;
+}

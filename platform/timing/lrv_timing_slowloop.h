@@ -41,6 +41,7 @@
 #define LRV_TIMING_SLOWLOOP_H
 
 #include "lrv_status.h"
+#include "lrv_telemetry.h"
 
 #define LRV_TM_SL_SAMPLES 5000        /* samples of each frame's epoch at full buffers */
 
@@ -55,5 +56,7 @@ lrv_status_t lrv_tm_slowloop_labels_step(void *ctx);
 lrv_status_t lrv_tm_slowloop_train_step(void *ctx);
 lrv_status_t lrv_tm_slowloop_classify_step(void *ctx);
 void lrv_tm_slowloop_teardown(void *ctx);
+/* The slow loop's own telemetry (sl_telemetry's sl record). */
+lrv_status_t lrv_tm_slowloop_telemetry(void *ctx, lrv_telemetry_t *out);
 
 #endif

@@ -5,6 +5,7 @@
  *  - labels: the default window grid and the labels of all its windows.
  * The frame is rendered once in setup (OSMesa), outside the timed step. */
 #include "timing/lrv_timing_sup.h"
+#include "timing/lrv_timing.h"
 #include "timing/lrv_timing_fixture.h"
 
 #include <stdlib.h>
@@ -30,6 +31,7 @@ lrv_status_t lrv_tm_sup_setup(void **ctx)
     lrv_status_t st = lrv_fixture_sim_frame(c->left, c->right, &calib);
     sup_cfg_t cfg;
     sup_cfg_default(&cfg);
+    cfg.clock = lrv_clock_monotonic();        /* the module times its own steps too */
     lrv_rig_cam(&calib, &cfg.cam);
     if (st == LRV_OK) st = sup_init(&c->sup, &cfg);
     if (st == LRV_OK) st = lrv_tm_sup_step(c);
@@ -62,4 +64,12 @@ lrv_status_t lrv_tm_sup_labels_step(void *ctx)
 void lrv_tm_sup_teardown(void *ctx)
 {
     free(ctx);
+}
+
+lrv_status_t lrv_tm_sup_telemetry(void *ctx, lrv_telemetry_t *out)
+{
+    const sup_ctx_t *c = ctx;
+    lrv_telemetry_t gp;
+    if (!c || !out) return LRV_ERR_ARG;
+    return sup_telemetry(&c->sup, out, &gp);
 }

@@ -362,6 +362,59 @@ static void never_or(char *buf, size_t n, int k)
     else snprintf(buf, n, "%d", k);
 }
 
+/* ---- module telemetry ----------------------------------------------------- */
+
+static const char *const k_tel_name[4] = { "sl", "sup", "gp", "pyr" };
+
+/* Eye e's four telemetry records (slow loop, supervisor, plane fit,
+ * pyramid); 0, or -1 when the eye did not run. */
+static int eye_telemetry(int e, lrv_telemetry_t t[4])
+{
+    sl_telemetry_t st;
+    if (!g_run.eye_ready[e] || sl_telemetry(&g_run.sl[e], &st) != LRV_OK) return -1;
+    t[0] = st.sl;
+    t[1] = st.sup;
+    t[2] = st.gp;
+    t[3] = st.pyr;
+    return 0;
+}
+
+static void print_telemetry(void)
+{
+    for (int e = 0; e < 2; e++) {
+        lrv_telemetry_t t[4];
+        if (eye_telemetry(e, t)) continue;
+        printf("telemetry, %s eye (steps, worst ms, overruns of the period, failed assertions):", eye_name(e));
+        for (int k = 0; k < 4; k++)
+            printf("%s %s %u, %.1f ms, %u over %.0f ms, %u", k ? ";" : "", k_tel_name[k], t[k].steps,
+                   (double)t[k].worst_ns * 1e-6, t[k].overruns, (double)t[k].period_ns * 1e-6, t[k].assert_failures);
+        printf("\n");
+        for (int k = 0; k < 4; k++)
+            if (t[k].assert_failures)
+                printf("  %s: last failed assertion at %s:%u\n", k_tel_name[k], t[k].last_assert_file,
+                       t[k].last_assert_line);
+    }
+}
+
+static void json_telemetry(FILE *f)
+{
+    fprintf(f, "  \"telemetry\": {");
+    int first = 1;
+    for (int e = 0; e < 2; e++) {
+        lrv_telemetry_t t[4];
+        if (eye_telemetry(e, t)) continue;
+        fprintf(f, "%s\"%s\": {", first ? "" : ", ", eye_name(e));
+        first = 0;
+        for (int k = 0; k < 4; k++)
+            fprintf(f, "%s\"%s\": {\"steps\": %u, \"worst_ms\": %.3f, \"last_ms\": %.3f, \"period_ms\": %.1f, "
+                       "\"overruns\": %u, \"assert_failures\": %u}",
+                    k ? ", " : "", k_tel_name[k], t[k].steps, (double)t[k].worst_ns * 1e-6, (double)t[k].last_ns * 1e-6,
+                    (double)t[k].period_ns * 1e-6, t[k].overruns, t[k].assert_failures);
+        fprintf(f, "}");
+    }
+    fprintf(f, "},\n");
+}
+
 static void print_summary(const opts_t *o, double median)
 {
     char title[4200];
@@ -396,6 +449,7 @@ static void print_summary(const opts_t *o, double median)
     }
     printf("slow loop: median %.1f ms per frame over %d frame-eyes (one thread, stereo included)\n", median,
            g_run.n_times);
+    print_telemetry();
     if (g_run.series_dropped) printf("(per-frame series full: %d frames left out of it)\n", g_run.series_dropped);
     if (o->png) printf("pictures: %s/\n", o->png);
 }
@@ -569,8 +623,9 @@ static int write_json(const opts_t *o, double median)
         json_count(f, a.to_own_sustained);
         fprintf(f, "}");
     }
-    fprintf(f, "%s],\n  \"series_dropped\": %d,\n  \"ms_per_frame_median\": %.3f\n}\n", g_run.n_logs > 1 ? "\n  " : "",
-            g_run.series_dropped, median);
+    fprintf(f, "%s],\n", g_run.n_logs > 1 ? "\n  " : "");
+    json_telemetry(f);
+    fprintf(f, "  \"series_dropped\": %d,\n  \"ms_per_frame_median\": %.3f\n}\n", g_run.series_dropped, median);
     if (fclose(f) != 0) {
         fprintf(stderr, PROG ": cannot write %s\n", o->json);
         return -1;
