@@ -193,7 +193,7 @@ away from zero; biases are checked against K_CONVFEAT_BIAS_MAX.
 
 Features.  Three computations of the 100 features, compared:
   float model    the trained float weights, float64, no quantisation (what
-                 k_convfeat_ref computes: the ref weights in
+                 k_convfeat_s16_ref computes: the ref weights in
                  tests/golden_conv_sup.h)
   integer model  this script's exact model of k_convfeat_s16: int32
                  accumulators (exact in float64), max pooling on the
@@ -748,7 +748,7 @@ def int_model(yuv_q10, q, tab, chunk=4096):
 
 @torch.no_grad()
 def float_model(yuv_q10, ref, tab, chunk=4096):
-    """k_convfeat_ref with the float weights, in float64 -> (N, 100) float64."""
+    """k_convfeat_s16_ref with the float weights, in float64 -> (N, 100) float64."""
     w1 = torch.from_numpy(ref["w1"].astype(np.float64))[:, None]
     b1 = torch.from_numpy(ref["b1"].astype(np.float64))
     w2 = dense_w2(ref["w2"].astype(np.float64), tab)
@@ -819,7 +819,7 @@ def outputs(q, ref, w_q23, b_q23, run, golden, method="sup"):
     sym, w0sym = "lrv_" + cv, "lrv_" + w0n
     ban = lambda fn, what: tw.banner(fn, what, run, GENERATOR)   # noqa: E731
     what = ["Convolutional feature extractor weights (kernels/k_convfeat_s16.h): the",
-            "params of k_convfeat_s16(&%s, ...).  %s" % (sym, TRAINED_AS[method][0])] + TRAINED_AS[method][1:] + [
+            "weights argument of k_convfeat_s16(ctx, &%s, ...).  %s" % (sym, TRAINED_AS[method][0])] + TRAINED_AS[method][1:] + [
             "%s." % GENERATOR]
     files["weights/%s.h" % cv] = (
         ban("%s.h" % cv, what)
@@ -879,7 +879,7 @@ def outputs(q, ref, w_q23, b_q23, run, golden, method="sup"):
          " * two best W0 logits are within %g is passed over), as int16 Q5.10" % g["margin"],
          " * [3][12][25]; their features by k_convfeat_s16 with %s (this" % sym,
          " * script's integer model, equal to lrv-dataset --features-conv), Q1.14; their",
-         " * features by the float model (k_convfeat_ref with golden_conv_ref_weights, in",
+         " * features by the float model (k_convfeat_s16_ref with golden_conv_ref_weights, in",
          " * float64, rounded to float); the float weights themselves; the W0 logits",
          " * (sum w x + b with %s's Q8.23 values, float64) and their arg-max." % w0sym,
          " *",

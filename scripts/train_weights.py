@@ -47,7 +47,7 @@ exp) on every patch.  A float exp(-beta d2) of a few thousand patches is
 compared with them as a check (the kernel's bound is 0.63 LSB of Q1.14).
 
 W0 (k_logreg_s16.h: five logistic regressions, classes 0 super-ground,
-1 ground, 2 footline, 3 obstacle, 4 super-obstacle = sup_class_t - 1).
+1 ground, 2 footline, 3 obstacle, 4 super-obstacle: lrv_class.h's numbering).
 Labelled windows only.  Modified one-against-the-rest (seed 4.6): a window
 labelled L is a positive of regression L and a negative of every other one,
 except that super-ground and ground are not each other's negatives, nor
@@ -64,7 +64,7 @@ clamped to +-2^30 (+-128.0).  Training accuracy is measured with the stored
 the five regressions is the label.
 
 Output: weights/rbf_centres.c|h (lrv_rbf_centres[100][300] uint8,
-lrv_rbf_beta_q32[100] uint32: k_rbf_u8_init's arguments) and
+lrv_rbf_beta_uq0_32[100] uint32: k_rbf_model_init's arguments) and
 weights/w0_rbf.c|h (lrv_w0_rbf, a k_logreg_weights_t), `alignas(16) const`,
 each with a size symbol and a banner naming this script, the datasets (log
 names, counts) and the SHA-256 of the training configuration and data.
@@ -289,7 +289,7 @@ def write_outputs(outdir, C_u8, beta_q32, w_q23, b_q23, run):
     sha = run["sha256"]
     rb = "rbf_centres"
     what = ["RBF centres (k-means) and widths beta (Q0.32) for kernels/k_rbf_u8.h: pass",
-            "them to k_rbf_u8_init(lrv_rbf_centres, lrv_rbf_beta_q32, &model).  Patch",
+            "them to k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &model).  Patch",
             "layout and the Q5.10 -> u8 mapping: the docstring of %s." % GENERATOR]
     files[rb + ".h"] = (
         banner(rb + ".h", what, run)
@@ -297,19 +297,19 @@ def write_outputs(outdir, C_u8, beta_q32, w_q23, b_q23, run):
         + "#include <stddef.h>\n#include <stdint.h>\n\n#include \"k_rbf_u8.h\"\n\n"
         + "#define LRV_RBF_CENTRES_SHA256 \"%s\"\n\n" % sha
         + "extern const uint8_t lrv_rbf_centres[K_RBF_CENTRES][K_RBF_DIM];   /* window order, u8 */\n"
-        + "extern const uint32_t lrv_rbf_beta_q32[K_RBF_CENTRES];           /* Q0.32 */\n"
+        + "extern const uint32_t lrv_rbf_beta_uq0_32[K_RBF_CENTRES];           /* Q0.32 */\n"
         + "extern const size_t lrv_rbf_centres_size;                        /* bytes of lrv_rbf_centres */\n"
-        + "extern const size_t lrv_rbf_beta_q32_size;                       /* bytes of lrv_rbf_beta_q32 */\n\n"
+        + "extern const size_t lrv_rbf_beta_uq0_32_size;                       /* bytes of lrv_rbf_beta_uq0_32 */\n\n"
         + "#endif\n")
     body = [banner(rb + ".c", what, run),
             "#include \"rbf_centres.h\"\n\n#include <stdalign.h>\n\n",
             "alignas(16) const uint8_t lrv_rbf_centres[K_RBF_CENTRES][K_RBF_DIM] = {\n"]
     for j in range(K):
         body.append("    { /* centre %d */\n" % j + c_array(C_u8[j], 20, "        ") + "\n    },\n")
-    body.append("};\n\nalignas(16) const uint32_t lrv_rbf_beta_q32[K_RBF_CENTRES] = {\n")
+    body.append("};\n\nalignas(16) const uint32_t lrv_rbf_beta_uq0_32[K_RBF_CENTRES] = {\n")
     body.append(c_array(beta_q32, 8, fmt="%du") + "\n};\n\n")
     body.append("const size_t lrv_rbf_centres_size = sizeof lrv_rbf_centres;\n")
-    body.append("const size_t lrv_rbf_beta_q32_size = sizeof lrv_rbf_beta_q32;\n")
+    body.append("const size_t lrv_rbf_beta_uq0_32_size = sizeof lrv_rbf_beta_uq0_32;\n")
     files[rb + ".c"] = "".join(body)
 
     wn = "w0_rbf"

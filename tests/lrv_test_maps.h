@@ -17,6 +17,19 @@ static inline uint32_t lrv_test_hash32(uint32_t x)
     return x;
 }
 
+#define LRV_TEST_FNV_INIT 2166136261u
+
+/* FNV-1a of n bytes, continuing from h (LRV_TEST_FNV_INIT to start). */
+static inline uint32_t lrv_test_fnv1a(uint32_t h, const void *data, size_t n)
+{
+    const uint8_t *p = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 16777619u;
+    }
+    return h;
+}
+
 /* FNV-1a over the little-endian bytes of n int16 values. */
 static inline uint32_t lrv_test_fnv1a_s16(const int16_t *v, size_t n)
 {
@@ -29,7 +42,7 @@ static inline uint32_t lrv_test_fnv1a_s16(const int16_t *v, size_t n)
     return hsh;
 }
 
-/* A disparity-like map (Q12.4): 12x12 tiles of a hashed level (0..1023) plus
+/* A disparity-like map (Q11.4): 12x12 tiles of a hashed level (0..1023) plus
  * a horizontal ramp and 0..5 noise, 12 % invalid (-16), 6 % hashed outliers
  * and 3x2 outlier patches: blobs of every size from 1 px up. */
 static inline void lrv_test_speckle_map(int16_t *d, int w, int h, uint32_t seed)

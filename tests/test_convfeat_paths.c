@@ -20,6 +20,7 @@
 
 #include "k_convfeat_s16.h"
 #include "lrv_kernel.h"
+#include "lrv_test_paths.h"
 
 #define NF K_CONVFEAT_FEATURES
 #define NK K_CONVFEAT_KERNELS2
@@ -41,11 +42,7 @@ static int g_npaths;
 static uint32_t rng;
 static uint32_t rnd32(void)
 {
-    uint32_t x = rng;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return rng = x;
+    return lrv_test_xorshift32(&rng);
 }
 
 static int32_t rnd_int(int32_t lo, int32_t hi)
@@ -72,21 +69,15 @@ static void random_weights(k_convfeat_weights_t *w, int lo, int hi, int32_t bias
 /* The paths this kernel must have on this architecture. */
 static int expected(lrv_path_t p)
 {
-#if LRV_BUILD_X86
-    return p == LRV_PATH_SSE2 || p == LRV_PATH_AVX2;
-#elif LRV_BUILD_NEON
-    return p == LRV_PATH_NEON;
-#else
-    (void)p;
-    return 0;
-#endif
+    return lrv_test_path_expected(LRV_PATH_BIT(LRV_PATH_SSE2) | LRV_PATH_BIT(LRV_PATH_AVX2),
+                                  LRV_PATH_BIT(LRV_PATH_NEON), p);
 }
 
 /* ctx on path p (offered here). */
 static k_ctx_t ctx_on(lrv_path_t p)
 {
-    k_ctx_t c = g_ctx;
-    assert_int_equal(k_ctx_set_path(&c, p), LRV_OK);
+    k_ctx_t c;
+    assert_true(lrv_test_ctx_on(&g_ctx, p, &c));
     return c;
 }
 

@@ -20,28 +20,19 @@
 #include "k_gauss_sep_u8.h"
 #include "k_gauss_taps_u16.h"
 #include "lrv_heap_guard.h"
+#include "lrv_test_maps.h"
+#include "lrv_test_paths.h"
 
 #define ROWS(t) (sizeof(t) / sizeof((t)[0]))
 
-static uint32_t fnv1a(uint32_t h, const void *data, size_t n)
-{
-    const uint8_t *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-#define FNV_INIT 2166136261u
+/* FNV-1a (lrv_test_maps.h) */
+#define fnv1a lrv_test_fnv1a
+#define FNV_INIT LRV_TEST_FNV_INIT
 
 static uint32_t xs_state;
 static uint32_t xs(void)
 {
-    xs_state ^= xs_state << 13;
-    xs_state ^= xs_state >> 17;
-    xs_state ^= xs_state << 5;
-    return xs_state;
+    return lrv_test_xorshift32(&xs_state);
 }
 
 static int clampi(int v, int lo, int hi)

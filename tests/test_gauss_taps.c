@@ -25,20 +25,13 @@
 #include "k_gauss_taps_u16.h"
 #include "lrv_math.h"
 #include "lrv_heap_guard.h"
+#include "lrv_test_maps.h"
 
 #define ROWS(t) (sizeof(t) / sizeof((t)[0]))
 
-static uint32_t fnv1a(uint32_t h, const void *data, size_t n)
-{
-    const uint8_t *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-#define FNV_INIT 2166136261u
+/* FNV-1a (lrv_test_maps.h) */
+#define fnv1a lrv_test_fnv1a
+#define FNV_INIT LRV_TEST_FNV_INIT
 
 /* ---- exp ------------------------------------------------------------------ */
 

@@ -20,18 +20,12 @@
 #include "k_gauss_taps_u16.h"
 #include "k_gauss_window3_u8.h"
 #include "lrv_heap_guard.h"
+#include "lrv_test_maps.h"
+#include "lrv_test_paths.h"
 
-static uint32_t fnv1a(uint32_t h, const void *data, size_t n)
-{
-    const uint8_t *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-#define FNV_INIT 2166136261u
+/* FNV-1a (lrv_test_maps.h) */
+#define fnv1a lrv_test_fnv1a
+#define FNV_INIT LRV_TEST_FNV_INIT
 
 /* Little-endian bytes of a uint32, so the hash does not depend on the host. */
 static uint32_t fnv1a_u32(uint32_t h, uint32_t v)
@@ -43,10 +37,7 @@ static uint32_t fnv1a_u32(uint32_t h, uint32_t v)
 static uint32_t xs_state;
 static uint32_t xs(void)
 {
-    xs_state ^= xs_state << 13;
-    xs_state ^= xs_state >> 17;
-    xs_state ^= xs_state << 5;
-    return xs_state;
+    return lrv_test_xorshift32(&xs_state);
 }
 
 /* Integer model of k_gauss_window3_u8: the 2-D sum of products. */

@@ -664,7 +664,7 @@ static int on_frame(void *ctx, const lrv_rp_frame_t *f)
 
 static void run_init(int fixed_w0)
 {
-    assert_int_equal(k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf), LRV_OK);
+    assert_int_equal(k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &g_rbf), LRV_OK);
     const lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, fixed_w0, 3, -1, NULL, &g_rbf, &lrv_w0_rbf, 1, 0, 0, 0.0f };
     assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_OK);
 }

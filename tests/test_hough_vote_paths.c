@@ -26,6 +26,7 @@
 #include "k_hough_vote_s16.h"
 #include "lrv_heap_guard.h"
 #include "lrv_kernel.h"
+#include "lrv_test_paths.h"
 #include "lrv_simd.h"
 
 #define NPTS 2600
@@ -38,11 +39,7 @@ static _Alignas(K_HOUGH_VOTE_S16_BUFFER_ALIGN) uint8_t scratch[K_HOUGH_VOTE_S16_
 static uint32_t rng;
 static uint32_t rnd32(void)
 {
-    uint32_t x = rng;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return rng = x;
+    return lrv_test_xorshift32(&rng);
 }
 
 /* 1 if the kernel is expected to have path p in this build. */

@@ -20,6 +20,7 @@
 
 #include "k_logreg_s16.h"
 #include "lrv_kernel.h"
+#include "lrv_test_paths.h"
 
 #define NC K_LOGREG_CLASSES
 #define NF K_LOGREG_FEATURES
@@ -32,32 +33,21 @@ static int g_npaths;
 /* The paths these kernels must have on this architecture. */
 static int expected(lrv_path_t p)
 {
-#if LRV_BUILD_X86
-    return p == LRV_PATH_AVX2;
-#elif LRV_BUILD_NEON
-    return p == LRV_PATH_NEON;
-#else
-    (void)p;
-    return 0;
-#endif
+    return lrv_test_path_expected(LRV_PATH_BIT(LRV_PATH_AVX2), LRV_PATH_BIT(LRV_PATH_NEON), p);
 }
 
 /* ctx on path p (offered here). */
 static k_ctx_t ctx_on(lrv_path_t p)
 {
-    k_ctx_t c = g_ctx;
-    assert_int_equal(k_ctx_set_path(&c, p), LRV_OK);
+    k_ctx_t c;
+    assert_true(lrv_test_ctx_on(&g_ctx, p, &c));
     return c;
 }
 
 static uint32_t g_rng;
 static uint32_t rnd(void)
 {
-    uint32_t x = g_rng;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return g_rng = x;
+    return lrv_test_xorshift32(&g_rng);
 }
 
 static int32_t rnd_s32(void)

@@ -20,6 +20,7 @@
 #include "k_rbf_u8.h"
 #include "k_rbf_u8_internal.h"
 #include "lrv_kernel.h"
+#include "lrv_test_paths.h"
 
 #define W 300
 #define H 16
@@ -38,32 +39,21 @@ static const k_rbf_planes_t img = { py, pu, pv, W };
 /* The paths these kernels must have on this architecture. */
 static int expected(lrv_path_t p)
 {
-#if LRV_BUILD_X86
-    return p == LRV_PATH_AVX2;
-#elif LRV_BUILD_NEON
-    return p == LRV_PATH_NEON;
-#else
-    (void)p;
-    return 0;
-#endif
+    return lrv_test_path_expected(LRV_PATH_BIT(LRV_PATH_AVX2), LRV_PATH_BIT(LRV_PATH_NEON), p);
 }
 
 /* ctx on path p (offered here). */
 static k_ctx_t ctx_on(lrv_path_t p)
 {
-    k_ctx_t c = g_ctx;
-    assert_int_equal(k_ctx_set_path(&c, p), LRV_OK);
+    k_ctx_t c;
+    assert_true(lrv_test_ctx_on(&g_ctx, p, &c));
     return c;
 }
 
 static uint32_t rng;
 static uint32_t rnd32(void)
 {
-    uint32_t x = rng;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return rng = x;
+    return lrv_test_xorshift32(&rng);
 }
 
 /* Window (x0, y0) of the planes in centre order, as k_rbf_u8.h defines it. */

@@ -96,7 +96,7 @@ lrv_status_t lrv_bench_convfeat_setup(void **ctx)
     if (st == LRV_OK) {
         c->trained = lrv_fixture_conv_weights(&c->q, &c->w0);
         lrv_fixture_conv_weights_ref(&c->q, &c->f);
-        st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
+        st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &c->rbf);
     }
     if (st == LRV_OK) st = k_ctx_init(&c->kctx, c->scratch, sizeof c->scratch);
     if (st == LRV_OK) st = k_ctx_init(&c->ref_ctx, c->ref_scratch, sizeof c->ref_scratch);
@@ -105,7 +105,7 @@ lrv_status_t lrv_bench_convfeat_setup(void **ctx)
         return st;
     }
     memcpy(c->rbf_ref.centre, lrv_rbf_centres, sizeof c->rbf_ref.centre);
-    for (j = 0; j < K_RBF_CENTRES; j++) c->rbf_ref.beta[j] = ldexp((double)lrv_rbf_beta_q32[j], -32);
+    for (j = 0; j < K_RBF_CENTRES; j++) c->rbf_ref.beta[j] = ldexp((double)lrv_rbf_beta_uq0_32[j], -32);
     for (i = 0; i < PYR_ROW_H * c->w; i++) {
         const int n = PYR_ROW_H * c->w;
         c->y8[i] = pyr_u8_of_y_q5_10(c->yuv[i]);   /* the slow loop's RBF input mapping */

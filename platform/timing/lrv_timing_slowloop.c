@@ -87,7 +87,7 @@ static lrv_status_t setup(void **ctx, int features)
     cfg.clock = lrv_clock_monotonic();      /* the module's own telemetry times its steps too */
     cfg.ring_cap = SL_RING_CAP;
     if (features == SL_FEATURES_RBF) {
-        if (st == LRV_OK) st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &c->rbf);
+        if (st == LRV_OK) st = k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &c->rbf);
         cfg.rbf = &c->rbf;
         cfg.w0 = &lrv_w0_rbf;
     } else {

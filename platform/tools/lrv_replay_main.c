@@ -653,7 +653,7 @@ int main(int argc, char **argv)
     cfg.label_max_m = (float)o.label_max_m;
     cfg.w0 = ex->w0;
     if (ex->kind == SL_FEATURES_RBF) {
-        if (k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_q32, &g_rbf) != LRV_OK) {
+        if (k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &g_rbf) != LRV_OK) {
             fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
             return 1;
         }
