@@ -273,12 +273,37 @@ static int16_t clamp_s16(int32_t x)
 }
 
 /* Geometry of row k: corners, width, support; fills rm. */
+/* Corners A, B, C, D = E, F, F, E -+ half (sin, -cos) of a row of width
+ * pyramid pixels into row->corner and its affine map rm; LRV_ERR_RANGE for
+ * a corner farther than PYR_COORD_MAX from the image. */
+static lrv_status_t row_corners(const geom_t *g, const double E[2], const double F[2], double half, int width,
+                                pyr_row_t *row, rowmap_t *rm)
+{
+    const double ox = half * g->sin_t, oy = -half * g->cos_t;
+    const double c4[4][2] = { { E[0] + ox, E[1] + oy }, { F[0] + ox, F[1] + oy },
+                              { F[0] - ox, F[1] - oy }, { E[0] - ox, E[1] - oy } };
+    for (int i = 0; i < 4; i++) {
+        if (!(c4[i][0] >= -PYR_COORD_MAX && c4[i][0] <= g->W + PYR_COORD_MAX &&
+              c4[i][1] >= -PYR_COORD_MAX && c4[i][1] <= g->H + PYR_COORD_MAX))
+            return LRV_ERR_RANGE;
+        row->corner[i][0] = (float)c4[i][0];
+        row->corner[i][1] = (float)c4[i][1];
+    }
+    rm->A[0] = c4[0][0];
+    rm->A[1] = c4[0][1];
+    rm->ex[0] = (c4[1][0] - c4[0][0]) / width;
+    rm->ex[1] = (c4[1][1] - c4[0][1]) / width;
+    rm->ey[0] = (c4[3][0] - c4[0][0]) / PYR_ROW_H;
+    rm->ey[1] = (c4[3][1] - c4[0][1]) / PYR_ROW_H;
+    return LRV_OK;
+}
+
 static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_t *rm)
 {
     const double s = band_table[k].sub;
     const double half = 0.5 * PYR_ROW_H * s;
     double E[2], F[2], len, wk;
-    int width, i;
+    int width;
     double inv_z;
     memset(row, 0, sizeof *row);
     if (k < PYR_ROWS - 1) {
@@ -316,25 +341,8 @@ static lrv_status_t row_geometry(const geom_t *g, int k, pyr_row_t *row, rowmap_
         row->flags |= PYR_ROW_CROPPED;
     }
     if (width < 1) width = 1;
-    {
-        /* A, B, C, D = E, F, F, E -+ half (sin, -cos) */
-        const double ox = half * g->sin_t, oy = -half * g->cos_t;
-        const double c4[4][2] = { { E[0] + ox, E[1] + oy }, { F[0] + ox, F[1] + oy },
-                                  { F[0] - ox, F[1] - oy }, { E[0] - ox, E[1] - oy } };
-        for (i = 0; i < 4; i++) {
-            if (!(c4[i][0] >= -PYR_COORD_MAX && c4[i][0] <= g->W + PYR_COORD_MAX &&
-                  c4[i][1] >= -PYR_COORD_MAX && c4[i][1] <= g->H + PYR_COORD_MAX))
-                return LRV_ERR_RANGE;
-            row->corner[i][0] = (float)c4[i][0];
-            row->corner[i][1] = (float)c4[i][1];
-        }
-        rm->A[0] = c4[0][0];
-        rm->A[1] = c4[0][1];
-        rm->ex[0] = (c4[1][0] - c4[0][0]) / width;
-        rm->ex[1] = (c4[1][1] - c4[0][1]) / width;
-        rm->ey[0] = (c4[3][0] - c4[0][0]) / PYR_ROW_H;
-        rm->ey[1] = (c4[3][1] - c4[0][1]) / PYR_ROW_H;
-    }
+    const lrv_status_t st = row_corners(g, E, F, half, width, row, rm);
+    if (st != LRV_OK) return st;
     row->E[0] = (float)E[0];
     row->E[1] = (float)E[1];
     row->F[0] = (float)F[0];

@@ -331,20 +331,40 @@ static int32_t point_range_mm(const sup_state_t *s, int32_t i)
     return (int32_t)sqrt((double)(x * x + y * y));
 }
 
-/* Where each further plane applies: the 5th..95th percentile of the ground
- * range of its own points, widened by facet_margin_mm, but never nearer than
- * the range within which plane 0 holds facet_near_pct of its own points
- * (within ground_thresh of it); plane 0 applies everywhere.  Points whose
- * nearest plane does not apply at their range take the nearest plane that
- * does. */
-static void plane_domains(sup_state_t *s)
+/* The points of a further plane outside its range of ground distances go to
+ * the nearest plane whose range holds them. */
+static void reassign_outside_domains(sup_state_t *s)
 {
-    static const int32_t everywhere = INT32_MAX;
-    uint32_t hist[GP_MAX_PLANES][RANGE_BINS];
-    memset(hist, 0, sizeof hist);
-    int32_t own[GP_MAX_PLANES] = { 0 };
-    int32_t n0 = 0;
+    for (int32_t i = 0; i < s->n_points; i++) {
+        const int k = s->plane_pt[i];
+        if (k == 0) continue;
+        const int32_t r = point_range_mm(s, i);
+        if (r >= s->plane_rmin_mm[k] && r <= s->plane_rmax_mm[k]) continue;
+        int best = 0;
+        int32_t bd = dist_to(s, i, 0);
+        for (int j = 1; j < s->planes.n_planes; j++) {
+            if (j == k || r < s->plane_rmin_mm[j] || r > s->plane_rmax_mm[j]) continue;
+            const int32_t dj = dist_to(s, i, j);
+            if ((dj < 0 ? -dj : dj) < (bd < 0 ? -bd : bd)) {
+                bd = dj;
+                best = j;
+            }
+        }
+        s->plane_pt[i] = (uint8_t)best;
+        s->dist_pt[i] = (int16_t)(bd > INT16_MAX ? INT16_MAX : bd < -INT16_MAX ? -INT16_MAX : bd);
+    }
+}
+
+/* Histograms by ground range of the points within ground_thresh of plane 0
+ * (hist[0], n0 of them) and of each further plane they are assigned to
+ * (hist[k], own[k]). */
+static void domain_histograms(const sup_state_t *s, uint32_t hist[GP_MAX_PLANES][RANGE_BINS],
+                              int32_t own[GP_MAX_PLANES], int32_t *n0)
+{
     const int32_t th = s->cfg.ground_thresh_mm;
+    memset(hist, 0, sizeof(uint32_t) * GP_MAX_PLANES * RANGE_BINS);
+    for (int k = 0; k < GP_MAX_PLANES; k++) own[k] = 0;
+    *n0 = 0;
     for (int32_t i = 0; i < s->n_points; i++) {
         const int k = s->plane_pt[i];
         const int32_t d = s->dist_pt[i];
@@ -356,15 +376,27 @@ static void plane_domains(sup_state_t *s)
         if (b >= RANGE_BINS) b = RANGE_BINS - 1;
         if (in0) {
             hist[0][b]++;
-            n0++;
+            (*n0)++;
         }
         if (ink) {
             hist[k][b]++;
             own[k]++;
         }
     }
-    /* near edge of the further planes: the bin holding plane 0's facet_near_pct quantile */
-    int32_t near_mm = 0;
+}
+
+/* Where each further plane applies: the 5th..95th percentile of the ground
+ * range of its own points, widened by facet_margin_mm, but never nearer than
+ * the range within which plane 0 holds facet_near_pct of its own points
+ * (within ground_thresh of it); plane 0 applies everywhere.  Points whose
+ * nearest plane does not apply at their range take the nearest plane that
+ * does. */
+static void plane_domains(sup_state_t *s)
+{
+    static const int32_t everywhere = INT32_MAX;
+    uint32_t hist[GP_MAX_PLANES][RANGE_BINS];
+    int32_t own[GP_MAX_PLANES], n0 = 0, near_mm = 0;
+    domain_histograms(s, hist, own, &n0);
     {
         const int64_t q = (int64_t)n0 * s->cfg.facet_near_pct / 100;
         int64_t acc = 0;
@@ -387,24 +419,7 @@ static void plane_domains(sup_state_t *s)
         if (s->plane_rmin_mm[k] < near_mm) s->plane_rmin_mm[k] = near_mm;
         s->plane_rmax_mm[k] = (hi + 1) * RANGE_BIN_MM + s->cfg.facet_margin_mm;
     }
-    for (int32_t i = 0; i < s->n_points; i++) {
-        const int k = s->plane_pt[i];
-        if (k == 0) continue;
-        const int32_t r = point_range_mm(s, i);
-        if (r >= s->plane_rmin_mm[k] && r <= s->plane_rmax_mm[k]) continue;
-        int best = 0;
-        int32_t bd = dist_to(s, i, 0);
-        for (int j = 1; j < s->planes.n_planes; j++) {
-            if (j == k || r < s->plane_rmin_mm[j] || r > s->plane_rmax_mm[j]) continue;
-            const int32_t dj = dist_to(s, i, j);
-            if ((dj < 0 ? -dj : dj) < (bd < 0 ? -bd : bd)) {
-                bd = dj;
-                best = j;
-            }
-        }
-        s->plane_pt[i] = (uint8_t)best;
-        s->dist_pt[i] = (int16_t)(bd > INT16_MAX ? INT16_MAX : bd < -INT16_MAX ? -INT16_MAX : bd);
-    }
+    reassign_outside_domains(s);
 }
 
 /* Obstacle faces (after the moments filter): scanning each image column up
@@ -493,44 +508,43 @@ static void not_supervised(sup_state_t *s, sup_out_t *out, sup_reason_t why)
     memset(s->plane_px, 255, (size_t)npix);
 }
 
-/* The supervisor's pipeline on a checked input; out is zeroed. */
-static lrv_status_t sup_run(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
+/* Grey, stereo and the point cloud of the pair. */
+static lrv_status_t points(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
 {
     const int w = s->cfg.cam.width, h = s->cfg.cam.height;
-
-    lrv_status_t st = k_gray_u8((k_dims_t){ w, h }, in->left_rgb, s->gray_l);
-    if (st == LRV_OK) st = k_gray_u8((k_dims_t){ w, h }, in->right_rgb, s->gray_r);
+    const k_dims_t dims = { w, h };
+    lrv_status_t st = k_gray_u8(dims, in->left_rgb, s->gray_l);
+    if (st == LRV_OK) st = k_gray_u8(dims, in->right_rgb, s->gray_r);
     if (st != LRV_OK) return st;
-    const k_dims_t stereo_dims = { w, h };
-    st = k_sad_stereo_u8(&s->stereo_ctx, &s->cfg.stereo, stereo_dims, s->gray_l, s->gray_r, s->disp);
+    st = k_sad_stereo_u8(&s->stereo_ctx, &s->cfg.stereo, dims, s->gray_l, s->gray_r, s->disp);
     if (st != LRV_OK) return st;
     int32_t nvalid = 0;
     for (int i = 0; i < w * h; i++) nvalid += s->disp[i] >= 0;
     out->n_valid_disp = nvalid;
-
     st = k_disp_to_points_s16(&s->pts_params, s->disp, s->xyz, s->pix_of, SUP_MAX_PIX, &s->n_points);
     if (st != LRV_OK) return st;
     out->n_points = s->n_points;
-    if (s->n_points < s->cfg.min_points) {
-        not_supervised(s, out, SUP_REASON_FEW_POINTS);
-        return LRV_OK;
-    }
+    return LRV_OK;
+}
 
-    st = gp_fit(&s->gp, s->xyz, s->n_points, &s->planes);
+/* The ground planes and every point's distance to its nearest one; *why
+ * gets a reason when the frame cannot be supervised. */
+static lrv_status_t planes(sup_state_t *s, sup_reason_t *why)
+{
+    lrv_status_t st = gp_fit(&s->gp, s->xyz, s->n_points, &s->planes);
     if (st == LRV_ERR_NOT_FOUND || (st == LRV_OK && s->planes.n_planes < 1)) {
-        not_supervised(s, out, SUP_REASON_NO_PLANE);
+        *why = SUP_REASON_NO_PLANE;
         return LRV_OK;
     }
     if (st != LRV_OK) return st;
     for (int k = 0; k < s->planes.n_planes; k++) {
         const k_plane_t *p = &s->planes.planes[k].plane;
         if (!isfinite(p->n[0]) || !isfinite(p->n[1]) || !isfinite(p->n[2]) || !isfinite(p->d)) {
-            not_supervised(s, out, SUP_REASON_PLANE_NOT_FINITE);
+            *why = SUP_REASON_PLANE_NOT_FINITE;
             return LRV_OK;
         }
     }
     planes_to_fixed(s);
-
     k_plane_t pl[GP_MAX_PLANES];
     const k_plane_dist_params_t dp = { pl, s->planes.n_planes };
     for (int k = 0; k < s->planes.n_planes; k++) pl[k] = s->planes.planes[k].plane;
@@ -543,8 +557,26 @@ static lrv_status_t sup_run(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
         if (st != LRV_OK) return st;
     }
     if (s->planes.n_planes > 1) plane_domains(s);
-    out->planes = s->planes;
+    return LRV_OK;
+}
 
+/* The supervisor's pipeline on a checked input; out is zeroed. */
+static lrv_status_t sup_run(sup_state_t *s, const sup_in_t *in, sup_out_t *out)
+{
+    sup_reason_t why = SUP_REASON_OK;
+    lrv_status_t st = points(s, in, out);
+    if (st != LRV_OK) return st;
+    if (s->n_points < s->cfg.min_points) {
+        not_supervised(s, out, SUP_REASON_FEW_POINTS);
+        return LRV_OK;
+    }
+    st = planes(s, &why);
+    if (st != LRV_OK) return st;
+    if (why != SUP_REASON_OK) {
+        not_supervised(s, out, why);
+        return LRV_OK;
+    }
+    out->planes = s->planes;
     split_points(s, out);
     if ((int64_t)out->n_plane0 * 100 < (int64_t)s->cfg.min_plane0_pct * s->n_points) {
         const int32_t np0 = out->n_plane0;
