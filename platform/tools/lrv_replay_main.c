@@ -23,67 +23,16 @@
 
 #include "cv/lrv_cv_ref.h"
 #include "cv/lrv_image_io.h"
+#include "eval/lrv_extractors.h"
 #include "eval/lrv_replay_eval.h"
 #include "eval/lrv_replay_run.h"
 #include "eval/lrv_sup_eval.h"
-#include "rbf_centres.h"
 #include "slowloop.h"
-#include "w0_rbf.h"
-
-/* The trained convolutional extractors and their W0s (weights/conv_*.h,
- * w0_conv*.h, made by scripts/train_conv.py --method ...). */
-#include "conv_ae.h"
-#include "conv_ae_ft.h"
-#include "conv_drlim.h"
-#include "conv_drlim_ft.h"
-#include "conv_sup.h"
-#include "w0_conv.h"
-#include "w0_conv_ae.h"
-#include "w0_conv_ae_ft.h"
-#include "w0_conv_drlim.h"
-#include "w0_conv_drlim_ft.h"
 
 #define PROG "lrv-replay"
 #define W LRV_RP_W
 #define H LRV_RP_H
 #define CAP_H 22   /* caption line under the triptych */
-
-/* The six extractors of seed figure 6.2, each with its own default
- * regression weights W0; all but rbf share the SPEC-4 network
- * (k_convfeat_s16) and differ only in how its weights were learnt. */
-typedef struct {
-    const char *name;                      /* --features value */
-    const char *what;                      /* for --help */
-    int kind;                              /* sl_features_t */
-    const k_convfeat_weights_t *conv;      /* SL_FEATURES_CONV */
-    const k_logreg_weights_t *w0;
-} extractor_t;
-
-static const extractor_t k_extractors[] = {
-    { "rbf", "100 k-means RBF centres on the central 10x10 patch (weights/rbf_centres.c)", SL_FEATURES_RBF, NULL,
-      &lrv_w0_rbf },
-    { "cnn", "the convnet trained supervised, temporary 5-way layer (weights/conv_sup.c)", SL_FEATURES_CONV,
-      &lrv_conv_sup, &lrv_w0_conv },
-    { "ae", "the convnet as a layer-wise convolutional auto-encoder (weights/conv_ae.c)", SL_FEATURES_CONV,
-      &lrv_conv_ae, &lrv_w0_conv_ae },
-    { "ae-ft", "the auto-encoder fine-tuned with labels (weights/conv_ae_ft.c)", SL_FEATURES_CONV, &lrv_conv_ae_ft,
-      &lrv_w0_conv_ae_ft },
-    { "drlim", "the convnet trained by DrLIM on co-located pairs (weights/conv_drlim.c)", SL_FEATURES_CONV,
-      &lrv_conv_drlim, &lrv_w0_conv_drlim },
-    { "drlim-ft", "DrLIM fine-tuned with labels (weights/conv_drlim_ft.c)", SL_FEATURES_CONV, &lrv_conv_drlim_ft,
-      &lrv_w0_conv_drlim_ft },
-};
-#define N_EXTRACTORS ((int)(sizeof k_extractors / sizeof k_extractors[0]))
-/* The default: the extractor with the lowest held-out error in make eval. */
-#define DEFAULT_EXTRACTOR 2   /* ae: 13.44% overall in make eval, against 14.05-14.73% for the others */
-
-static int find_extractor(const char *name)
-{
-    if (!strcmp(name, "conv")) name = "cnn";   /* the name before issue 6 */
-    for (int i = 0; i < N_EXTRACTORS; i++)
-        if (!strcmp(name, k_extractors[i].name)) return i;
-    return -1;
-}
 
 static const char *k_def_error =
     "binarised (footline, obstacle, super-obstacle = lethal; ground, super-ground = traversable) against the "
@@ -117,8 +66,8 @@ static void usage(FILE *f)
             "stereo labels, and with several logs the adaptation at each change of log.\n"
             "\n"
             "  --features F   the feature extractor, each with its own W0 (default %s):\n",
-            k_extractors[DEFAULT_EXTRACTOR].name);
-    for (int i = 0; i < N_EXTRACTORS; i++) fprintf(f, "                   %-9s %s\n", k_extractors[i].name, k_extractors[i].what);
+            lrv_extractor_at(LRV_EXTRACTOR_DEFAULT)->name);
+    lrv_extractors_help(f, "                   ");
     fprintf(f,
             "                 (conv is accepted for cnn)\n"
             "  --fixed-w0     keep the default weights W0: no online learning\n"
@@ -161,7 +110,7 @@ typedef struct {
     const char *logs[LRV_RP_MAX_LOGS];
     int n_logs;
     const char *png, *json;
-    int extractor, fixed_w0, eye_mask, max_frames, quiet, png_every;   /* extractor: k_extractors[] */
+    int extractor, fixed_w0, eye_mask, max_frames, quiet, png_every;   /* extractor: lrv_extractor_at() */
     int lr_log2, decay_log2;          /* 0: default */
     int label_max_m;                  /* 0: default */
 } opts_t;
@@ -169,7 +118,7 @@ typedef struct {
 static int parse_args(int argc, char **argv, opts_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->extractor = DEFAULT_EXTRACTOR;
+    o->extractor = LRV_EXTRACTOR_DEFAULT;
     o->eye_mask = 3;
     o->max_frames = -1;
     o->png_every = 1;
@@ -192,10 +141,10 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 else if (!strcmp(v, "both")) o->eye_mask = 3;
                 else { fprintf(stderr, PROG ": --eye must be left, right or both, not '%s'\n", v); return -1; }
             } else if (!strcmp(a, "--features")) {
-                o->extractor = find_extractor(v);
+                o->extractor = lrv_extractor_find(v);
                 if (o->extractor < 0) {
-                    fprintf(stderr, PROG ": --features must be one of");
-                    for (int e = 0; e < N_EXTRACTORS; e++) fprintf(stderr, " %s", k_extractors[e].name);
+                    fprintf(stderr, PROG ": --features must be one of ");
+                    lrv_extractors_names(stderr);
                     fprintf(stderr, ", not '%s'\n", v);
                     return -1;
                 }
@@ -426,7 +375,7 @@ static void print_summary(const opts_t *o, double median)
         }
     }
     snprintf(title, sizeof title, "%s%s: features %s, %s", o->n_logs > 1 ? "all logs, " : "",
-             o->n_logs > 1 ? "state carried over" : o->logs[0], k_extractors[o->extractor].name,
+             o->n_logs > 1 ? "state carried over" : o->logs[0], lrv_extractor_at(o->extractor)->name,
              o->fixed_w0 ? "fixed W0" : "online learning");
     print_eval(title, &g_run.total);
     for (int c = 1; c < g_run.n_logs; c++) {
@@ -556,7 +505,7 @@ static int write_json(const opts_t *o, double median)
         fprintf(f, "%s", l + 1 < g_run.n_logs ? ", " : "");
     }
     fprintf(f, "],\n  \"features\": \"%s\",\n  \"fixed_w0\": %s,\n  \"eye\": \"%s\",\n",
-            k_extractors[o->extractor].name, o->fixed_w0 ? "true" : "false",
+            lrv_extractor_at(o->extractor)->name, o->fixed_w0 ? "true" : "false",
             o->eye_mask == 3 ? "both" : o->eye_mask == 1 ? "left" : "right");
     {
         sl_cfg_t d;
@@ -643,24 +592,22 @@ int main(int argc, char **argv)
     }
     lrv_rp_run_cfg_t cfg;
     memset(&cfg, 0, sizeof cfg);
-    const extractor_t *ex = &k_extractors[o.extractor];
-    cfg.features = ex->kind;
+    sl_cfg_t ex_cfg;   /* the extractor's part of a slow loop's configuration */
+    sl_cfg_default(&ex_cfg);
+    if (lrv_extractor_setup(lrv_extractor_at(o.extractor), &g_rbf, &ex_cfg) != LRV_OK) {
+        fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
+        return 1;
+    }
+    cfg.features = ex_cfg.features;
+    cfg.w0 = ex_cfg.w0;
+    cfg.rbf = ex_cfg.rbf;
+    cfg.conv = ex_cfg.conv;
     cfg.fixed_w0 = o.fixed_w0;
     cfg.eye_mask = o.eye_mask;
     cfg.max_frames = o.max_frames;
     if (o.lr_log2) cfg.lr_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
     if (o.decay_log2) cfg.decay_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
-    cfg.w0 = ex->w0;
-    if (ex->kind == SL_FEATURES_RBF) {
-        if (k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &g_rbf) != LRV_OK) {
-            fprintf(stderr, PROG ": the RBF model in weights/ does not build\n");
-            return 1;
-        }
-        cfg.rbf = &g_rbf;
-    } else {
-        cfg.conv = ex->conv;
-    }
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");
         return 1;
