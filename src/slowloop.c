@@ -25,6 +25,7 @@ void sl_cfg_default(sl_cfg_t *cfg)
     cfg->label_max_range_m = 15.0f;            /* slowloop.h */
     cfg->default_plane.n[2] = 1.0f;
     cfg->default_plane.d = 0.0f;
+    sup_stereo_params_default(&cfg->stereo_pts);
 }
 
 const char *sl_cfg_check(const sl_cfg_t *cfg)
@@ -45,6 +46,8 @@ const char *sl_cfg_check(const sl_cfg_t *cfg)
     for (int i = 0; i < 3; i++)
         if (!isfinite(cfg->default_plane.n[i])) return "default_plane";
     if (!isfinite(cfg->default_plane.d)) return "default_plane";
+    if (sup_stereo_params_check(&cfg->stereo_pts) || sup_stereo_max_points(&cfg->stereo_pts) > SL_MAX_STEREO)
+        return "stereo_pts";
     return NULL;
 }
 
@@ -445,6 +448,9 @@ lrv_status_t sl_step(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
     begin_frame(s, in, out);
     out->n_expired = ring_expire(s, in->stamp.t_ns);
     lrv_status_t st = see(s, in, out);
+    out->n_stereo = 0;
+    out->reserved3 = 0;
+    if (st == LRV_OK) st = sup_stereo_points(&s->sup, &s->cfg.stereo_pts, out->stereo, SL_MAX_STEREO, &out->n_stereo);
     if (st == LRV_OK && s->pyr_valid) st = learn_and_classify(s, in->stamp.t_ns, out);
     end_frame(s, st, out);
     lrv_telemetry_stop(&s->tel, &s->cfg.clock, t0);

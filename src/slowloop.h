@@ -6,7 +6,10 @@
  * Per frame (sl_step), one eye's rectified stereo pair with its capture time
  * and the measured pose it was taken at (sl_in_t):
  *  1. sup_step on the pair.  The frame is "supervised" when the supervisor
- *     says so (enough points and a valid plane 0).
+ *     says so (enough points and a valid plane 0).  Then sup_stereo_points
+ *     (sup.h) with cfg.stereo_pts gives out->stereo: the supervisor's ground
+ *     and obstacle points 4..12 m, one per 20 cm vehicle-frame cell, for
+ *     the short-range maps (srmap.h, docs/nav.md).
  *  2. The ground plane for the pyramid: plane 0 of a supervised frame; on a
  *     frame that is not supervised the last supervised plane 0 while the
  *     frame is at most cfg.plane_hold_ns after the frame it came from, then
@@ -106,7 +109,7 @@
  * images are either not supervised (no training) or give labels the loop
  * learns from within the clamps; outputs are integers, never NaN.
  *
- * Memory: sl_state_t is caller-owned, static (about 8.6 MiB: the
+ * Memory: sl_state_t is caller-owned, static (about 8.8 MiB: the
  * supervisor's maps, five 1000-sample buffers, the pyramid; `make ram`
  * measures it; the bound is checked below); sl_out_t is caller-owned.
  * Nothing allocates; every loop is bounded by compile-time sizes.  cfg's
@@ -134,6 +137,7 @@
 #define SL_PLANE_HOLD_NS   INT64_C(5000000000)   /* default plane hold: 10 frames at 2 Hz */
 #define SL_MAX_EXPIRE_NS   INT64_C(3600000000000) /* bound on expire_ns and plane_hold_ns: 1 h */
 #define SL_MAX_POINTS      PYR_MAX_WINDOWS    /* 854 */
+#define SL_MAX_STEREO      11264              /* stereo points (the default band's bound is 10364) */
 #define SL_FEATURES        K_LOGREG_FEATURES  /* 100 */
 #define SL_CONV_SCRATCH    K_CONVFEAT_S16_BUFFER_SIZE(PYR_MAX_W)
 
@@ -157,6 +161,9 @@ typedef struct {
     k_plane_t default_plane;         /* when no supervised plane is held (default z = 0) */
     lrv_clock_t clock;               /* times every step for the telemetry (default none) */
     int64_t period_ns;               /* a step's budget for the telemetry (default SL_PERIOD_NS) */
+    sup_stereo_params_t stereo_pts;  /* the stereo points of out->stereo (sup_stereo_params_default:
+                                        4..12 m, one per 20 cm cell); sup_stereo_max_points of them
+                                        must be at most SL_MAX_STEREO */
 } sl_cfg_t;
 
 /* Defaults: sup_cfg_default, pyr_cfg_default, conv features, lr 2^-4
@@ -231,13 +238,24 @@ typedef struct {
     int32_t n_points;                /* = the pyramid's window count */
     int32_t reserved2;               /* 0 */
     sl_point_t pts[SL_MAX_POINTS];
+    /* The supervisor's stereo ground and obstacle points (docs/nav.md), vehicle frame, at the
+     * input's pose: sup_stereo_points with cfg.stereo_pts on this frame (step 1), 0 when the
+     * frame was not supervised or sup_step failed.  Added after pts: every field above is as
+     * it was without them. */
+    int32_t n_stereo;                /* points in stereo, 0..SL_MAX_STEREO */
+    int32_t reserved3;               /* 0 */
+    nav_point_t stereo[SL_MAX_STEREO];
 } sl_out_t;
 
 _Static_assert(sizeof(sl_sample_t) == 232, "sl_sample_t layout");
 _Static_assert(sizeof(sl_point_t) == 32, "sl_point_t is a 32-byte record");
 _Static_assert(offsetof(sl_out_t, conf_t_ns) % 8 == 0 && offsetof(sl_out_t, pts) == 168,
                "sl_out_t header layout: the same on every target");
-_Static_assert(sizeof(sl_out_t) == 168 + SL_MAX_POINTS * sizeof(sl_point_t), "sl_out_t has no hidden padding");
+_Static_assert(offsetof(sl_out_t, n_stereo) == 168 + SL_MAX_POINTS * sizeof(sl_point_t) &&
+                   offsetof(sl_out_t, stereo) % 8 == 0,
+               "sl_out_t stereo points after the windows' points");
+_Static_assert(sizeof(sl_out_t) == 168 + SL_MAX_POINTS * sizeof(sl_point_t) + 8 + SL_MAX_STEREO * sizeof(nav_point_t),
+               "sl_out_t has no hidden padding");
 
 /* What sl_telemetry gives: the slow loop's own and its stages'. */
 typedef struct {

@@ -643,3 +643,127 @@ lrv_status_t sup_telemetry(const sup_state_t *s, lrv_telemetry_t *sup, lrv_telem
     *gp = s->gp.tel;
     return LRV_OK;
 }
+
+/* ---- stereo points for the short-range maps (sup.h) ---------------------- */
+
+void sup_stereo_params_default(sup_stereo_params_t *p)
+{
+    if (!p) return;
+    p->min_range_mm = 4000;
+    p->max_range_mm = 12000;
+    p->cell_mm = 200;
+    p->max_height_mm = 1500;
+    p->neg_obstacle_mm = 300;
+    p->min_obstacle_points = 1;
+}
+
+const char *sup_stereo_params_check(const sup_stereo_params_t *p)
+{
+    if (!p) return "params";
+    if (p->min_range_mm < 0 || p->min_range_mm >= p->max_range_mm) return "min_range_mm";
+    if (p->max_range_mm > 15000) return "max_range_mm";
+    if (p->cell_mm < 100 || p->cell_mm > 1000) return "cell_mm";
+    if (2 * (p->max_range_mm / p->cell_mm + 1) > SUP_STEREO_GRID_MAX) return "cell_mm";
+    if (p->max_height_mm < 1 || p->max_height_mm > 5000) return "max_height_mm";
+    if (p->neg_obstacle_mm < 0 || p->neg_obstacle_mm > 5000) return "neg_obstacle_mm";
+    if (p->min_obstacle_points < 1 || p->min_obstacle_points > 1000) return "min_obstacle_points";
+    return NULL;
+}
+
+/* Nearest and farthest |coordinate| over the cell [a c, (a + 1) c). */
+static void cell_extent(int32_t a, int32_t c, int64_t *lo, int64_t *hi)
+{
+    const int64_t x0 = (int64_t)a * c, x1 = x0 + c;
+    *lo = x0 >= 0 ? x0 : x1 <= 0 ? -x1 : 0;
+    *hi = -x0 > x1 ? -x0 : x1;
+}
+
+int32_t sup_stereo_max_points(const sup_stereo_params_t *p)
+{
+    if (sup_stereo_params_check(p)) return -1;
+    const int32_t half = p->max_range_mm / p->cell_mm + 1;
+    const int64_t rmin2 = (int64_t)p->min_range_mm * p->min_range_mm;
+    const int64_t rmax2 = (int64_t)p->max_range_mm * p->max_range_mm;
+    int32_t n = 0;
+    for (int32_t b = -half; b < half; b++) {
+        int64_t ylo, yhi;
+        cell_extent(b, p->cell_mm, &ylo, &yhi);
+        for (int32_t a = -half; a < half; a++) {
+            int64_t xlo, xhi;
+            cell_extent(a, p->cell_mm, &xlo, &xhi);
+            n += xlo * xlo + ylo * ylo <= rmax2 && xhi * xhi + yhi * yhi >= rmin2;
+        }
+    }
+    return n;
+}
+
+static int32_t floor_div_s32(int32_t a, int32_t c)
+{
+    const int32_t q = a / c;
+    return (a % c != 0 && a < 0) ? q - 1 : q;
+}
+
+/* 1 when point i (pixel flags f, height h) is kept as kind *kind. */
+static int stereo_kind(const sup_stereo_params_t *p, uint8_t f, int32_t h, int *kind)
+{
+    if (f & SUP_PIX_GROUND) {
+        *kind = NAV_PT_GROUND;
+        return 1;
+    }
+    if (!(f & SUP_PIX_OBST) || h > p->max_height_mm) return 0;
+    if (h < 0 && (p->neg_obstacle_mm == 0 || h >= -p->neg_obstacle_mm)) return 0;
+    *kind = NAV_PT_OBSTACLE;
+    return 1;
+}
+
+/* Every classified point in the band into its cell's representatives. */
+static void stereo_bin(sup_state_t *s, const sup_stereo_params_t *p, int32_t half, int32_t n)
+{
+    const int64_t rmin2 = (int64_t)p->min_range_mm * p->min_range_mm;
+    const int64_t rmax2 = (int64_t)p->max_range_mm * p->max_range_mm;
+    for (int32_t i = 0; i < s->n_points; i++) {
+        const int32_t x = s->xyz[3 * i], y = s->xyz[3 * i + 1], h = s->dist_pt[i];
+        int kind;
+        if (!stereo_kind(p, s->flags[s->pix_of[i]], h, &kind)) continue;
+        const int64_t r2 = (int64_t)x * x + (int64_t)y * y;
+        if (r2 < rmin2 || r2 > rmax2) continue;
+        const int32_t a = floor_div_s32(x, p->cell_mm) + half, b = floor_div_s32(y, p->cell_mm) + half;
+        if (!LRV_ASSERT(&s->tel, a >= 0 && a < n && b >= 0 && b < n)) continue;
+        const int32_t c = b * n + a;
+        if (kind == NAV_PT_GROUND) {
+            if (s->sp_gnd[c] < 0) s->sp_gnd[c] = i;
+            continue;
+        }
+        if (s->sp_nobst[c] < UINT16_MAX) s->sp_nobst[c]++;
+        if (s->sp_obst[c] < 0 || h > s->dist_pt[s->sp_obst[c]]) s->sp_obst[c] = i;
+    }
+}
+
+lrv_status_t sup_stereo_points(sup_state_t *s, const sup_stereo_params_t *p, nav_point_t *pts, int32_t max_pts,
+                               int32_t *n_pts)
+{
+    if (!s || !p || !pts || !n_pts) return LRV_ERR_ARG;
+    if (!s->ready) return LRV_ERR_STATE;
+    const int32_t cap = sup_stereo_max_points(p);
+    if (cap < 0) return LRV_ERR_RANGE;
+    if (max_pts < cap) return LRV_ERR_SIZE;
+    const int32_t half = p->max_range_mm / p->cell_mm + 1, n = 2 * half;
+    memset(s->sp_obst, 0xff, (size_t)n * n * sizeof s->sp_obst[0]);
+    memset(s->sp_gnd, 0xff, (size_t)n * n * sizeof s->sp_gnd[0]);
+    memset(s->sp_nobst, 0, (size_t)n * n * sizeof s->sp_nobst[0]);
+    if (s->supervised) stereo_bin(s, p, half, n);
+    int32_t k = 0;
+    for (int32_t c = 0; c < n * n && k < cap; c++) {
+        const int obst = s->sp_nobst[c] >= p->min_obstacle_points;   /* then sp_obst[c] >= 0 */
+        const int32_t i = obst ? s->sp_obst[c] : s->sp_gnd[c];
+        if (i < 0) continue;
+        nav_point_t *o = &pts[k++];
+        o->x_mm = s->xyz[3 * i];
+        o->y_mm = s->xyz[3 * i + 1];
+        o->h_mm = s->dist_pt[i];
+        o->kind = (uint8_t)(obst ? NAV_PT_OBSTACLE : NAV_PT_GROUND);
+        o->reserved = 0;
+    }
+    *n_pts = k;
+    return LRV_OK;
+}

@@ -32,7 +32,7 @@
  *    min_points stereo points or no valid ground plane: a wrong plane would
  *    give wrong labels, and no labels cost nothing.
  *
- * Memory: sup_state_t is about 4.5 MiB, caller-owned (one static instance per
+ * Memory: sup_state_t is about 4.7 MiB, caller-owned (one static instance per
  * eye process); sup_init validates and builds tables; nothing allocates. */
 #ifndef LRV_SUP_H
 #define LRV_SUP_H
@@ -49,6 +49,7 @@
 #include "lrv_msg.h"
 #include "lrv_status.h"
 #include "lrv_telemetry.h"
+#include "nav.h"
 
 #define SUP_MAX_W 512
 #define SUP_MAX_H 384
@@ -60,6 +61,7 @@
 #define SUP_MAX_WINDOWS 2048
 #define SUP_BANDS 7
 #define SUP_FACE_HIST 512   /* obstacle-face deque per image column, >= SUP_MAX_H */
+#define SUP_STEREO_GRID_MAX 152   /* cells per side of sup_stereo_points' grid, most */
 
 /* Classes: lrv_class.h (0..4, LRV_CLASS_NONE = no label). */
 
@@ -218,6 +220,10 @@ typedef struct {
     int32_t face_qz[SUP_FACE_HIST], face_qr[SUP_FACE_HIST], face_qv[SUP_FACE_HIST];   /* obstacle_faces scratch */
     uint8_t stereo_scratch[K_SAD_STEREO_U8_BUFFER_SIZE(SUP_MAX_W, SUP_MAX_H, SUP_MAX_DISP, SUP_MAX_BLOCK)];
     k_ctx_t stereo_ctx;                     /* over stereo_scratch, path chosen in sup_init */
+    /* sup_stereo_points' vehicle-frame grid (scratch, valid during the call only) */
+    int32_t sp_obst[SUP_STEREO_GRID_MAX * SUP_STEREO_GRID_MAX];   /* cell -> its highest obstacle point, -1 */
+    int32_t sp_gnd[SUP_STEREO_GRID_MAX * SUP_STEREO_GRID_MAX];    /* cell -> its first ground point, -1 */
+    uint16_t sp_nobst[SUP_STEREO_GRID_MAX * SUP_STEREO_GRID_MAX]; /* cell -> obstacle points (saturating) */
 } sup_state_t;
 
 /* Validates cfg (LRV_ERR_ARG / LRV_ERR_RANGE naming nothing but the status;
@@ -257,6 +263,56 @@ lrv_status_t sup_telemetry(const sup_state_t *s, lrv_telemetry_t *sup, lrv_telem
  * sub (band clamped to 0..6): the pyramid's 12x25 window at that band. */
 int sup_band_of_range(float range_m);
 void sup_band_window(int band, int *w, int *h);
+
+/* ---- stereo points for the short-range maps (docs/nav.md) ----------------
+ *
+ * sup_stereo_points: the last frame's classified stereo points within a
+ * ground-range band, decimated to one per cell of a vehicle-frame grid, as
+ * nav_point_t (x, y in mm, h the signed distance in mm to the point's plane,
+ * the one sup_step measured it from).  A point's kind is its SUP_PIX_* flag
+ * after the moments filter and the obstacle faces: SUP_PIX_GROUND ground
+ * (moments-filtered points included), SUP_PIX_OBST obstacle; as in the fast
+ * loop (fastloop.h), an obstacle point more than max_height_mm above its
+ * plane is an overhang the robot passes under and is dropped, and one below
+ * its plane counts only when it is more than neg_obstacle_mm below (0: never;
+ * the shallower ones are dips, neither ground nor obstacle).  A point is in
+ * the band when min_range_mm^2 <= x^2 + y^2 <= max_range_mm^2 (int64, exact).
+ * Cell (floor(x / cell_mm), floor(y / cell_mm)); per cell, the obstacle
+ * wins: a cell with at least min_obstacle_points obstacle points gives its
+ * highest obstacle point (the first of equal ones, in the supervisor's
+ * raster point order), else a cell with ground points its first ground
+ * point, else nothing.  Points go out in cell order (y cell, then x cell,
+ * both increasing).  A frame that was not supervised has no classified
+ * points: 0 points, LRV_OK.
+ *
+ * Bounds: the grid has n = 2 (max_range_mm / cell_mm + 1) <=
+ * SUP_STEREO_GRID_MAX cells per side; sup_stereo_max_points is the number of
+ * its cells that meet the band (closed squares against the closed annulus),
+ * the most points a call can give, so a caller with that capacity never
+ * loses one.  Integer throughout: the same points on every target. */
+typedef struct {
+    int32_t min_range_mm, max_range_mm;   /* ground-range band, 0 <= min < max <= 15000 (4000, 12000) */
+    int32_t cell_mm;                      /* grid cell side, 100..1000 (200) */
+    int32_t max_height_mm;                /* obstacle points higher are overhangs, 1..5000 (1500) */
+    int32_t neg_obstacle_mm;              /* obstacle points deeper count, 0 none, else 1..5000 (300) */
+    int32_t min_obstacle_points;          /* obstacle points that make a cell an obstacle, 1..1000 (1) */
+} sup_stereo_params_t;
+
+/* The defaults above (the slow loop's stereo obstacles 4..12 m, one per 20 cm
+ * cell: docs/nav.md; the heights as fastloop.h's). */
+void sup_stereo_params_default(sup_stereo_params_t *p);
+/* The first invalid field of p (also when the grid would exceed
+ * SUP_STEREO_GRID_MAX), or NULL. */
+const char *sup_stereo_params_check(const sup_stereo_params_t *p);
+/* The most points sup_stereo_points can give with p; -1 for invalid p. */
+int32_t sup_stereo_max_points(const sup_stereo_params_t *p);
+/* Writes the points into pts (capacity max_pts) and their count into
+ * *n_pts.  LRV_ERR_ARG on NULL, LRV_ERR_STATE before sup_init, LRV_ERR_RANGE
+ * for invalid p, LRV_ERR_SIZE when max_pts < sup_stereo_max_points(p);
+ * nothing is written on error.  Uses the state's grid scratch (sp_*), so it
+ * takes the state non-const; no other state changes.  Never allocates. */
+lrv_status_t sup_stereo_points(sup_state_t *s, const sup_stereo_params_t *p, nav_point_t *pts, int32_t max_pts,
+                               int32_t *n_pts);
 
 
 #endif

@@ -659,6 +659,164 @@ static void test_sl_golden(void **state)
     assert_int_equal(h, 0xcc0a4b3au);
 }
 
+/* ---- the stereo points 4..12 m (sl_out_t.stereo, sup_stereo_points) ------ */
+
+/* The test's own decimation of the supervisor's last frame (its flags,
+ * points and plane distances), with floating-point cells: for each 20 cm
+ * cell of the band, the highest obstacle point or else the first ground
+ * point. */
+#define REF_N 122
+static int32_t g_ref_obst[REF_N * REF_N], g_ref_gnd[REF_N * REF_N];
+static int g_ref_nobst[REF_N * REF_N];
+
+static void reference_cells(const sup_stereo_params_t *p)
+{
+    static uint8_t f[W * H];
+    assert_int_equal(sup_flags_copy(&g_s.sup, f, sizeof f), LRV_OK);
+    for (int c = 0; c < REF_N * REF_N; c++) g_ref_obst[c] = g_ref_gnd[c] = -1, g_ref_nobst[c] = 0;
+    const sup_state_t *su = &g_s.sup;
+    for (int32_t i = 0; i < su->n_points; i++) {
+        const double x = su->xyz[3 * i], y = su->xyz[3 * i + 1], h = su->dist_pt[i];
+        const double r = sqrt(x * x + y * y);
+        if (r < p->min_range_mm || r > p->max_range_mm) continue;
+        const int ground = (f[su->pix_of[i]] & SUP_PIX_GROUND) != 0, obst = (f[su->pix_of[i]] & SUP_PIX_OBST) != 0;
+        const int c = ((int)floor(y / p->cell_mm) + REF_N / 2) * REF_N + (int)floor(x / p->cell_mm) + REF_N / 2;
+        if (ground) {
+            if (g_ref_gnd[c] < 0) g_ref_gnd[c] = i;
+        } else if (obst && h <= p->max_height_mm && (h > 0 || h < -p->neg_obstacle_mm)) {
+            g_ref_nobst[c]++;
+            if (g_ref_obst[c] < 0 || h > su->dist_pt[g_ref_obst[c]]) g_ref_obst[c] = i;
+        }
+    }
+}
+
+static void check_stereo_against_reference(const sup_stereo_params_t *p)
+{
+    reference_cells(p);
+    const sup_state_t *su = &g_s.sup;
+    int k = 0;
+    for (int c = 0; c < REF_N * REF_N; c++) {
+        const int obst = g_ref_nobst[c] >= p->min_obstacle_points;
+        const int32_t i = obst ? g_ref_obst[c] : g_ref_gnd[c];
+        if (i < 0) continue;
+        assert_true(k < g_out.n_stereo);
+        const nav_point_t *o = &g_out.stereo[k++];
+        assert_int_equal(o->x_mm, su->xyz[3 * i]);
+        assert_int_equal(o->y_mm, su->xyz[3 * i + 1]);
+        assert_int_equal(o->h_mm, su->dist_pt[i]);
+        assert_int_equal(o->kind, obst ? NAV_PT_OBSTACLE : NAV_PT_GROUND);
+        assert_int_equal(o->reserved, 0);
+    }
+    assert_int_equal(k, g_out.n_stereo);
+}
+
+/* On the box scene: the stereo points are the supervisor's own, one per
+ * 20 cm cell 4..12 m; the box face (x = 7 m, |y| <= 1 m) is obstacle cells
+ * along its whole width at its known position, the ground before it is
+ * ground; the windows' outputs do not depend on the stereo points. */
+static void test_sl_stereo_points(void **state)
+{
+    (void)state;
+    render_box();
+    make_conv();
+    make_w0(1);
+    sl_cfg_t cfg;
+    cfg_for(&cfg, SL_FEATURES_CONV);
+    init_with(&cfg);
+    lrv_heap_guard_arm();
+    assert_int_equal(step(g_l, g_r), LRV_OK);
+    assert_int_equal(lrv_heap_guard_disarm(), 0);
+    assert_true(g_out.supervised);
+    check_stereo_against_reference(&cfg.stereo_pts);
+    int face_cells[10] = { 0 }, obst_off = 0, ground_before = 0, obst_before = 0;
+    double dmax = 0.0;
+    for (int k = 0; k < g_out.n_stereo; k++) {
+        const nav_point_t *o = &g_out.stereo[k];
+        const double x = o->x_mm / 1000.0, y = o->y_mm / 1000.0, r = sqrt(x * x + y * y);
+        assert_true(r >= 4.0 && r <= 12.0);
+        if (o->kind == NAV_PT_OBSTACLE) {
+            assert_true(o->h_mm > 150 && o->h_mm <= 1500);
+            if (fabs(x - LRV_TEST_BOX_X) <= 0.3 && fabs(y) <= LRV_TEST_BOX_HW) {
+                const int j = (int)floor((y + 1.0) / 0.2);
+                face_cells[j < 0 ? 0 : j > 9 ? 9 : j]++;
+            } else {
+                obst_off++;
+            }
+            const double dx = fabs(x - LRV_TEST_BOX_X), dy = fmax(0.0, fabs(y) - LRV_TEST_BOX_HW);
+            if (sqrt(dx * dx + dy * dy) > dmax) dmax = sqrt(dx * dx + dy * dy);
+        } else if (x < LRV_TEST_BOX_X - 0.5 && fabs(y) < 1.5) {
+            ground_before++;
+        }
+        if (o->kind == NAV_PT_OBSTACLE && x < LRV_TEST_BOX_X - 0.6) obst_before++;
+    }
+    int face = 0;
+    for (int j = 0; j < 10; j++) face += face_cells[j] > 0;
+    print_message("stereo points: %d (bound %d); the face's 10 20-cm strips %d with obstacle cells, %d obstacle "
+                  "cells elsewhere, all within %.2f m of it; before it %d ground, %d obstacle\n", g_out.n_stereo,
+                  sup_stereo_max_points(&cfg.stereo_pts), face, obst_off, dmax, ground_before, obst_before);
+    /* every 20 cm of the face's width has its obstacle cells within 0.3 m of x = 7 m; the few others are
+     * the supervisor's edge points (its corners' mixed pixels), all within 0.6 m of the face */
+    assert_int_equal(face, 10);
+    assert_true(obst_off <= 15);
+    assert_true(dmax < 0.6);
+    assert_true(ground_before > 100);
+    assert_int_equal(obst_before, 0);
+
+    /* other parameters: 10 cm cells, 4..7 m, two obstacle points per cell; the same reference */
+    static sl_out_t out_default;
+    memcpy(&out_default, &g_out, sizeof g_out);
+    sl_cfg_t cfg2 = cfg;
+    cfg2.stereo_pts.cell_mm = 100;
+    cfg2.stereo_pts.max_range_mm = 7000;
+    cfg2.stereo_pts.min_obstacle_points = 2;
+    cfg2.stereo_pts.neg_obstacle_mm = 0;
+    init_with(&cfg2);
+    assert_int_equal(step(g_l, g_r), LRV_OK);
+    check_stereo_against_reference(&cfg2.stereo_pts);
+    assert_true(g_out.n_stereo > 0 && g_out.n_stereo != out_default.n_stereo);
+    /* everything before the stereo points is as with the defaults */
+    assert_memory_equal(&g_out, &out_default, offsetof(sl_out_t, n_stereo));
+
+    /* a frame the supervisor refuses: no stereo points */
+    memset(g_nl, 128, sizeof g_nl);
+    assert_int_equal(step(g_nl, g_nl), LRV_OK);
+    assert_false(g_out.supervised);
+    assert_int_equal(g_out.n_stereo, 0);
+    /* a band whose bound exceeds SL_MAX_STEREO is refused at init */
+    cfg2 = cfg;
+    cfg2.stereo_pts.cell_mm = 100;
+    cfg2.stereo_pts.min_range_mm = 0;
+    cfg2.stereo_pts.max_range_mm = 7400;
+    assert_true(sup_stereo_max_points(&cfg2.stereo_pts) > SL_MAX_STEREO);
+    assert_string_equal(sl_cfg_check(&cfg2), "stereo_pts");
+    assert_int_equal(sl_init(&g_s, &cfg2), LRV_ERR_RANGE);
+    cfg2 = cfg;
+    cfg2.stereo_pts.cell_mm = 50;
+    assert_string_equal(sl_cfg_check(&cfg2), "stereo_pts");
+    assert_true(sup_stereo_max_points(&cfg.stereo_pts) <= SL_MAX_STEREO);
+}
+
+/* Golden hash of the stereo points of the first two frames on the box scene
+ * (the same on x86-64, aarch64 and i686). */
+static void test_sl_stereo_golden(void **state)
+{
+    (void)state;
+    render_box();
+    make_conv();
+    make_w0(1);
+    sl_cfg_t cfg;
+    cfg_for(&cfg, SL_FEATURES_CONV);
+    init_with(&cfg);
+    uint32_t h = 2166136261u;
+    for (int f = 0; f < 2; f++) {
+        assert_int_equal(step(g_l, g_r), LRV_OK);
+        h = fnv1a(h, &g_out.n_stereo, sizeof g_out.n_stereo);
+        h = fnv1a(h, g_out.stereo, (size_t)g_out.n_stereo * sizeof(nav_point_t));
+    }
+    print_message("stereo golden: %d points, hash 0x%08x\n", g_out.n_stereo, h);
+    assert_int_equal(h, 0x2d96cf69u);
+}
+
 static void test_sl_bad_args(void **state)
 {
     (void)state;
@@ -785,6 +943,8 @@ int main(void)
         cmocka_unit_test(test_sl_rbf_features),
         cmocka_unit_test(test_sl_adversarial),
         cmocka_unit_test(test_sl_golden),
+        cmocka_unit_test(test_sl_stereo_points),
+        cmocka_unit_test(test_sl_stereo_golden),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -449,6 +449,79 @@ static void test_sup_deterministic(void **state)
     assert_true(h[0] == 0x5a30fef5628c6fb2ull);
 }
 
+/* sup_stereo_points' bound and its errors (its points are checked against
+ * the supervisor's own maps in test_slowloop.c). */
+static void test_sup_stereo_points_args(void **state)
+{
+    (void)state;
+    sup_stereo_params_t p;
+    sup_stereo_params_default(&p);
+    assert_null(sup_stereo_params_check(&p));
+    assert_true(p.min_range_mm == 4000 && p.max_range_mm == 12000 && p.cell_mm == 200);
+    /* 1 m cells, a disc of 1 m: the 4 cells at the origin and the 8 whose
+     * nearest edge point is at 1 m exactly (closed squares, closed disc) */
+    const sup_stereo_params_t disc = { 0, 1000, 1000, 1500, 300, 1 };
+    assert_int_equal(sup_stereo_max_points(&disc), 12);
+    /* a brute-force count for the default band: cells whose closed square
+     * meets the closed annulus, by the nearest and farthest corner in double */
+    int n = 0;
+    for (int b = -61; b < 61; b++)
+        for (int a = -61; a < 61; a++) {
+            const double x0 = a * 0.2, x1 = x0 + 0.2, y0 = b * 0.2, y1 = y0 + 0.2;
+            const double nx = x0 > 0 ? x0 : x1 < 0 ? -x1 : 0, ny = y0 > 0 ? y0 : y1 < 0 ? -y1 : 0;
+            const double fx = fmax(fabs(x0), fabs(x1)), fy = fmax(fabs(y0), fabs(y1));
+            n += nx * nx + ny * ny <= 144.0 + 1e-9 && fx * fx + fy * fy >= 16.0 - 1e-9;
+        }
+    assert_int_equal(sup_stereo_max_points(&p), n);
+    static const struct { int which; const char *field; } bad[] = {
+        { 0, "min_range_mm" }, { 1, "min_range_mm" }, { 2, "max_range_mm" }, { 3, "cell_mm" }, { 4, "cell_mm" },
+        { 5, "max_height_mm" }, { 6, "neg_obstacle_mm" }, { 7, "min_obstacle_points" },
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        sup_stereo_params_default(&p);
+        switch (bad[k].which) {
+        case 0: p.min_range_mm = -1; break;
+        case 1: p.min_range_mm = p.max_range_mm; break;
+        case 2: p.max_range_mm = 15001; break;
+        case 3: p.cell_mm = 99; break;
+        case 4: p.cell_mm = 100; break;   /* 12 m in 10 cm cells: the grid would exceed SUP_STEREO_GRID_MAX */
+        case 5: p.max_height_mm = 0; break;
+        case 6: p.neg_obstacle_mm = -1; break;
+        default: p.min_obstacle_points = 0; break;
+        }
+        assert_string_equal(sup_stereo_params_check(&p), bad[k].field);
+        assert_int_equal(sup_stereo_max_points(&p), -1);
+    }
+    assert_string_equal(sup_stereo_params_check(NULL), "params");
+    static nav_point_t pts[12000];
+    int32_t np = -1;
+    sup_stereo_params_default(&p);
+    const int32_t cap = sup_stereo_max_points(&p);
+    static sup_state_t fresh;   /* zeroed: not initialised */
+    assert_int_equal(sup_stereo_points(&fresh, &p, pts, cap, &np), LRV_ERR_STATE);
+    init_default();
+    assert_int_equal(sup_stereo_points(NULL, &p, pts, cap, &np), LRV_ERR_ARG);
+    assert_int_equal(sup_stereo_points(&g_s, NULL, pts, cap, &np), LRV_ERR_ARG);
+    assert_int_equal(sup_stereo_points(&g_s, &p, NULL, cap, &np), LRV_ERR_ARG);
+    assert_int_equal(sup_stereo_points(&g_s, &p, pts, cap, NULL), LRV_ERR_ARG);
+    assert_int_equal(sup_stereo_points(&g_s, &p, pts, cap - 1, &np), LRV_ERR_SIZE);
+    p.cell_mm = 0;
+    assert_int_equal(sup_stereo_points(&g_s, &p, pts, cap, &np), LRV_ERR_RANGE);
+    assert_int_equal(np, -1);   /* nothing written on error */
+    /* no frame yet, or a frame that is not supervised: no points */
+    sup_stereo_params_default(&p);
+    assert_int_equal(sup_stereo_points(&g_s, &p, pts, cap, &np), LRV_OK);
+    assert_int_equal(np, 0);
+    memset(g_l, 0, sizeof g_l);
+    memset(g_r, 0, sizeof g_r);
+    sup_out_t out;
+    const sup_in_t in = { .width = W, .height = H, .left_rgb = g_l, .right_rgb = g_r };
+    assert_int_equal(sup_step(&g_s, &in, &out), LRV_OK);
+    assert_false(out.supervised);
+    assert_int_equal(sup_stereo_points(&g_s, &p, pts, cap, &np), LRV_OK);
+    assert_int_equal(np, 0);
+}
+
 static void test_sup_bad_args(void **state)
 {
     (void)state;
@@ -510,6 +583,7 @@ int main(void)
         cmocka_unit_test(test_sup_bad_frames),
         cmocka_unit_test(test_sup_wall),
         cmocka_unit_test(test_sup_deterministic),
+        cmocka_unit_test(test_sup_stereo_points_args),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
