@@ -62,7 +62,7 @@ uint32_t lp_cost_at(const lp_out_t *plan, double wx, double wy);
  * straight line between the centres, each half at its own cell's cost (the
  * hub takes the cost of the row-0 cell at the other end).  cost_to_goal is
  * the sum along the cheapest path, in units of cost x mm x 2 (cost x metre
- * x 2000).  Internally it is uint64: an edge is at most 2 * 255 * 62500
+ * x 2000).  Internally it is uint64: an edge is at most 2 * 255 * 63355 mm
  * (row 149 to row 150's nominal centre) < 2^25, a shortest path is simple
  * (at most LP_NODES edges), so every sum is < 2^41 and cannot overflow.
  * Written out as uint32 saturated at LP_UNREACHABLE - 1: a path would need
@@ -93,8 +93,12 @@ uint32_t lp_cost_at(const lp_out_t *plan, double wx, double wy);
  * cost_to_goal, and each step an edge of a shortest path, so the route is a
  * cheapest path and its cost falls strictly to 0 at the target, where it
  * ends.  It is cut after LP_MAX_ROUTE cells (route[n_route - 1] is then not
- * the target).  reachable = 1 when LP_HUB has a finite cost; otherwise
- * n_route = 0.
+ * the target); entries from n_route on are -1.  reachable = 1 when LP_HUB
+ * has a finite cost; otherwise n_route = 0.  Near the robot a lateral step
+ * is a few mm and a diagonal rounds to the radial step's length, so on
+ * even ground several row-0 cells tie (within +-4 sectors of the goal's
+ * bearing): the heading picks among them, so the robot is not asked to
+ * turn for nothing.
  *
  * Output: lp_out_t above; stamp, pose and centre are the map's.
  *
