@@ -8,7 +8,9 @@
 #include "timing/lrv_timing.h"
 #include "timing/lrv_timing_entries.h"
 #include "timing/lrv_timing_convfeat.h"
+#include "timing/lrv_timing_hpolar.h"
 #include "timing/lrv_timing_learn.h"
+#include "timing/lrv_timing_lrplan.h"
 #include "timing/lrv_timing_planes.h"
 #include "timing/lrv_timing_pyramid.h"
 #include "timing/lrv_timing_pyramid_module.h"
@@ -94,6 +96,10 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_slowloop_setup, lrv_tm_slowloop_train_step, lrv_tm_slowloop_teardown, NULL },
     { "slowloop_stage_classify",    LRV_LOOP_SLOW, 40, "slow loop stage: sl_classify, every window",
       lrv_tm_slowloop_setup, lrv_tm_slowloop_classify_step, lrv_tm_slowloop_teardown, NULL },
+    { "hpolar_step",                LRV_LOOP_SLOW, 60, "h-polar map hp_step: re-centre a populated map, decay, 2 x 854 points, costs, both grids fused",
+      lrv_tm_hpolar_setup, lrv_tm_hpolar_step, lrv_tm_hpolar_teardown, lrv_tm_hpolar_telemetry },
+    { "lrplan_step",                LRV_LOOP_SLOW, 60, "long-range planner lp_step: Dijkstra over the whole h-polar map, costs out, the route",
+      lrv_tm_lrplan_setup, lrv_tm_lrplan_step, lrv_tm_lrplan_teardown, lrv_tm_lrplan_telemetry },
 };
 
 const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];
