@@ -114,8 +114,8 @@ endif
 
 PKG_OPENCV := $(shell pkg-config --cflags --libs opencv4 2>/dev/null)
 PKG_EIGEN_CFLAGS := $(shell pkg-config --cflags eigen3 2>/dev/null)
-LIBS_PLAT  := -lzstd -lm
-LIBS_TEST  := -lcmocka -lzstd -lm
+LIBS_PLAT  := -lccd -lzstd -lm
+LIBS_TEST  := -lcmocka -lccd -lzstd -lm
 LIBS_HOST  := $(shell pkg-config --libs osmesa 2>/dev/null) -lccd $(PKG_OPENCV) -lz
 
 PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(BIN)/lrv-simcheck $(BIN)/lrv-simmap \

@@ -23,8 +23,8 @@ cross_pkgs=(
   gcc-aarch64-linux-gnu libc6-dev-arm64-cross
   gcc-i686-linux-gnu libc6-dev-i386-cross
   qemu-user
-  libcmocka-dev:arm64 libzstd-dev:arm64
-  libcmocka-dev:i386 libzstd-dev:i386
+  libcmocka-dev:arm64 libzstd-dev:arm64 libccd-dev:arm64
+  libcmocka-dev:i386 libzstd-dev:i386 libccd-dev:i386
 )
 
 train_pkgs=(
