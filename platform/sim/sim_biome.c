@@ -236,10 +236,49 @@ static const sim_biome_params_t k_biomes[SIM_BIOME_COUNT] = {
     },
 };
 
+/* The closed-loop test world (sim_biome.h: not counted among the biomes):
+ * meadow's grass and palette on nearly flat ground, no scatter, no paths,
+ * little haze and hardly a cloud.  Its only obstacles are the wall of its
+ * course (sim_course.c). */
+static const sim_biome_params_t k_lab = {
+    .name = "lab",
+    .description = "the closed-loop test world: flat meadow grass in good light, a wall of rocks "
+                   "across a 28 m course and nothing else",
+    .base_slope = 0.005f, .hinges = 0, .hinge_slope = 0.0f,
+    .relief_m = 0.15f, .relief_wl_m = 120.0f, .ridged = 0.0f,
+    .undul_m = 0.04f, .undul_wl_m = 14.0f, .bump_m = 0.02f, .bump_wl_m = 3.0f,
+    .base_material = SIM_MAT_GRASS,
+    .n_patches = 1,
+    .patches = {
+        { SIM_MAT_DIRT, 0.03f, 8.0f, 0.0f, 0.0f, 0.0f },
+    },
+    .trail_material = SIM_MAT_DIRT, .trail_alt_material = SIM_MAT_GRASS, .trail_half_width = 1.3f,
+    .road_material = SIM_MAT_DIRT, .road_half_width = 2.6f,
+    .extra_paths = 0, .extra_path_material = SIM_MAT_DIRT, .extra_path_half_width = 1.2f,
+    .edge_lining = 0.0f,
+    .n_scatter = 0,
+    .conifer_share = 0.0f, .fences = 0, .buildings = 0, .vehicles = 0, .grass_patches = 0,
+    .rgb = {
+        COMMON_SURFACES,
+        [SIM_MAT_GRASS]       = { C(84, 116, 46), C(128, 142, 62) },
+        [SIM_MAT_DIRT]        = { C(118, 94, 70), C(96, 78, 58) },
+        [SIM_MAT_GRAVEL]      = { C(132, 126, 118), C(104, 98, 90) },
+        [SIM_MAT_LEAF_LITTER] = { C(128, 98, 60), C(96, 70, 44) },
+        [SIM_MAT_MUD]         = { C(72, 58, 44), C(56, 46, 36) },
+        [SIM_MAT_BARK]        = { C(92, 80, 68), C(62, 54, 46) },
+        [SIM_MAT_FOLIAGE]     = { C(62, 96, 40), C(92, 124, 52) },
+        [SIM_MAT_SCRUB]       = { C(118, 104, 84), C(150, 134, 108) },
+        [SIM_MAT_TALL_GRASS]  = { C(128, 142, 70), C(166, 160, 96) },
+        [SIM_MAT_ROCK]        = { C(140, 138, 130), C(112, 110, 104) },
+    },
+    .haze_min_m = 1500.0f, .haze_max_m = 2500.0f, .overcast_max = 0.1f,
+};
+
 uint32_t sim_biome_count(void) { return SIM_BIOME_COUNT; }
 
 const sim_biome_params_t *sim_biome_params(sim_biome_t b)
 {
+    if (b == SIM_BIOME_LAB) return &k_lab;
     if ((int)b < 0 || b >= SIM_BIOME_COUNT) return NULL;
     return &k_biomes[b];
 }
@@ -265,6 +304,10 @@ lrv_status_t sim_biome_from_name(const char *name, sim_biome_t *out)
             *out = (sim_biome_t)b;
             return LRV_OK;
         }
+    }
+    if (strcmp(name, k_lab.name) == 0) {
+        *out = SIM_BIOME_LAB;
+        return LRV_OK;
     }
     return LRV_ERR_NOT_FOUND;
 }

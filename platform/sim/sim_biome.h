@@ -15,13 +15,22 @@
 #include "lrv_status.h"
 #include "sim/sim_scene.h"
 
+/* The biomes 0 .. SIM_BIOME_COUNT - 1 are the worlds every loop "over every
+ * biome" runs on (tests, scripts, make eval, replaycheck, supcheck, simcheck,
+ * lrv-sim list).  SIM_BIOME_LAB lies outside that range on purpose: it is a
+ * valid biome (sim_biome_params, sim_biome_name, sim_biome_from_name("lab"),
+ * sim_world_generate and the tools' --biome lab all take it), but it is not
+ * counted by sim_biome_count(), so no such loop ever meets it.
+ *   lab   the closed-loop test world: flat meadow grass in good light, no
+ *         obstacles but a wall of rocks, and one course, "wall" (sim_course.h). */
 typedef enum {
     SIM_BIOME_MEADOW = 0,
     SIM_BIOME_FOREST,
     SIM_BIOME_SCRUB,
     SIM_BIOME_PARK,
     SIM_BIOME_HILLS,
-    SIM_BIOME_COUNT
+    SIM_BIOME_COUNT,
+    SIM_BIOME_LAB = 16
 } sim_biome_t;
 
 /* Obstacle kinds.  sim_obstacle_t.size[] means, per kind:
@@ -113,9 +122,10 @@ typedef struct {
     float overcast_max;                /* 0..1, how grey the sky may get */
 } sim_biome_params_t;
 
-/* Number of biomes (SIM_BIOME_COUNT); biomes are 0 .. count-1. */
+/* Number of biomes (SIM_BIOME_COUNT); biomes are 0 .. count-1, and
+ * SIM_BIOME_LAB besides (not counted). */
 uint32_t sim_biome_count(void);
-/* Command-line name ("meadow"); NULL when b is not a biome. */
+/* Command-line name ("meadow", "lab"); NULL when b is not a biome. */
 const char *sim_biome_name(sim_biome_t b);
 /* One-sentence description; NULL when b is not a biome. */
 const char *sim_biome_description(sim_biome_t b);

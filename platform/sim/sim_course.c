@@ -307,6 +307,56 @@ static lrv_status_t course_barrier(sim_gen_t *g, const lane_t *l, sim_rng_t *r)
     return st;
 }
 
+/* The lab world's course (sim_course.h): start and goal 28 m apart on a
+ * line through the origin, heading drawn from the seed; a straight wall of
+ * WALL_ROCKS touching rocks across the line halfway, its centre shifted
+ * towards the far side so that the route's side is the short way round; the
+ * route bends out to pass its near end.  Lane frame: u from start to goal,
+ * v across, the route's side positive (the mirror draws the side). */
+#define WALL_ROCKS     6
+#define WALL_SPACING_M 1.0f
+#define WALL_NEAR_V_M  1.8f     /* centre of the rock at the route's end of the wall */
+
+static lrv_status_t course_wall(sim_gen_t *g)
+{
+    static const float ctrl[14] = { -14.0f, 0.0f, -11.0f, 0.0f, -5.5f, 3.8f, 0.0f, 5.6f, 5.5f, 3.8f, 11.0f, 0.0f, 14.0f, 0.0f };
+    sim_rng_t r;
+    lane_t l;
+    sim_course_t *c;
+    float *route, phi, wall_yaw, r_first = 0.0f, r_last = 0.0f, r_max = 0.0f, wall[4];
+    uint32_t n, k;
+    lrv_status_t st;
+    sim_rng_seed(&r, g->w->seed, 0x1ab3a11ull);
+    phi = (float)sim_rng_range(&r, -SIM_PI, SIM_PI);
+    l.c = cosf(phi);
+    l.s = sinf(phi);
+    l.mirror = sim_rng_unit(&r) < 0.5 ? -1.0f : 1.0f;
+    l.v0 = 0.0f;
+    st = lane_spline(&l, ctrl, 7, &route, &n);
+    if (st != LRV_OK) return st;
+    st = set_course(g, SIM_COURSE_WALL, route, n);      /* also lays the route's corridor */
+    if (st != LRV_OK) return st;
+    wall_yaw = atan2f(l.c * l.mirror, -l.s * l.mirror);   /* direction of +v */
+    for (k = 0; k < WALL_ROCKS; k++) {
+        float rad = (float)sim_rng_range(&r, 0.72, 0.78), h = (float)sim_rng_range(&r, 1.15, 1.30);
+        float yaw = wall_yaw + (float)sim_rng_range(&r, -0.15, 0.15), x, y;
+        lane_to_world(&l, 0.0f, WALL_NEAR_V_M - WALL_SPACING_M * (float)k, &x, &y);
+        if (!gen_place_rock(g, x, y, yaw, rad, h)) return LRV_ERR_STATE;
+        if (k == 0) r_first = rad;
+        r_last = rad;
+        r_max = fmaxf(r_max, rad);
+    }
+    /* The wall for evaluation: centreline from end to end of its footprint. */
+    c = &g->w->courses[g->w->n_courses - 1];
+    lane_to_world(&l, 0.0f, WALL_NEAR_V_M + 1.2f * r_first, &wall[0], &wall[1]);
+    lane_to_world(&l, 0.0f, WALL_NEAR_V_M - WALL_SPACING_M * (float)(WALL_ROCKS - 1) - 1.2f * r_last, &wall[2], &wall[3]);
+    c->barrier = poly_dup(wall, 2);
+    if (!c->barrier) return LRV_ERR_SIZE;
+    c->n_barrier = 2;
+    c->barrier_depth = 2.0f * 1.2f * r_max;
+    return LRV_OK;
+}
+
 lrv_status_t gen_courses(sim_gen_t *g)
 {
     sim_rng_t r;
@@ -314,6 +364,7 @@ lrv_status_t gen_courses(sim_gen_t *g)
     int order[3] = { 0, 1, 2 }, k;
     static const float lane_v[3] = { -92.0f, 0.0f, 92.0f };
     lrv_status_t st = LRV_OK;
+    if (g->w->biome == SIM_BIOME_LAB) return course_wall(g);
     sim_rng_seed(&r, g->w->seed, 0xc0005e5ull + (uint64_t)g->w->biome);
     phi = (float)(sim_rng_below(&r, 4) * (SIM_PI / 2.0) + sim_rng_range(&r, -0.1, 0.1));
     mirror = sim_rng_unit(&r) < 0.5 ? -1.0f : 1.0f;

@@ -24,6 +24,23 @@
  * SIM_ROBOT_WIDTH_M robot keeps SIM_COURSE_CLEARANCE_M from every collision
  * shape and no terrain triangle under it is steeper than
  * SIM_COURSE_MAX_SLOPE.  Nothing is ever placed in a route's corridor.
+ *
+ * The lab world (SIM_BIOME_LAB, sim_biome.h; `--biome lab` in the tools) is
+ * the exception: it has one course only, "wall", the short closed-loop test
+ * of `make test`:
+ *   "wall"       start and goal 28 m apart in a straight line through the
+ *                world's origin (the heading and the side of the detour drawn
+ *                from the seed); halfway, a straight wall of six touching
+ *                rocks (radius 0.72-0.78 m, 1.15-1.30 m high, collision
+ *                cylinders of 1.2 x the radius) lies across the line, its
+ *                footprint about 6.8 m wide and 1.8 m deep, reaching about
+ *                2.7 m to the route's side of the line and 4.1 m to the
+ *                other; the route leaves straight from the start (start_yaw
+ *                within a degree of the goal's bearing), bends out 5.6 m to
+ *                the short side, passes the wall's end and comes back to the
+ *                line (about 30.6 m).  Its clearance and slope rules are the
+ *                other courses'.  barrier / n_barrier / barrier_depth hold the
+ *                wall (sim_world.h); nothing else stands in that world.
  */
 #ifndef SIM_COURSE_H
 #define SIM_COURSE_H
@@ -36,6 +53,7 @@
 #define SIM_COURSE_DEFAULT    "default"
 #define SIM_COURSE_CUL_DE_SAC "cul-de-sac"
 #define SIM_COURSE_BARRIER    "barrier"
+#define SIM_COURSE_WALL       "wall"       /* the lab world's only course */
 
 /* Number of courses of w (0 for NULL). */
 uint32_t sim_world_course_count(const sim_world_t *w);
@@ -44,8 +62,8 @@ const sim_course_t *sim_world_course(const sim_world_t *w, uint32_t i);
 /* Looks a course up by name.  LRV_ERR_ARG on NULL, LRV_ERR_NOT_FOUND when w
  * has no such course (*out untouched). */
 lrv_status_t sim_world_find_course(const sim_world_t *w, const char *name, const sim_course_t **out);
-/* Names of the courses every world has, for lists: count and name i (NULL
- * out of range). */
+/* Names of the courses every world of the counted biomes has (not the lab
+ * world's), for lists: count and name i (NULL out of range). */
 uint32_t sim_course_name_count(void);
 const char *sim_course_name(uint32_t i);
 

@@ -35,7 +35,12 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
         sim_world_free(&s->world);
         return st;
     }
-    if ((st = sim_world_find_course(&s->world, course ? course : SIM_COURSE_DEFAULT, &s->course)) != LRV_OK) {
+    st = sim_world_find_course(&s->world, course ? course : SIM_COURSE_DEFAULT, &s->course);
+    if (st == LRV_ERR_NOT_FOUND && !course && sim_world_course_count(&s->world) > 0) {
+        s->course = sim_world_course(&s->world, 0);     /* the lab world: its one course */
+        st = LRV_OK;
+    }
+    if (st != LRV_OK) {
         sim_world_free(&s->world);
         return st;
     }

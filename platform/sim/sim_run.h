@@ -83,7 +83,8 @@ typedef struct {
 
 /* Generates the world of (biome, seed), applies cfg->light to its lighting
  * (s->world.light is the result), renders it with a fresh renderer, and puts
- * the robot at the start of the named course ("default" if NULL).  The rig's
+ * the robot at the start of the named course (if NULL: "default", or the
+ * world's first course when it has no "default": the lab world's "wall").  The rig's
  * description names biome, seed, course and, unless noon, the light
  * ("lrv-sim forest seed 9002 course default light dusk").
  * Errors: LRV_ERR_NOT_FOUND for an unknown course, LRV_ERR_RANGE for a light

@@ -150,7 +150,8 @@ void gen_lighting(sim_gen_t *g)
     double el, az, oc, t, inten;
     int k;
     sim_rng_seed(&r, w->seed, 0x119470ull + (uint64_t)w->biome);
-    el = sim_rng_range(&r, 20.0, 65.0) * SIM_PI / 180.0;
+    /* The lab world has good light: the sun at least 45 degrees up. */
+    el = sim_rng_range(&r, w->biome == SIM_BIOME_LAB ? 45.0 : 20.0, 65.0) * SIM_PI / 180.0;
     az = sim_rng_range(&r, 0.0, 2.0 * SIM_PI);
     oc = sim_rng_range(&r, 0.0, g->bp->overcast_max);
     t = (el * 180.0 / SIM_PI - 20.0) / 45.0;

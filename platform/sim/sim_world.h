@@ -1,6 +1,7 @@
 /* sim_world.h - procedural off-road worlds for the simulator (host only).
  *
- * A world is drawn from a biome and a 64-bit seed and nothing else: the same
+ * A world is drawn from a biome (sim_biome.h: the five counted biomes, or
+ * the lab world, SIM_BIOME_LAB) and a 64-bit seed and nothing else: the same
  * (biome, seed) gives the same world, byte for byte, on every run (own PRNG,
  * no rand(), no clocks).  It holds
  *   - a height field over SIM_WORLD_SIZE_M x SIM_WORLD_SIZE_M centred on the
@@ -118,8 +119,10 @@ typedef struct {
     /* Structures, for evaluation (did the robot fall for the trap?):
      * cul-de-sac: the dead-end clearing (centre, radius) and the mouth, a
      * segment across the wide path that is the only way out of it;
-     * barrier: the tall-grass band's centreline and depth.  Zero / NULL when
-     * the course has none. */
+     * barrier: the tall-grass band's centreline and depth; wall (the lab
+     * world's course): the wall's centreline, two points at the ends of its
+     * footprint, and the footprint's depth.  Zero / NULL when the course has
+     * none. */
     float trap_x, trap_y, trap_r;
     float gate[4];          /* x0, y0, x1, y1 */
     float trap_path_half_width;

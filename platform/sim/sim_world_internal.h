@@ -143,6 +143,10 @@ lrv_status_t gen_add_feat(sim_gen_t *g, uint8_t type, const float *xy, uint32_t 
  * and of obstacles placed so far (gap placed_gap).  Returns 1 when placed. */
 int gen_try_place(sim_gen_t *g, sim_rng_t *r, uint8_t kind, float x, float y, float size, float open_gap,
                   float placed_gap);
+/* Places one rock of the given radius and height above the ground at (x, y),
+ * yaw (its long axis), when clear of the corridor (members of one structure
+ * may overlap: no spacing test).  Returns 1 when placed. */
+int gen_place_rock(sim_gen_t *g, float x, float y, float yaw, float radius, float height);
 
 /* Tree geometry shared by placement and meshing: canopy blobs of a tree. */
 #define TREE_MAX_BLOBS 6

@@ -307,6 +307,19 @@ int gen_try_place(sim_gen_t *g, sim_rng_t *r, uint8_t kind, float x, float y, fl
     return place_proto(g, kind, &p, x, y, open_gap, placed_gap);
 }
 
+int gen_place_rock(sim_gen_t *g, float x, float y, float yaw, float radius, float height)
+{
+    proto_t p;
+    memset(&p, 0, sizeof p);
+    p.yaw = yaw;
+    p.material = SIM_MAT_ROCK;
+    p.size[0] = radius;
+    p.size[1] = height;
+    p.r_shape = 1.2f * radius;     /* as make_proto's rocks */
+    p.r_space = 1.2f * radius;
+    return place_proto(g, SIM_OBJ_ROCK, &p, x, y, 0.0f, -100.0f);
+}
+
 /* ---- structures ----------------------------------------------------------------------- */
 
 /* Obstacles along one side of a polyline, their edge at offset from it.
