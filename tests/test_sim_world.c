@@ -3,7 +3,9 @@
  * cul-de-sac and barrier structures, obstacles on the ground, object ids,
  * scene buffers, texture contrast, the structure of tall grass (periodic
  * blades, clumps several cards deep inside their collision shapes), biome
- * statistics and bad input.
+ * statistics and bad input; the lab world (a biome by name, outside the
+ * counted ones): deterministic, its route round the wall with the course
+ * clearance, the straight line into the wall.
  *
  * Worlds are generated once per biome (seeds 1 and 2) in the group setup and
  * shared by the tests; scenes are built for seed 1.
@@ -988,6 +990,174 @@ static void test_biomes_differ(void **state)
         }
 }
 
+/* ---- the lab world (SIM_BIOME_LAB: the closed-loop test course) ----------------------------- */
+
+/* Lab world of seed, generated fresh. */
+static void lab_world(sim_world_t *w, uint64_t seed)
+{
+    assert_int_equal(sim_world_generate(w, SIM_BIOME_LAB, seed), LRV_OK);
+}
+
+/* The lab is a biome by name, not one of the counted biomes, and the same
+ * (lab, seed) gives the same world and scene, byte for byte. */
+static void test_lab_world_deterministic(void **state)
+{
+    sim_world_t a, b;
+    sim_scene_t sa, sb;
+    sim_biome_t out = SIM_BIOME_MEADOW;
+    const sim_course_t *c = NULL;
+    uint32_t k;
+    (void)state;
+    assert_int_equal(sim_biome_count(), 5u);
+    assert_true((uint32_t)SIM_BIOME_LAB >= sim_biome_count());
+    assert_int_equal(sim_biome_from_name("lab", &out), LRV_OK);
+    assert_int_equal(out, SIM_BIOME_LAB);
+    assert_string_equal(sim_biome_name(SIM_BIOME_LAB), "lab");
+    assert_non_null(sim_biome_description(SIM_BIOME_LAB));
+    assert_null(sim_biome_params((sim_biome_t)(SIM_BIOME_LAB + 1)));
+    lab_world(&a, 1);
+    lab_world(&b, 1);
+    assert_int_equal(crc_world(&a), crc_world(&b));
+    assert_int_equal(sim_world_build_scene(&a, &sa), LRV_OK);
+    assert_int_equal(sim_world_build_scene(&b, &sb), LRV_OK);
+    assert_int_equal(crc_scene(&sa), crc_scene(&sb));
+    print_message("lab/1 world crc %08x scene crc %08x (%u triangles)\n", crc_world(&a), crc_scene(&sa), sa.n_indices / 3u);
+    sim_scene_free(&sa);
+    sim_scene_free(&sb);
+    /* One course, "wall"; none of the biomes' courses. */
+    assert_int_equal(sim_world_course_count(&a), 1u);
+    assert_int_equal(sim_world_find_course(&a, SIM_COURSE_WALL, &c), LRV_OK);
+    assert_ptr_equal(c, sim_world_course(&a, 0));
+    for (k = 0; k < sim_course_name_count(); k++)
+        assert_int_equal(sim_world_find_course(&a, sim_course_name(k), &c), LRV_ERR_NOT_FOUND);
+    /* Nothing but the wall stands in it; no paths. */
+    assert_int_equal(a.n_obstacles, 6u);
+    assert_int_equal(a.n_shapes, 6u);
+    assert_int_equal(a.n_paths, 0u);
+    for (k = 0; k < a.n_obstacles; k++) assert_int_equal(a.obstacles[k].kind, SIM_OBJ_ROCK);
+    /* Another seed, another heading. */
+    sim_world_free(&b);
+    lab_world(&b, 2);
+    assert_true(crc_world(&a) != crc_world(&b));
+    assert_true(fabsf(a.courses[0].start_x - b.courses[0].start_x) + fabsf(a.courses[0].start_y - b.courses[0].start_y) > 0.5f);
+    sim_world_free(&a);
+    sim_world_free(&b);
+}
+
+/* The route: 25-30 m start to goal, waypoints about 1 m apart, the robot's
+ * footprint everywhere at least the course clearance from every shape (the
+ * world's query and the brute-force one), the slope rule, and the wall is
+ * what it passes. */
+static void test_lab_route_clears_wall(void **state)
+{
+    uint64_t seed;
+    (void)state;
+    for (seed = 1; seed <= 4; seed++) {
+        sim_world_t w;
+        const sim_course_t *c;
+        uint32_t i;
+        float d_goal, s = 0.0f, min_clear = 1e30f, brute_min = 1e30f, max_slope = 0.0f, bearing, dyaw;
+        uint16_t near_id = 0;
+        lab_world(&w, seed);
+        c = &w.courses[0];
+        d_goal = hypotf(c->goal_x - c->start_x, c->goal_y - c->start_y);
+        assert_true(d_goal >= 25.0f && d_goal <= 30.0f);
+        assert_true(c->route[0] == c->start_x && c->route[1] == c->start_y);
+        assert_true(c->route[2 * c->n_route - 2] == c->goal_x && c->route[2 * c->n_route - 1] == c->goal_y);
+        /* The start faces the goal (within a degree) and the wall. */
+        bearing = atan2f(c->goal_y - c->start_y, c->goal_x - c->start_x);
+        dyaw = fabsf(remainderf(c->start_yaw - bearing, 2.0f * 3.14159265f));
+        assert_true(dyaw < 0.0175f);
+        for (i = 0; i + 1 < c->n_route; i++) {
+            float x0 = c->route[2 * i], y0 = c->route[2 * i + 1], x1 = c->route[2 * i + 2], y1 = c->route[2 * i + 3];
+            float L = hypotf(x1 - x0, y1 - y0), yaw = atan2f(y1 - y0, x1 - x0), t;
+            assert_true(L > 0.2f && L < 1.5f);
+            for (t = 0.0f; t < L; t += 0.1f) {
+                float x = x0 + (x1 - x0) * t / L, y = y0 + (y1 - y0) * t / L, d, n[3], sl;
+                uint16_t id;
+                d = sim_world_clearance(&w, x, y, yaw, SIM_ROBOT_LENGTH_M, SIM_ROBOT_WIDTH_M, 6.0f, &id);
+                if (d < min_clear) { min_clear = d; near_id = id; }
+                d = brute_clearance(&w, x, y, yaw, SIM_ROBOT_LENGTH_M, SIM_ROBOT_WIDTH_M);
+                if (d < brute_min) brute_min = d;
+                sim_world_normal(&w, x, y, n);
+                sl = sqrtf(1.0f - n[2] * n[2]) / n[2];
+                if (sl > max_slope) max_slope = sl;
+            }
+            s += L;
+        }
+        assert_float_equal(s, c->length_m, 0.05);
+        assert_true(c->length_m > d_goal && c->length_m < d_goal + 6.0f);
+        assert_true(min_clear >= SIM_COURSE_CLEARANCE_M);
+        assert_true(brute_min >= SIM_COURSE_CLEARANCE_M);
+        /* ... and not much more: the route goes round the wall's end. */
+        assert_true(min_clear < SIM_COURSE_CLEARANCE_M + 1.0f);
+        assert_non_null(sim_world_obstacle(&w, near_id));
+        assert_int_equal(sim_world_obstacle(&w, near_id)->kind, SIM_OBJ_ROCK);
+        assert_true(max_slope <= SIM_COURSE_MAX_SLOPE);
+        print_message("  lab seed %llu wall: %.1f m to the goal, route %.1f m, clearance %.2f m (brute %.2f), slope <= %.3f\n",
+                      (unsigned long long)seed, d_goal, c->length_m, min_clear, brute_min, max_slope);
+        sim_world_free(&w);
+    }
+}
+
+/* The straight line from start to goal runs into the wall halfway, and the
+ * wall is lethal, closed, 6-8 m wide and at least 1 m high. */
+static void test_lab_straight_line_hits_wall(void **state)
+{
+    uint64_t seed;
+    (void)state;
+    for (seed = 1; seed <= 4; seed++) {
+        sim_world_t w;
+        const sim_course_t *c;
+        float t, t_first = -1.0f, t_last = -1.0f, ux, uy, L, vmin = 1e30f, vmax = -1e30f, wall_len;
+        uint32_t k;
+        int blocked = 0;
+        lab_world(&w, seed);
+        c = &w.courses[0];
+        L = hypotf(c->goal_x - c->start_x, c->goal_y - c->start_y);
+        ux = (c->goal_x - c->start_x) / L;
+        uy = (c->goal_y - c->start_y) / L;
+        for (t = 0.0f; t <= 1.0f; t += 0.001f) {
+            float x = c->start_x + t * (c->goal_x - c->start_x), y = c->start_y + t * (c->goal_y - c->start_y);
+            for (k = 0; k < w.n_shapes; k++)
+                if (point_in_shape(x, y, &w.shapes[k])) {
+                    if (t_first < 0.0f) t_first = t;
+                    t_last = t;
+                    break;
+                }
+            /* The robot driving the straight line would collide. */
+            if (sim_world_clearance(&w, x, y, atan2f(uy, ux), SIM_ROBOT_LENGTH_M, SIM_ROBOT_WIDTH_M, 1.0f, NULL) == 0.0f) blocked = 1;
+        }
+        assert_true(t_first > 0.4f && t_last < 0.6f);
+        assert_true(blocked);
+        /* Extent across the line, height, lethality; neighbours overlap, so no gap. */
+        for (k = 0; k < w.n_shapes; k++) {
+            const sim_shape_t *sh = &w.shapes[k];
+            float v = -uy * (sh->c[0] - c->start_x) + ux * (sh->c[1] - c->start_y);
+            float top = sh->c[2] + sh->half[2] - sim_world_height(&w, sh->c[0], sh->c[1]);
+            assert_int_equal(sh->kind, SIM_SHAPE_CYLINDER);
+            assert_true(top >= 1.0f);
+            assert_int_equal(sim_world_obstacle(&w, sh->object_id)->cls, SIM_CLASS_LETHAL);
+            vmin = fminf(vmin, v - sh->half[0]);
+            vmax = fmaxf(vmax, v + sh->half[0]);
+            if (k > 0) {
+                const sim_shape_t *p = &w.shapes[k - 1];
+                assert_true(hypotf(sh->c[0] - p->c[0], sh->c[1] - p->c[1]) < 0.9f * (sh->half[0] + p->half[0]));
+            }
+        }
+        assert_true(vmax - vmin >= 6.0f && vmax - vmin <= 8.0f);
+        assert_true(vmin < 0.0f && vmax > 0.0f);
+        /* The course records the wall: its centreline spans the footprint. */
+        assert_int_equal(c->n_barrier, 2u);
+        wall_len = hypotf(c->barrier[2] - c->barrier[0], c->barrier[3] - c->barrier[1]);
+        assert_float_equal(wall_len, vmax - vmin, 0.05);
+        assert_true(c->barrier_depth > 1.5f && c->barrier_depth < 2.0f);
+        print_message("  lab seed %llu: the straight line meets the wall at %.1f..%.1f m of %.1f m; wall %.1f m wide (%.1f..%.1f m across)\n",
+                      (unsigned long long)seed, t_first * L, t_last * L, L, vmax - vmin, vmin, vmax);
+        sim_world_free(&w);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1007,6 +1177,9 @@ int main(void)
         cmocka_unit_test(test_texture_contrast_in_range),
         cmocka_unit_test(test_tall_grass_structure),
         cmocka_unit_test(test_biomes_differ),
+        cmocka_unit_test(test_lab_world_deterministic),
+        cmocka_unit_test(test_lab_route_clears_wall),
+        cmocka_unit_test(test_lab_straight_line_hits_wall),
     };
     return cmocka_run_group_tests(tests, setup_worlds, teardown_worlds);
 }

@@ -310,20 +310,25 @@ static lrv_status_t course_barrier(sim_gen_t *g, const lane_t *l, sim_rng_t *r)
 /* The lab world's course (sim_course.h): start and goal 28 m apart on a
  * line through the origin, heading drawn from the seed; a straight wall of
  * WALL_ROCKS touching rocks across the line halfway, its centre shifted
- * towards the far side so that the route's side is the short way round; the
- * route bends out to pass its near end.  Lane frame: u from start to goal,
- * v across, the route's side positive (the mirror draws the side). */
+ * towards the far side so that the route's side is the short way round.
+ * Lane frame: u from start to goal (-14 .. 14 m), v across, the route's side
+ * positive (the mirror draws the side).  The route runs straight for 3 m,
+ * bends out as v = WALL_DETOUR_M sin^2(pi (u + 11) / 22) (heading at most
+ * 36 degrees off the line, radius of curvature at least 4.9 m), passes the
+ * wall's end 4.9 m off the line (its corridor 2.2 m from the nearest rock,
+ * SIM_ROUTE_CORRIDOR_M being 2) and runs straight again for the last 3 m. */
 #define WALL_ROCKS     6
 #define WALL_SPACING_M 1.0f
 #define WALL_NEAR_V_M  1.8f     /* centre of the rock at the route's end of the wall */
+#define WALL_DETOUR_M  5.0f
+#define WALL_ROUTE_PTS 57       /* every 0.5 m of u */
 
 static lrv_status_t course_wall(sim_gen_t *g)
 {
-    static const float ctrl[14] = { -14.0f, 0.0f, -11.0f, 0.0f, -5.5f, 3.8f, 0.0f, 5.6f, 5.5f, 3.8f, 11.0f, 0.0f, 14.0f, 0.0f };
     sim_rng_t r;
     lane_t l;
     sim_course_t *c;
-    float *route, phi, wall_yaw, r_first = 0.0f, r_last = 0.0f, r_max = 0.0f, wall[4];
+    float uv[2 * WALL_ROUTE_PTS], *route, phi, wall_yaw, r_first = 0.0f, r_last = 0.0f, r_max = 0.0f, wall[4];
     uint32_t n, k;
     lrv_status_t st;
     sim_rng_seed(&r, g->w->seed, 0x1ab3a11ull);
@@ -332,7 +337,13 @@ static lrv_status_t course_wall(sim_gen_t *g)
     l.s = sinf(phi);
     l.mirror = sim_rng_unit(&r) < 0.5 ? -1.0f : 1.0f;
     l.v0 = 0.0f;
-    st = lane_spline(&l, ctrl, 7, &route, &n);
+    for (k = 0; k < WALL_ROUTE_PTS; k++) {
+        float u = -14.0f + 0.5f * (float)k, b = sinf((float)SIM_PI * (u + 11.0f) / 22.0f);
+        uv[2 * k] = u;
+        uv[2 * k + 1] = fabsf(u) < 11.0f ? WALL_DETOUR_M * b * b : 0.0f;
+    }
+    lane_poly_to_world(&l, uv, WALL_ROUTE_PTS);
+    st = poly_spline(uv, WALL_ROUTE_PTS, 1.0f, &route, &n);
     if (st != LRV_OK) return st;
     st = set_course(g, SIM_COURSE_WALL, route, n);      /* also lays the route's corridor */
     if (st != LRV_OK) return st;

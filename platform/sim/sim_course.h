@@ -35,12 +35,14 @@
  *                cylinders of 1.2 x the radius) lies across the line, its
  *                footprint about 6.8 m wide and 1.8 m deep, reaching about
  *                2.7 m to the route's side of the line and 4.1 m to the
- *                other; the route leaves straight from the start (start_yaw
- *                within a degree of the goal's bearing), bends out 5.6 m to
- *                the short side, passes the wall's end and comes back to the
- *                line (about 30.6 m).  Its clearance and slope rules are the
- *                other courses'.  barrier / n_barrier / barrier_depth hold the
- *                wall (sim_world.h); nothing else stands in that world.
+ *                other; the route leaves straight from the start for 3 m
+ *                (start_yaw is the goal's bearing), bends out 5 m to the
+ *                short side, passes the wall's end (the robot's footprint
+ *                about 1.9 m from the nearest rock), comes back to the line
+ *                and runs straight into the goal (30.6 m).  Its clearance and
+ *                slope rules are the other courses'.  barrier / n_barrier /
+ *                barrier_depth hold the wall (sim_world.h); nothing else
+ *                stands in that world.
  */
 #ifndef SIM_COURSE_H
 #define SIM_COURSE_H
