@@ -13,11 +13,13 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sim/sim_course.h"
 #include "sim/sim_operator.h"
 #include "sim/sim_run.h"
+#include "sim/sim_texture.h"
 
 static sim_run_t run;
 
@@ -349,13 +351,23 @@ static void test_closed_run(void **state)
     assert_int_equal(sim_run_collisions(NULL), 0u);
 }
 
-/* The lab world opens without naming a course: its one course, "wall". */
+/* The lab world opens without naming a course: its one course, "wall"; the
+ * run keeps its scene's material colours for pictures (grass: a texture's
+ * mean, green). */
 static void test_lab_opens_on_wall(void **state)
 {
+    sim_texture_t t;
+    float grass[3];
     (void)state;
     assert_string_equal(run.course->name, SIM_COURSE_WALL);
     assert_ptr_equal(run.course, sim_world_course(&run.world, 0));
     assert_non_null(strstr(run.rig.description, "lab seed 1 course wall"));
+    memset(&t, 0, sizeof t);
+    assert_int_equal(sim_texture_generate(&t, SIM_MAT_GRASS, run.world.biome, &run.world.look), LRV_OK);
+    assert_int_equal(sim_texture_mean_rgb(&t, grass), LRV_OK);
+    free(t.rgba);
+    assert_memory_equal(run.map_rgb[SIM_MAT_GRASS], grass, sizeof grass);
+    assert_true(grass[1] > grass[0] && grass[1] > grass[2]);
 }
 
 /* The scripted follower drives the lab course from its start to its goal

@@ -1,6 +1,7 @@
 /* sim_run.c - see sim_run.h. */
 #include "sim/sim_run.h"
 #include "sim/sim_course.h"
+#include "sim/sim_map.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -49,6 +50,7 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
         sim_world_free(&s->world);
         return st;
     }
+    sim_map_colours_from_scene(&scene, s->map_rgb);
     st = sim_render_init(&s->ren, 512, 384);
     if (st == LRV_OK)
         st = sim_render_upload(&s->ren, &scene);

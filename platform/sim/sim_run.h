@@ -18,7 +18,8 @@
  * Ground-truth depth is rounded to 1/1024 m.  All of it is deterministic
  * from the seed and the step count.
  *
- * Ownership.  sim_run_open generates the world, uploads its scene and
+ * Ownership.  sim_run_open generates the world, uploads its scene (keeping
+ * only its materials' mean colours, map_rgb, for top-down pictures) and
  * allocates the route copy; sim_run_close frees all of it.  Frame buffers are
  * the caller's (sim_eye_frame_t), so a step allocates nothing.
  */
@@ -78,6 +79,7 @@ typedef struct {
     uint64_t exp_rng;
     uint32_t frames[LRV_EYE_COUNT][LRV_RES_COUNT];
     float *blur_tmp;           /* 512*384*3 floats for the separable blur */
+    float map_rgb[SIM_MAT_COUNT][3];   /* each material's mean texture colour, for sim_map.h's pictures */
     int open;
 } sim_run_t;
 

@@ -2,7 +2,7 @@
  * materials in their mean texture colours with hill shading, obstacle
  * footprints, canopies, paths, the courses' routes, starts and goals), and
  * optionally every texture as a PNG and a summary on stdout.  Host tool for
- * looking at worlds without the renderer.
+ * looking at worlds without the renderer; the drawing is sim_map.h's.
  *
  *   lrv-simmap --biome forest --seed 7 -o map.png [--scale 2] [--textures DIR]
  *                 [--crop X Y HALF] [--stats]
@@ -19,6 +19,7 @@
 
 #include "cv/lrv_image_io.h"
 #include "sim/sim_course.h"
+#include "sim/sim_map.h"
 #include "sim/sim_world.h"
 
 static double now_s(void)
@@ -26,68 +27,6 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-typedef struct {
-    uint8_t *rgb;
-    int w, h;
-    float x0, y0, scale;     /* world of pixel (0, 0) top-left corner; px per metre */
-} img_t;
-
-static void to_px(const img_t *im, float x, float y, float *px, float *py)
-{
-    *px = (x - im->x0) * im->scale;
-    *py = (im->y0 - y) * im->scale;
-}
-
-static void blend(img_t *im, int px, int py, const float c[3], float a)
-{
-    uint8_t *p;
-    int k;
-    if (px < 0 || py < 0 || px >= im->w || py >= im->h) return;
-    p = &im->rgb[3 * ((size_t)py * (size_t)im->w + (size_t)px)];
-    for (k = 0; k < 3; k++) p[k] = (uint8_t)(p[k] + (c[k] * 255.0f - p[k]) * a);
-}
-
-static void disc(img_t *im, float x, float y, float r, const float c[3], float a)
-{
-    float cx, cy, R = r * im->scale;
-    int i, j;
-    to_px(im, x, y, &cx, &cy);
-    if (R < 0.7f) R = 0.7f;
-    for (j = (int)floorf(cy - R); j <= (int)ceilf(cy + R); j++)
-        for (i = (int)floorf(cx - R); i <= (int)ceilf(cx + R); i++)
-            if (hypotf((float)i + 0.5f - cx, (float)j + 0.5f - cy) <= R) blend(im, i, j, c, a);
-}
-
-static void box(img_t *im, const sim_shape_t *s, const float c[3], float a)
-{
-    float cx, cy, R = hypotf(s->half[0], s->half[1]) * im->scale, cs = cosf(s->yaw), sn = sinf(s->yaw);
-    int i, j;
-    to_px(im, s->c[0], s->c[1], &cx, &cy);
-    for (j = (int)floorf(cy - R); j <= (int)ceilf(cy + R); j++)
-        for (i = (int)floorf(cx - R); i <= (int)ceilf(cx + R); i++) {
-            float dx = ((float)i + 0.5f - cx) / im->scale, dy = -((float)j + 0.5f - cy) / im->scale;
-            if (fabsf(cs * dx + sn * dy) <= s->half[0] + 0.5f / im->scale && fabsf(-sn * dx + cs * dy) <= s->half[1] + 0.5f / im->scale)
-                blend(im, i, j, c, a);
-        }
-}
-
-static void line(img_t *im, float xa, float ya, float xb, float yb, float wpx, const float c[3])
-{
-    float pa[2], pb[2], L;
-    int k, n;
-    to_px(im, xa, ya, &pa[0], &pa[1]);
-    to_px(im, xb, yb, &pb[0], &pb[1]);
-    L = hypotf(pb[0] - pa[0], pb[1] - pa[1]);
-    n = 1 + (int)(L * 2.0f);
-    for (k = 0; k <= n; k++) {
-        float t = (float)k / (float)n, px = pa[0] + t * (pb[0] - pa[0]), py = pa[1] + t * (pb[1] - pa[1]);
-        int i, j, r = (int)ceilf(wpx);
-        for (j = -r; j <= r; j++)
-            for (i = -r; i <= r; i++)
-                if ((float)(i * i + j * j) <= wpx * wpx) blend(im, (int)px + i, (int)py + j, c, 1.0f);
-    }
 }
 
 static const char *kind_name(int k)
@@ -105,7 +44,7 @@ int main(int argc, char **argv)
     sim_biome_t biome;
     sim_world_t w;
     sim_scene_t sc;
-    img_t im;
+    sim_map_image_t im;
     float matc[SIM_MAT_COUNT][3];
     double t0, t1, t2;
     lrv_status_t st;
@@ -141,10 +80,7 @@ int main(int argc, char **argv)
     st = sim_world_build_scene(&w, &sc);
     t2 = now_s();
     if (st != LRV_OK) { fprintf(stderr, "scene: %s\n", lrv_status_str(st)); sim_world_free(&w); return 1; }
-    for (k = 0; k < SIM_MAT_COUNT; k++) {
-        matc[k][0] = matc[k][1] = matc[k][2] = 0.5f;
-        if (sc.textures[k].rgba) sim_texture_mean_rgb(&sc.textures[k], matc[k]);
-    }
+    sim_map_colours_from_scene(&sc, matc);
     if (texdir) {
         for (k = 1; k < SIM_MAT_COUNT; k++) {
             const sim_texture_t *t = &sc.textures[k];
@@ -191,60 +127,8 @@ int main(int argc, char **argv)
             free(sheet);
         }
     }
-    im.scale = scale;
-    im.w = im.h = (int)(2.0f * crop_h * scale);
-    im.x0 = crop_x - crop_h;
-    im.y0 = crop_y + crop_h;
-    im.rgb = malloc((size_t)im.w * (size_t)im.h * 3u);
-    if (!im.rgb) return 1;
-    {
-        int i, j;
-        float L[3] = { -0.5f, 0.5f, 0.707f };
-        for (j = 0; j < im.h; j++)
-            for (i = 0; i < im.w; i++) {
-                float x = im.x0 + ((float)i + 0.5f) / scale, y = im.y0 - ((float)j + 0.5f) / scale, n[3], sh;
-                sim_material_t m = sim_world_material_at(&w, x, y);
-                uint8_t *p = &im.rgb[3 * ((size_t)j * (size_t)im.w + (size_t)i)];
-                int q;
-                sim_world_normal(&w, x, y, n);
-                sh = 0.55f + 0.6f * (n[0] * L[0] + n[1] * L[1] + n[2] * L[2]);
-                for (q = 0; q < 3; q++) p[q] = (uint8_t)fminf(255.0f, 255.0f * matc[m][q] * sh);
-                if (!sim_world_contains(&w, x, y)) p[0] = p[1] = p[2] = 0;
-            }
-    }
-    {
-        uint32_t o, s;
-        static const float kc[SIM_OBJ_KIND_COUNT][3] = {
-            { 1, 0, 1 }, { 0.35f, 0.2f, 0.1f }, { 0.1f, 0.45f, 0.1f }, { 0.65f, 0.5f, 0.3f }, { 0.85f, 0.85f, 0.2f },
-            { 0.55f, 0.55f, 0.6f }, { 0.45f, 0.3f, 0.15f }, { 0.75f, 0.3f, 0.25f }, { 0.2f, 0.35f, 0.9f }, { 0.95f, 0.95f, 0.95f },
-        };
-        for (o = 0; o < w.n_obstacles; o++) {
-            const sim_obstacle_t *ob = &w.obstacles[o];
-            if (ob->kind == SIM_OBJ_TREE) {
-                float cc[3] = { 0.05f, 0.3f, 0.05f };
-                disc(&im, ob->x, ob->y, ob->size[1], cc, 0.35f);
-            }
-        }
-        for (s = 0; s < w.n_shapes; s++) {
-            const sim_shape_t *sh = &w.shapes[s];
-            const sim_obstacle_t *ob = sim_world_obstacle(&w, sh->object_id);
-            const float *c = kc[ob ? ob->kind : 0];
-            if (sh->kind == SIM_SHAPE_CYLINDER) disc(&im, sh->c[0], sh->c[1], sh->half[0], c, 0.9f);
-            else box(&im, sh, c, 0.9f);
-        }
-    }
-    {
-        static const float rc[3][3] = { { 1.0f, 0.1f, 0.1f }, { 1.0f, 0.5f, 0.0f }, { 0.9f, 0.1f, 0.9f } };
-        static const float gs[3] = { 0.1f, 0.9f, 0.1f }, gg[3] = { 0.1f, 0.3f, 1.0f };
-        uint32_t c, i;
-        for (c = 0; c < w.n_courses; c++) {
-            const sim_course_t *cs = &w.courses[c];
-            for (i = 0; i + 1 < cs->n_route; i++)
-                line(&im, cs->route[2 * i], cs->route[2 * i + 1], cs->route[2 * i + 2], cs->route[2 * i + 3], 1.0f, rc[c % 3]);
-            disc(&im, cs->start_x, cs->start_y, 3.0f, gs, 1.0f);
-            disc(&im, cs->goal_x, cs->goal_y, 3.0f, gg, 1.0f);
-        }
-    }
+    if (sim_map_image_init(&im, crop_x, crop_y, crop_h, scale) != LRV_OK) return 1;
+    sim_map_draw_world(&im, &w, (const float (*)[3])matc);
     st = lrv_png_write_rgb8(out, im.w, im.h, im.rgb);
     if (st != LRV_OK) fprintf(stderr, "cannot write %s\n", out);
     if (stats) {
@@ -277,7 +161,7 @@ int main(int argc, char **argv)
             printf("  texture %2d: %3dpx std8 %5.1f std32 %5.1f luma %5.1f opaque %.2f\n", k, sc.textures[k].width, sd8, sd32, lum, op);
         }
     }
-    free(im.rgb);
+    sim_map_image_free(&im);
     sim_scene_free(&sc);
     sim_world_free(&w);
     return st == LRV_OK ? 0 : 1;
