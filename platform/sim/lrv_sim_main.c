@@ -36,9 +36,11 @@ static void usage(FILE *o)
         "      --at M                   after driving M metres along the route (default 0)\n"
         "\n"
         "common options:\n"
-        "      --biome B                meadow, forest, scrub, park or hills (default meadow)\n"
+        "      --biome B                meadow, forest, scrub, park or hills (default meadow);\n"
+        "                               or lab, the closed-loop test world (not in list)\n"
         "      --seed N                 world seed (default 1)\n"
-        "      --course C               default, cul-de-sac or barrier (default default)\n"
+        "      --course C               default, cul-de-sac or barrier (default default);\n"
+        "                               the lab world has one course, wall (its default)\n"
         "      --noise DN               sensor noise sigma in 8-bit DN (default 0.5, 0 = off)\n"
         "      --blur PX                optics blur sigma in pixels at 512x384 (default 1)\n"
         "      --fixed-exposure         keep the exposure constant (the light's auto-exposure\n"
@@ -311,7 +313,7 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(a, "--biome")) {
             if (sim_biome_from_name(v, &o.biome) != LRV_OK) {
-                fprintf(stderr, "lrv-sim: unknown biome '%s' (meadow, forest, scrub, park, hills)\n", v);
+                fprintf(stderr, "lrv-sim: unknown biome '%s' (meadow, forest, scrub, park, hills, lab)\n", v);
                 return 2;
             }
         } else if (!strcmp(a, "--seed")) {

@@ -65,7 +65,7 @@ int main(int argc, char **argv)
             fprintf(o, "  a top-down map of a world: ground materials, obstacles, courses and routes\n");
             fprintf(o, "biomes:");
             for (k = 0; k < (int)sim_biome_count(); k++) fprintf(o, " %s", sim_biome_name((sim_biome_t)k));
-            fprintf(o, "\n");
+            fprintf(o, " (and %s, the closed-loop test world)\n", sim_biome_name(SIM_BIOME_LAB));
             return help ? 0 : 2;
         }
     }
