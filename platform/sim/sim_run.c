@@ -1,6 +1,7 @@
 /* sim_run.c - see sim_run.h. */
 #include "sim/sim_run.h"
 #include "sim/sim_course.h"
+#include "sim/sim_map.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -35,7 +36,12 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
         sim_world_free(&s->world);
         return st;
     }
-    if ((st = sim_world_find_course(&s->world, course ? course : SIM_COURSE_DEFAULT, &s->course)) != LRV_OK) {
+    st = sim_world_find_course(&s->world, course ? course : SIM_COURSE_DEFAULT, &s->course);
+    if (st == LRV_ERR_NOT_FOUND && !course && sim_world_course_count(&s->world) > 0) {
+        s->course = sim_world_course(&s->world, 0);     /* the lab world: its one course */
+        st = LRV_OK;
+    }
+    if (st != LRV_OK) {
         sim_world_free(&s->world);
         return st;
     }
@@ -44,6 +50,7 @@ lrv_status_t sim_run_open(sim_run_t *s, sim_biome_t biome, uint64_t seed, const 
         sim_world_free(&s->world);
         return st;
     }
+    sim_map_colours_from_scene(&scene, s->map_rgb);
     st = sim_render_init(&s->ren, 512, 384);
     if (st == LRV_OK)
         st = sim_render_upload(&s->ren, &scene);

@@ -18,7 +18,8 @@
  * Ground-truth depth is rounded to 1/1024 m.  All of it is deterministic
  * from the seed and the step count.
  *
- * Ownership.  sim_run_open generates the world, uploads its scene and
+ * Ownership.  sim_run_open generates the world, uploads its scene (keeping
+ * only its materials' mean colours, map_rgb, for top-down pictures) and
  * allocates the route copy; sim_run_close frees all of it.  Frame buffers are
  * the caller's (sim_eye_frame_t), so a step allocates nothing.
  */
@@ -78,12 +79,14 @@ typedef struct {
     uint64_t exp_rng;
     uint32_t frames[LRV_EYE_COUNT][LRV_RES_COUNT];
     float *blur_tmp;           /* 512*384*3 floats for the separable blur */
+    float map_rgb[SIM_MAT_COUNT][3];   /* each material's mean texture colour, for sim_map.h's pictures */
     int open;
 } sim_run_t;
 
 /* Generates the world of (biome, seed), applies cfg->light to its lighting
  * (s->world.light is the result), renders it with a fresh renderer, and puts
- * the robot at the start of the named course ("default" if NULL).  The rig's
+ * the robot at the start of the named course (if NULL: "default", or the
+ * world's first course when it has no "default": the lab world's "wall").  The rig's
  * description names biome, seed, course and, unless noon, the light
  * ("lrv-sim forest seed 9002 course default light dusk").
  * Errors: LRV_ERR_NOT_FOUND for an unknown course, LRV_ERR_RANGE for a light
