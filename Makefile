@@ -90,7 +90,7 @@ FLIGHT_SRC   := $(filter-out %_main.c $(SIMD_OFF),$(wildcard kernels/*.c src/*.c
 PLAT_SRC     := $(filter-out %_main.c,$(wildcard platform/log/*.c))
 # Host-only platform code: timing harness, benchmarks, the simulator, and
 # the OpenCV image shim.
-HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c platform/eval/*.c platform/vis/*.c))
+HOST_SRC     := $(filter-out %_main.c,$(wildcard platform/timing/*.c platform/bench/*.c platform/sim/*.c platform/eval/*.c platform/vis/*.c platform/nav/*.c))
 HOST_CXX     := $(wildcard platform/cv/*.cpp platform/eigen/*.cpp)
 TEST_SRC     := $(wildcard tests/test_*.c)
 TEST_SUPPORT := tests/lrv_heap_guard.c tests/lrv_lsan_suppressions.c
@@ -119,7 +119,7 @@ LIBS_TEST  := -lcmocka -lccd -lzstd -lm
 LIBS_HOST  := $(shell pkg-config --libs osmesa 2>/dev/null) -lccd $(PKG_OPENCV) -lz
 
 PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(BIN)/lrv-simcheck $(BIN)/lrv-simmap \
-            $(BIN)/lrv-supervise $(BIN)/lrv-stereo $(BIN)/lrv-dataset $(BIN)/lrv-replay
+            $(BIN)/lrv-supervise $(BIN)/lrv-stereo $(BIN)/lrv-dataset $(BIN)/lrv-replay $(BIN)/lrv-drive
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
@@ -350,6 +350,10 @@ $(BIN)/lrv-simmap: $(OUT)/obj/platform/sim/sim_world_map_main.o $(HOST_LIB) $(PL
 	$(HOST_LINK)
 
 $(BIN)/lrv-replay: $(OUT)/obj/platform/tools/lrv_replay_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-drive: $(OUT)/obj/platform/tools/lrv_drive_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)
 
