@@ -143,10 +143,23 @@ static void test_polyline_diagonal(void **state)
     }
     /* Off the image: clipped, no crash; a non-finite point draws nothing. */
     {
-        double far[4] = { -500.0, 2.0, 500.0, 2.5 }, bad[4] = { 0.0, 0.0, NAN, 1.0 };
+        double far[4] = { -500.0, 2.0, 500.0, 2.5 }, bad[4] = { 0.0, 0.0, NAN, 1.0 }, away[4] = { 1e9, 1e9, 1e9 + 1.0, 1e9 };
+        double huge[6] = { -1e30, -1e30, 1e30, -1e30, 0.0, 1e30 };
+        uint8_t *copy = malloc((size_t)im.w * im.h * 3);
+        assert_non_null(copy);
         sim_map_polyline(&im, far, 2, 1.0f, k_blue);
+        memcpy(copy, im.rgb, (size_t)im.w * im.h * 3);
         sim_map_polyline(&im, bad, 2, 1.0f, k_blue);
+        sim_map_polyline(&im, away, 2, 1.0f, k_blue);
         sim_map_polyline(&im, NULL, 2, 1.0f, k_blue);
+        sim_map_marker(&im, 1e9f, -1e9f, SIM_MAP_MARK_RING, 5.0f, k_blue);
+        sim_map_disc(&im, -1e9f, 0.0f, 3.0f, k_blue, 1.0f);
+        sim_map_fill_box(&im, 1e9f, 1e9f, 2e9f, 2e9f, k_blue, 1.0f);
+        assert_memory_equal(copy, im.rgb, (size_t)im.w * im.h * 3);
+        /* A huge triangle over the whole image fills it all. */
+        sim_map_fill_polygon(&im, huge, 3, k_blue, 1.0f);
+        assert_true(px_at(&im, 0, 0)[2] == 255 && px_at(&im, im.w - 1, im.h - 1)[0] == 0);
+        free(copy);
     }
     sim_map_image_free(&im);
 }

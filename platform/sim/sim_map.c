@@ -104,6 +104,7 @@ void sim_map_disc(sim_map_image_t *im, float x, float y, float r, const float c[
     float cx, cy, R = r * im->scale;
     int i, j;
     sim_map_world_to_px(im, x, y, &cx, &cy);
+    if (!(fabsf(cx) < 1e7f && fabsf(cy) < 1e7f && R < 1e5f)) return;    /* far off the image, or not finite */
     if (R < 0.7f) R = 0.7f;
     for (j = (int)floorf(cy - R); j <= (int)ceilf(cy + R); j++)
         for (i = (int)floorf(cx - R); i <= (int)ceilf(cx + R); i++)
@@ -130,7 +131,7 @@ void sim_map_line(sim_map_image_t *im, float xa, float ya, float xb, float yb, f
     sim_map_world_to_px(im, xa, ya, &pa[0], &pa[1]);
     sim_map_world_to_px(im, xb, yb, &pb[0], &pb[1]);
     L = hypotf(pb[0] - pa[0], pb[1] - pa[1]);
-    if (!(L < 1e6f)) return;     /* non-finite or absurdly long: nothing */
+    if (!(L < 1e6f && fabsf(pa[0]) < 1e7f && fabsf(pa[1]) < 1e7f)) return;   /* non-finite, absurdly long or far off: nothing */
     n = 1 + (int)(L * 2.0f);
     for (k = 0; k <= n; k++) {
         float t = (float)k / (float)n, px = pa[0] + t * (pb[0] - pa[0]), py = pa[1] + t * (pb[1] - pa[1]);
@@ -287,8 +288,8 @@ void sim_map_fill_polygon(sim_map_image_t *im, const double *xy, uint32_t n, con
         ymin = fmin(ymin, py[k]);
         ymax = fmax(ymax, py[k]);
     }
-    j0 = (int)fmax(0.0, floor(ymin));
-    j1 = (int)fmin((double)im->h - 1.0, ceil(ymax));
+    j0 = (int)fmin((double)im->h, fmax(0.0, floor(ymin)));
+    j1 = (int)fmax(-1.0, fmin((double)im->h - 1.0, ceil(ymax)));
     for (j = j0; j <= j1; j++) {
         double yc = j + 0.5;
         uint32_t nc = 0, a, b;
@@ -305,7 +306,8 @@ void sim_map_fill_polygon(sim_map_image_t *im, const double *xy, uint32_t n, con
             }
         for (a = 0; a + 1 < nc; a += 2) {
             /* Pixels whose centres i + 0.5 lie in [xs[a], xs[a + 1]). */
-            int i, i0 = (int)fmax(0.0, ceil(xs[a] - 0.5)), i1 = (int)fmin((double)im->w, ceil(xs[a + 1] - 0.5));
+            int i, i0 = (int)fmin((double)im->w, fmax(0.0, ceil(xs[a] - 0.5)));
+            int i1 = (int)fmax(0.0, fmin((double)im->w, ceil(xs[a + 1] - 0.5)));
             for (i = i0; i < i1; i++) blend(im, i, j, rgb, alpha);
         }
     }
