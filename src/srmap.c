@@ -53,6 +53,7 @@ const char *sm_cfg_check(const sm_cfg_t *c)
     if (why) return why;
     if (c->fast_min_obstacle_points < 1 || c->fast_min_obstacle_points > 1000) return "fast_min_obstacle_points";
     if (c->slow_min_obstacle_points < 1 || c->slow_min_obstacle_points > 1000) return "slow_min_obstacle_points";
+    if (c->free_max_obstacle_points < 0 || c->free_max_obstacle_points > 1000) return "free_max_obstacle_points";
     if (c->fast_max_age_ns < 0 || c->fast_max_age_ns > SM_MAX_AGE_NS) return "fast_max_age_ns";
     if (c->slow_max_age_ns < 0 || c->slow_max_age_ns > SM_MAX_AGE_NS) return "slow_max_age_ns";
     if (c->period_ns < 0) return "period_ns";
@@ -200,14 +201,14 @@ static void grid_scroll(sm_grid_t *g, int64_t ci, int64_t cj)
 }
 
 /* One message's counts into observations, and the counts cleared. */
-static void grid_observe(sm_grid_t *g, const sm_grid_cfg_t *gc, int32_t min_obst)
+static void grid_observe(sm_grid_t *g, const sm_grid_cfg_t *gc, int32_t min_obst, int32_t free_max)
 {
     const int32_t nn = g->n * g->n;
     for (int32_t c = 0; c < nn; c++) {
         const int32_t e = g->e[c];
         if (g->n_obst[c] >= min_obst)
             g->e[c] = (int16_t)(e + gc->hit > gc->e_max ? gc->e_max : e + gc->hit);
-        else if (g->n_gnd[c] > 0)
+        else if (g->n_gnd[c] > 0 && g->n_obst[c] <= free_max)
             g->e[c] = (int16_t)(e - gc->miss < -gc->e_max ? -gc->e_max : e - gc->miss);
     }
     memset(g->n_obst, 0, (size_t)nn * sizeof g->n_obst[0]);
@@ -281,8 +282,8 @@ static void msg_integrate(sm_state_t *s, const msg_t *m, sm_out_t *out)
         if (to_far) out->n_far += grid_count(&s->far, wx, wy, obst);
     }
     const int32_t min_obst = src == SM_SRC_FAST ? s->cfg.fast_min_obstacle_points : s->cfg.slow_min_obstacle_points;
-    if (to_near) grid_observe(&s->near, &s->cfg.near, min_obst);
-    if (to_far) grid_observe(&s->far, &s->cfg.far, min_obst);
+    if (to_near) grid_observe(&s->near, &s->cfg.near, min_obst, s->cfg.free_max_obstacle_points);
+    if (to_far) grid_observe(&s->far, &s->cfg.far, min_obst, s->cfg.free_max_obstacle_points);
 }
 
 /* Checks every slot and integrates the usable messages in capture order. */

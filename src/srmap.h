@@ -35,8 +35,10 @@
  * min_obstacle_points of them (the source's: fast 2, a lone mismatched
  * pixel is not an obstacle; slow 1, its points are already one per 20 cm
  * cell) are NAV_PT_OBSTACLE, e = min(e + hit, e_max); else a free
- * observation when one of them is NAV_PT_GROUND, e = max(e - miss, -e_max)
- * (clear-on-free: ground seen where an obstacle was clears it); else none.
+ * observation when one of them is NAV_PT_GROUND and at most
+ * free_max_obstacle_points (0) are obstacle points, e = max(e - miss, -e_max)
+ * (clear-on-free: ground seen where an obstacle was clears it); else none
+ * (a cell with ground and a lone obstacle point is not evidence either way).
  * Messages are integrated in capture order (ties in slot order fast[0],
  * fast[1], slow[0], slow[1]).  Decay: at each step, before the
  * observations, every cell's e moves toward 0 by the whole decay_ns ticks
@@ -124,6 +126,8 @@ typedef struct {
     sm_grid_cfg_t near, far;
     int32_t fast_min_obstacle_points;   /* 1..1000 (2) */
     int32_t slow_min_obstacle_points;   /* 1..1000 (1) */
+    int32_t free_max_obstacle_points;   /* a free observation has at most this many obstacle points
+                                           (and fewer than the source's minimum), 0..1000 (0) */
     int64_t fast_max_age_ns;    /* 0..SM_MAX_AGE_NS (500 ms: five fast periods) */
     int64_t slow_max_age_ns;    /* 0..SM_MAX_AGE_NS (1.5 s: three slow periods) */
     lrv_clock_t clock;          /* times every step for the telemetry (default none) */

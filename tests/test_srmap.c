@@ -389,7 +389,7 @@ static void test_sm_decay(void **state)
  * free observations, unknown after the 5th and 6th, free after the 7th;
  * saturated free ground needs 3 obstacle observations.  One obstacle point
  * among ground points is not an obstacle observation of the fast loop (2
- * needed): the cell is seen free. */
+ * needed), nor a free one unless free_max_obstacle_points allows it. */
 static void test_sm_clear_on_free(void **state)
 {
     (void)state;
@@ -413,19 +413,25 @@ static void test_sm_clear_on_free(void **state)
     observe_once(&g_s, T0_NS + 31 * 100 * MS, NAV_PT_OBSTACLE, 1);
     assert_int_equal(evidence_at(&g_s, &st), 48);
     assert_int_equal(st, NAV_CELL_OBSTACLE);
-    /* one obstacle point and three ground points in a fresh cell: a free observation */
-    init_no_decay(&g_s);
-    const lrv_vehicle_pose_t p = pose_at(T0_NS, 0.0, 0.0, 0.0);
-    const nav_point_t pts[4] = { { 2050, 1050, 400, NAV_PT_OBSTACLE, 0 }, { 2060, 1060, 0, NAV_PT_GROUND, 0 },
-                                 { 2070, 1070, 0, NAV_PT_GROUND, 0 }, { 2080, 1080, 0, 7, 0 } };
-    fast_msg(0, &p, pts, 4);
-    sm_in_t in = input(T0_NS, 0.0, 0.0, 0.0);
-    in.fast[0] = &g_f[0];
-    assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
-    assert_int_equal(evidence_at(&g_s, &st), -16);
-    assert_int_equal(st, NAV_CELL_FREE);
-    assert_int_equal(g_out.n_ignored, 1);   /* the point of kind 7 */
-    assert_int_equal(g_out.n_near, 3);
+    /* one obstacle point and two ground points in a fresh cell: no observation by default, a free one
+     * with free_max_obstacle_points 1 */
+    for (int free_max = 0; free_max <= 1; free_max++) {
+        sm_cfg_t cfg;
+        sm_cfg_default(&cfg);
+        cfg.free_max_obstacle_points = free_max;
+        assert_int_equal(sm_init(&g_s, &cfg), LRV_OK);
+        const lrv_vehicle_pose_t p = pose_at(T0_NS, 0.0, 0.0, 0.0);
+        const nav_point_t pts[4] = { { 2050, 1050, 400, NAV_PT_OBSTACLE, 0 }, { 2060, 1060, 0, NAV_PT_GROUND, 0 },
+                                     { 2070, 1070, 0, NAV_PT_GROUND, 0 }, { 2080, 1080, 0, 7, 0 } };
+        fast_msg(0, &p, pts, 4);
+        sm_in_t in = input(T0_NS, 0.0, 0.0, 0.0);
+        in.fast[0] = &g_f[0];
+        assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
+        assert_int_equal(evidence_at(&g_s, &st), free_max ? -16 : 0);
+        assert_int_equal(st, free_max ? NAV_CELL_FREE : NAV_CELL_UNKNOWN);
+        assert_int_equal(g_out.n_ignored, 1);   /* the point of kind 7 */
+        assert_int_equal(g_out.n_near, 3);
+    }
 }
 
 /* A full turn in place changes nothing: the map is world aligned.  The
@@ -568,7 +574,8 @@ static void test_sm_bad_input(void **state)
     static const char *const fields[] = { "near.e_max", "near.hit", "near.miss", "near.obstacle_at", "near.free_at",
                                           "near.sources", "near.decay_ns", "far.e_max", "far.hit", "far.decay_ns",
                                           "fast_min_obstacle_points", "slow_min_obstacle_points", "fast_max_age_ns",
-                                          "slow_max_age_ns", "period_ns" };
+                                          "slow_max_age_ns", "period_ns", "free_max_obstacle_points",
+                                          "free_max_obstacle_points" };
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) {
         sm_cfg_default(&cfg);
         switch (k) {
@@ -586,7 +593,9 @@ static void test_sm_bad_input(void **state)
         case 11: cfg.slow_min_obstacle_points = 1001; break;
         case 12: cfg.fast_max_age_ns = -1; break;
         case 13: cfg.slow_max_age_ns = SM_MAX_AGE_NS + 1; break;
-        default: cfg.period_ns = -1; break;
+        case 14: cfg.period_ns = -1; break;
+        case 15: cfg.free_max_obstacle_points = -1; break;
+        default: cfg.free_max_obstacle_points = 1001; break;
         }
         assert_string_equal(sm_cfg_check(&cfg), fields[k]);
         assert_int_equal(sm_init(&g_s, &cfg), LRV_ERR_RANGE);

@@ -9,6 +9,7 @@
 #include "timing/lrv_timing_entries.h"
 #include "timing/lrv_timing_convfeat.h"
 #include "timing/lrv_timing_learn.h"
+#include "timing/lrv_timing_nav.h"
 #include "timing/lrv_timing_planes.h"
 #include "timing/lrv_timing_pyramid.h"
 #include "timing/lrv_timing_pyramid_module.h"
@@ -94,6 +95,10 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_slowloop_setup, lrv_tm_slowloop_train_step, lrv_tm_slowloop_teardown, NULL },
     { "slowloop_stage_classify",    LRV_LOOP_SLOW, 40, "slow loop stage: sl_classify, every window",
       lrv_tm_slowloop_setup, lrv_tm_slowloop_classify_step, lrv_tm_slowloop_teardown, NULL },
+    { "fastloop_160x120",           LRV_LOOP_FAST, 200, "fast loop fl_step of one eye: grey, 160x120x32 stereo, points, plane heights, classes",
+      lrv_tm_fastloop_setup, lrv_tm_fastloop_step, lrv_tm_fastloop_teardown, lrv_tm_fastloop_telemetry },
+    { "srmap_step",                 LRV_LOOP_FAST, 200, "short-range maps sm_step: 2 fast-loop messages, 2 slow stereo sets every 5th step, scrolling at 1.2 m/s",
+      lrv_tm_srmap_setup, lrv_tm_srmap_step, lrv_tm_srmap_teardown, lrv_tm_srmap_telemetry },
 };
 
 const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];
