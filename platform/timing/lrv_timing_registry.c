@@ -11,6 +11,7 @@
 #include "timing/lrv_timing_hpolar.h"
 #include "timing/lrv_timing_learn.h"
 #include "timing/lrv_timing_lrplan.h"
+#include "timing/lrv_timing_nav.h"
 #include "timing/lrv_timing_planes.h"
 #include "timing/lrv_timing_pyramid.h"
 #include "timing/lrv_timing_pyramid_module.h"
@@ -100,6 +101,10 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_hpolar_setup, lrv_tm_hpolar_step, lrv_tm_hpolar_teardown, lrv_tm_hpolar_telemetry },
     { "lrplan_step",                LRV_LOOP_SLOW, 60, "long-range planner lp_step: Dijkstra over the whole h-polar map, costs out, the route",
       lrv_tm_lrplan_setup, lrv_tm_lrplan_step, lrv_tm_lrplan_teardown, lrv_tm_lrplan_telemetry },
+    { "fastloop_160x120",           LRV_LOOP_FAST, 200, "fast loop fl_step of one eye: grey, 160x120x32 stereo, points, plane heights, classes",
+      lrv_tm_fastloop_setup, lrv_tm_fastloop_step, lrv_tm_fastloop_teardown, lrv_tm_fastloop_telemetry },
+    { "srmap_step",                 LRV_LOOP_FAST, 200, "short-range maps sm_step: 2 fast-loop messages, 2 slow stereo sets every 5th step, scrolling at 1.2 m/s",
+      lrv_tm_srmap_setup, lrv_tm_srmap_step, lrv_tm_srmap_teardown, lrv_tm_srmap_telemetry },
 };
 
 const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];
