@@ -116,7 +116,7 @@
  * libccd and memory.  ccdGJKIntersect runs GJK on a simplex on its stack
  * and calls only the support and first-direction functions given here (no
  * EPA, which allocates: libccd's ccdGJKPenetration/Separate are not used);
- * nothing allocates.  sp_state_t is caller-owned (about 0.6 MiB: the sample
+ * nothing allocates.  sp_state_t is caller-owned (about 240 KiB: the sample
  * tables and the summed-area tables), usually static.  Every loop is
  * bounded by the compile-time sizes below.  Telemetry: each counted step is
  * timed by cfg.clock against cfg.period_ns (100 ms), failed LRV_ASSERTs

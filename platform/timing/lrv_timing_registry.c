@@ -13,6 +13,7 @@
 #include "timing/lrv_timing_pyramid.h"
 #include "timing/lrv_timing_pyramid_module.h"
 #include "timing/lrv_timing_slowloop.h"
+#include "timing/lrv_timing_srplan.h"
 #include "timing/lrv_timing_stereo.h"
 #include "timing/lrv_timing_sup.h"
 #include "timing/lrv_timing_sup_kernels.h"
@@ -94,6 +95,12 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_slowloop_setup, lrv_tm_slowloop_train_step, lrv_tm_slowloop_teardown, NULL },
     { "slowloop_stage_classify",    LRV_LOOP_SLOW, 40, "slow loop stage: sl_classify, every window",
       lrv_tm_slowloop_setup, lrv_tm_slowloop_classify_step, lrv_tm_slowloop_teardown, NULL },
+    { "srplan_step",                LRV_LOOP_FAST, 200, "short-range planner sp_step: 63 arcs, libccd checks on forest-3's grids, plan mediation",
+      lrv_tm_srplan_setup, lrv_tm_srplan_step, lrv_tm_srplan_teardown, lrv_tm_srplan_telemetry },
+    { "srplan_step_dense",          LRV_LOOP_FAST, 200, "sp_step on hashed grids, 10% obstacles outside 1.5 m (worst case)",
+      lrv_tm_srplan_dense_setup, lrv_tm_srplan_step, lrv_tm_srplan_teardown, lrv_tm_srplan_telemetry },
+    { "controller_step",            LRV_LOOP_FAST, 1000, "controller ctl_step: watchdog, ramps, wheel speeds",
+      lrv_tm_controller_setup, lrv_tm_controller_step, lrv_tm_controller_teardown, lrv_tm_controller_telemetry },
 };
 
 const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];
