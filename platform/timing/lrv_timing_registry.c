@@ -16,6 +16,7 @@
 #include "timing/lrv_timing_pyramid.h"
 #include "timing/lrv_timing_pyramid_module.h"
 #include "timing/lrv_timing_slowloop.h"
+#include "timing/lrv_timing_srplan.h"
 #include "timing/lrv_timing_stereo.h"
 #include "timing/lrv_timing_sup.h"
 #include "timing/lrv_timing_sup_kernels.h"
@@ -105,6 +106,12 @@ const lrv_timing_entry_t lrv_timing_registry[] = {
       lrv_tm_fastloop_setup, lrv_tm_fastloop_step, lrv_tm_fastloop_teardown, lrv_tm_fastloop_telemetry },
     { "srmap_step",                 LRV_LOOP_FAST, 200, "short-range maps sm_step: 2 fast-loop messages, 2 slow stereo sets every 5th step, scrolling at 1.2 m/s",
       lrv_tm_srmap_setup, lrv_tm_srmap_step, lrv_tm_srmap_teardown, lrv_tm_srmap_telemetry },
+    { "srplan_step",                LRV_LOOP_FAST, 200, "short-range planner sp_step: 63 arcs, libccd checks on forest-3's grids, plan mediation",
+      lrv_tm_srplan_setup, lrv_tm_srplan_step, lrv_tm_srplan_teardown, lrv_tm_srplan_telemetry },
+    { "srplan_step_dense",          LRV_LOOP_FAST, 200, "sp_step on hashed grids, 10% obstacles outside 1.5 m (worst case)",
+      lrv_tm_srplan_dense_setup, lrv_tm_srplan_step, lrv_tm_srplan_teardown, lrv_tm_srplan_telemetry },
+    { "controller_step",            LRV_LOOP_FAST, 1000, "controller ctl_step: watchdog, ramps, wheel speeds",
+      lrv_tm_controller_setup, lrv_tm_controller_step, lrv_tm_controller_teardown, lrv_tm_controller_telemetry },
 };
 
 const size_t lrv_timing_registry_count = sizeof lrv_timing_registry / sizeof lrv_timing_registry[0];
