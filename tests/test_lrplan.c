@@ -501,7 +501,7 @@ static void test_bad_input(void **state)
     assert_int_equal(lp_cost_at(&g_plan, NAN, 0), LP_UNREACHABLE);
 }
 
-#define GOLDEN_LRPLAN 0x3a08cf9cu   /* x86-64, aarch64 and i686 alike */
+#define GOLDEN_LRPLAN 0x838de9dcu   /* x86-64, aarch64 and i686 alike */
 
 static void test_golden_and_heap(void **state)
 {
@@ -518,7 +518,9 @@ static void test_golden_and_heap(void **state)
         }
         for (int s = 0; s < HP_SECTORS; s++) g_map.cost[s] = 30;
         assert_int_equal(plan_to(60.0 * k - 80.0, 150.0 - 70.0 * k, &g_plan), LRV_OK);
-        h = lrv_test_fnv1a(h, &g_plan, sizeof g_plan);
+        /* up to the last field: lp_out_t has 4 bytes of tail padding where int64 is 8-aligned
+         * (x86-64, aarch64) and none on i686 */
+        h = lrv_test_fnv1a(h, &g_plan, offsetof(lp_out_t, cost_to_goal) + sizeof g_plan.cost_to_goal);
     }
     assert_int_equal(lrv_heap_guard_disarm(), 0);
     print_message("golden: %08x (last route %d cells, reachable %d)\n", h, g_plan.n_route, g_plan.reachable);
