@@ -18,6 +18,7 @@ void fl_cfg_default(fl_cfg_t *cfg)
     if (!cfg) return;
     memset(cfg, 0, sizeof *cfg);
     cfg->stereo = stereo;
+    cfg->stereo.texture_threshold = FL_TEXTURE_THRESHOLD;   /* docs/tuning/fastloop.md */
     cfg->max_range_m = 5.0f;
     cfg->ground_thresh_mm = 150;        /* docs/tuning/fastloop.md */
     cfg->max_obstacle_mm = 1500;

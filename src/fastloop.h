@@ -91,13 +91,17 @@
 #define FL_MAX_DISP 64                          /* stereo.num_disp bound of the static scratch */
 #define FL_MAX_BLOCK 15                         /* stereo.block bound */
 #define FL_PERIOD_NS INT64_C(100000000)         /* 10 Hz (SPEC 3) */
+/* The stereo kernel's texture threshold at 160x120: 150, not the kernel's 100 (chosen at
+ * 512x384), which lets the sensor noise of a flat sky match at 160x120
+ * (false obstacles within 1 m); docs/tuning/fastloop.md "Texture". */
+#define FL_TEXTURE_THRESHOLD 150
 #define FL_MAX_HOLD_NS INT64_C(3600000000000)   /* bound on plane_hold_ns: 1 h */
 
 enum { FL_PLANE_HELD = 1, FL_PLANE_DEFAULT = 2 };   /* slowloop.h's SL_PLANE_HELD, _DEFAULT */
 
 typedef struct {
     sup_cam_t cam;                  /* the eye's 160x120 rig (sup.h's model): must be filled in */
-    k_sad_stereo_params_t stereo;   /* K_SAD_STEREO_PARAMS_DEFAULT(32, 9); num_disp <= 64, block <= 15 */
+    k_sad_stereo_params_t stereo;   /* K_SAD_STEREO_PARAMS_DEFAULT(32, 9), texture FL_TEXTURE_THRESHOLD; num_disp <= 64, block <= 15 */
     float max_range_m;              /* ground range of the points kept, 0.5..15 (default 5) */
     int32_t ground_thresh_mm;       /* |h| <= this: ground, 10..1000 (default 150) */
     int32_t max_obstacle_mm;        /* ground_thresh < h <= this: obstacle; above: overhang

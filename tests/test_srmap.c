@@ -718,7 +718,7 @@ static void test_sm_golden(void **state)
     print_message("golden: near %d obstacle %d free, far %d obstacle %d free, hash 0x%08x\n",
                   count_state(&g_out.near, NAV_CELL_OBSTACLE), count_state(&g_out.near, NAV_CELL_FREE),
                   count_state(&g_out.far, NAV_CELL_OBSTACLE), count_state(&g_out.far, NAV_CELL_FREE), h);
-    assert_int_equal(h, 0x93f65fd8u);
+    assert_int_equal(h, 0x13e6c2d8u);
 }
 
 int main(void)

@@ -52,7 +52,6 @@ static lrv_status_t init_eye(nd_t *d, int eye, nd_result_t *res)
     fl_cfg_t fc;
     fl_cfg_default(&fc);
     lrv_rig_cam(&d->sim.rig.cam[eye][LRV_RES_LOW], &fc.cam);
-    fc.stereo.texture_threshold = 200;   /* TEMP: sky noise at 160x120 */
     fc.clock = clk;
     lrv_status_t st = fl_init(&d->fl[eye], &fc);
     if (st != LRV_OK) return fail(res, st, "the fast loop rejects the rig's 160x120 calibration");
