@@ -270,6 +270,12 @@ run: all
 	@echo "make run: log $(RUN_LOG) ($$(du -h $(RUN_LOG) | cut -f1)), contact sheet $(RUN_DIR)/$(RUN_BIOME)-$(RUN_SEED)-sheet.png"
 	@echo "          triptychs (input | stereo labels | classifier) $(RUN_DIR)/replay/, summary $(RUN_DIR)/replay.json"
 
+# The seed's figure 6.15: every course of the held-out worlds driven closed
+# loop with long-range vision on and off (scripts/courses.sh; COURSES,
+# JOBS, TIME_LIMIT, PNG_EVERY as it says) -> build/courses/courses.md.
+courses: all
+	@scripts/courses.sh $(BUILD)/courses
+
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin
 	install -m 755 $(PROGRAMS) $(DESTDIR)$(PREFIX)/bin/
