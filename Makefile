@@ -139,7 +139,7 @@ help:
 	@echo "make supcheck   stereo supervisor vs ground truth, held-out worlds -> build/supcheck/supcheck.md"
 	@echo "make replaycheck long-range classifier vs ground truth, held-out worlds -> build/replaycheck/replaycheck.md"
 	@echo "make eval       every feature extractor vs ground truth on held-out worlds (seed fig. 6.2, 6.3) -> build/eval/"
-	@echo "make ram        static RAM of one eye's slow loop (.data + .bss, host and aarch64) -> build/ram.md"
+	@echo "make ram        static RAM of one eye's slow loop and of each navigation module (host, aarch64) -> build/ram.md"
 	@echo "make sheets     one contact sheet per biome -> build/sheets/"
 	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
 	@echo "make deps       install missing Debian packages (root); deps-train adds PyTorch for make weights"
@@ -233,8 +233,11 @@ eval: all deps-train
 
 # Static RAM of the slow loop: size(1) of a minimal flight image of one eye
 # against the same image without it (platform/ram/lrv_ram_image.c).
-RAM_IMAGES := $(OUT)/ram/lrv_ram_image $(OUT)/ram/lrv_ram_baseline
+RAM_IMAGES := $(OUT)/ram/lrv_ram_image $(OUT)/ram/lrv_ram_baseline $(OUT)/ram/lrv_ram_nav
 ram-images: $(RAM_IMAGES)
+$(OUT)/ram/lrv_ram_nav: $(OUT)/obj/platform/ram/lrv_ram_nav.o $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) $^ -o $@ -lccd -lm
 $(OUT)/ram/lrv_ram_image: $(OUT)/obj/platform/ram/lrv_ram_image.o $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ -o $@ -lm

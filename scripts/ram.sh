@@ -44,3 +44,53 @@ echo '```'
 nm -S --size-sort -t d "$BUILD/host/ram/lrv_ram_image" | awk '$3 ~ /^[bBdD]$/' | tail -8 |
   awk '{printf "%10d  %s %s\n", $2, $3, $4}'
 echo '```'
+
+# The navigation modules (platform/ram/lrv_ram_nav.c): each module's static
+# state and output (nm -S of g_<module>_state / _out), and what the image
+# holds beyond them and the baseline (the modules' own statics: none).
+echo
+echo "## Static RAM of each navigation module"
+echo
+echo "platform/ram/lrv_ram_nav.c holds each module's caller-owned state and output as one static"
+echo "(nm -S); the rest is the image's .data + .bss beyond lrv_ram_image.c's baseline and those"
+echo "objects: the modules keep no statics of their own, so it is libc's and libccd's few bytes."
+echo "Counted once per process that runs the module: the fast loop runs in each eye."
+echo
+hdr="| module |"; sep="|---|"
+for t in host aarch64 i686; do
+  [[ -x $BUILD/$t/ram/lrv_ram_nav && -x $BUILD/$t/ram/lrv_ram_baseline ]] || continue
+  hdr+=" $t state | $t output |"; sep+="---:|---:|"
+done
+echo "$hdr"; echo "$sep"
+declare -A total_objs=()
+for m in fastloop srmap hpolar lrplan srplan controller; do
+  row="| $m |"
+  for t in host aarch64 i686; do
+    img=$BUILD/$t/ram/lrv_ram_nav
+    [[ -x $img && -x $BUILD/$t/ram/lrv_ram_baseline ]] || continue
+    nmt=nm
+    [[ $t == host ]] || nmt=$t-linux-gnu-nm
+    st=$("$nmt" -S -t d "$img" | awk -v n="g_${m}_state" '$4 == n {print $2 + 0}')
+    out=$("$nmt" -S -t d "$img" | awk -v n="g_${m}_out" '$4 == n {print $2 + 0}')
+    total_objs[$t]=$(( ${total_objs[$t]:-0} + ${st:-0} + ${out:-0} ))
+    row+=" ${st:-?} | ${out:-?} |"
+  done
+  echo "$row"
+done
+row="| everything else (.data + .bss beyond the baseline) |"
+for t in host aarch64 i686; do
+  img=$BUILD/$t/ram/lrv_ram_nav base=$BUILD/$t/ram/lrv_ram_baseline
+  [[ -x $img && -x $base ]] || continue
+  sz=size
+  [[ $t == host ]] || sz=$t-linux-gnu-size
+  sec() { "$sz" -A "$1" | awk -v s="$2" '$1 == s {print $2}'; }
+  rest=$(( $(sec "$img" .data) + $(sec "$img" .bss) - $(sec "$base" .data) - $(sec "$base" .bss) - ${total_objs[$t]} ))
+  row+=" $rest | |"
+done
+echo "$row"
+row="| total |"
+for t in host aarch64 i686; do
+  [[ -n ${total_objs[$t]:-} ]] || continue
+  row+=" $(awk -v b="${total_objs[$t]}" 'BEGIN { printf "%d (%.2f MiB)", b, b / 1048576 }') | |"
+done
+echo "$row"
