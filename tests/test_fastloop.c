@@ -13,6 +13,7 @@
 
 #include "fastloop.h"
 #include "lrv_heap_guard.h"
+#include "lrv_test_maps.h"
 #include "lrv_test_scene.h"
 #include "slowloop.h"
 
@@ -413,16 +414,6 @@ static void test_fl_bad_input(void **state)
     assert_int_equal(g_out.n_points, 0);
 }
 
-static uint32_t fnv1a(uint32_t h, const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-
 /* Golden hash of the output on the box scene seen by the yawed eye, with a
  * held tilted plane (the same on x86-64, aarch64 and i686). */
 static void test_fl_golden(void **state)
@@ -441,7 +432,7 @@ static void test_fl_golden(void **state)
     in.plane.d = 0.03f;
     assert_int_equal(fl_step(&g_s, &in, &g_out), LRV_OK);
     assert_int_equal(g_out.plane_source, FL_PLANE_HELD);
-    const uint32_t h = fnv1a(fnv1a(2166136261u, &g_out.n_valid_disp, offsetof(fl_out_t, pts) -
+    const uint32_t h = lrv_test_fnv1a(lrv_test_fnv1a(2166136261u, &g_out.n_valid_disp, offsetof(fl_out_t, pts) -
                                    offsetof(fl_out_t, n_valid_disp)),
                              g_out.pts, (size_t)g_out.n_points * sizeof(nav_point_t));
     print_message("golden: %d points (%d ground, %d obstacle), hash 0x%08x\n", g_out.n_points, g_out.n_ground,

@@ -12,8 +12,9 @@
 #include <cmocka.h>
 
 #include "lrv_heap_guard.h"
-#include "slowloop.h"
+#include "lrv_test_maps.h"
 #include "lrv_test_scene.h"
+#include "slowloop.h"
 
 #define W 512
 #define H 384
@@ -614,16 +615,6 @@ static void test_sl_adversarial(void **state)
     assert_true(supervised < 100);
 }
 
-static uint32_t fnv1a(uint32_t h, const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-
 /* Golden hash of the outputs after 3 frames (same on x86-64, aarch64, i686). */
 static void test_sl_golden(void **state)
 {
@@ -642,19 +633,19 @@ static void test_sl_golden(void **state)
         assert_int_equal(step(g_l, g_r), LRV_OK);
         for (int i = 0; i < g_out.n_points; i++) {
             const sl_point_t *o = &g_out.pts[i];
-            h = fnv1a(h, o->xyz, sizeof o->xyz);
-            h = fnv1a(h, o->p_uq0_16, sizeof o->p_uq0_16);
+            h = lrv_test_fnv1a(h, o->xyz, sizeof o->xyz);
+            h = lrv_test_fnv1a(h, o->p_uq0_16, sizeof o->p_uq0_16);
             /* classes hashed in the numbering the hash was taken in
              * (1..5, 0 none): the datasets' label encoding */
             const uint8_t cls_old = lrv_class_to_dataset_label(o->cls);
             const uint8_t label_old = lrv_class_to_dataset_label(o->label);
-            h = fnv1a(h, &cls_old, 1);
-            h = fnv1a(h, &label_old, 1);
+            h = lrv_test_fnv1a(h, &cls_old, 1);
+            h = lrv_test_fnv1a(h, &label_old, 1);
         }
-        h = fnv1a(h, &g_out.conf_uq0_16, sizeof g_out.conf_uq0_16);
-        h = fnv1a(h, g_out.n_live, sizeof g_out.n_live);
+        h = lrv_test_fnv1a(h, &g_out.conf_uq0_16, sizeof g_out.conf_uq0_16);
+        h = lrv_test_fnv1a(h, g_out.n_live, sizeof g_out.n_live);
     }
-    h = fnv1a(h, weights(), sizeof(k_logreg_weights_t));
+    h = lrv_test_fnv1a(h, weights(), sizeof(k_logreg_weights_t));
     print_message("golden: 3 frames, %d points, hash 0x%08x\n", g_out.n_points, h);
     assert_int_equal(h, 0xcc0a4b3au);
 }
@@ -810,8 +801,8 @@ static void test_sl_stereo_golden(void **state)
     uint32_t h = 2166136261u;
     for (int f = 0; f < 2; f++) {
         assert_int_equal(step(g_l, g_r), LRV_OK);
-        h = fnv1a(h, &g_out.n_stereo, sizeof g_out.n_stereo);
-        h = fnv1a(h, g_out.stereo, (size_t)g_out.n_stereo * sizeof(nav_point_t));
+        h = lrv_test_fnv1a(h, &g_out.n_stereo, sizeof g_out.n_stereo);
+        h = lrv_test_fnv1a(h, g_out.stereo, (size_t)g_out.n_stereo * sizeof(nav_point_t));
     }
     print_message("stereo golden: %d points, hash 0x%08x\n", g_out.n_stereo, h);
     assert_int_equal(h, 0x2d96cf69u);

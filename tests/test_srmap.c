@@ -12,6 +12,7 @@
 
 #include "lrv_heap_guard.h"
 #include "lrv_math.h"
+#include "lrv_test_maps.h"
 #include "srmap.h"
 
 #define T0_NS INT64_C(5000000000)
@@ -653,16 +654,6 @@ static void test_sm_bad_input(void **state)
     assert_int_equal(count_state(&g_out.far, NAV_CELL_UNKNOWN), 120 * 120);
 }
 
-static uint32_t fnv1a(uint32_t h, const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 16777619u;
-    }
-    return h;
-}
-
 /* Golden hash: 30 steps of a robot driving a curve at 1 m/s with two eyes'
  * fast messages every step and slow ones every fifth (the same on x86-64,
  * aarch64 and i686). */
@@ -703,10 +694,10 @@ static void test_sm_golden(void **state)
         assert_int_equal(lrv_heap_guard_disarm(), 0);
         assert_int_equal(g_out.msg_status[0], SM_MSG_USED);
         assert_int_equal(g_out.msg_status[2], step % 5 == 0 ? SM_MSG_USED : SM_MSG_REPEAT);
-        h = fnv1a(h, &g_out.near, sizeof g_out.near);
-        h = fnv1a(h, &g_out.far, sizeof g_out.far);
-        h = fnv1a(h, g_out.msg_status, sizeof g_out.msg_status);
-        h = fnv1a(h, &g_out.n_near, 3 * sizeof(int32_t));
+        h = lrv_test_fnv1a(h, &g_out.near, sizeof g_out.near);
+        h = lrv_test_fnv1a(h, &g_out.far, sizeof g_out.far);
+        h = lrv_test_fnv1a(h, g_out.msg_status, sizeof g_out.msg_status);
+        h = lrv_test_fnv1a(h, &g_out.n_near, 3 * sizeof(int32_t));
         double sy, cy;
         lrv_sincos_det(yaw, &sy, &cy);
         x += 0.1 * cy;
@@ -714,7 +705,7 @@ static void test_sm_golden(void **state)
         yaw += 0.05;
     }
     assert_int_equal(sm_evidence_copy(&g_s, SM_GRID_FAR, g_e, sizeof g_e / sizeof g_e[0]), LRV_OK);
-    h = fnv1a(h, g_e, 120 * 120 * sizeof g_e[0]);
+    h = lrv_test_fnv1a(h, g_e, 120 * 120 * sizeof g_e[0]);
     print_message("golden: near %d obstacle %d free, far %d obstacle %d free, hash 0x%08x\n",
                   count_state(&g_out.near, NAV_CELL_OBSTACLE), count_state(&g_out.near, NAV_CELL_FREE),
                   count_state(&g_out.far, NAV_CELL_OBSTACLE), count_state(&g_out.far, NAV_CELL_FREE), h);

@@ -20,6 +20,7 @@
 #include "conv_sup.h"
 #include "slowloop.h"
 #include "w0_conv.h"
+#include "ram/lrv_ram_rig.h"
 
 #define W 512
 #define H 384
@@ -28,28 +29,11 @@ static sl_state_t g_eye;
 static sl_out_t g_out;
 static uint8_t g_pair[2][W * H * 3];
 
-/* The nominal rig (the simulator's, documented in lrv-sim's calibration):
- * 390 px focal length, 0.12 m baseline, 1.0 m high, pitched 12 degrees down. */
-static void rig(sup_cam_t *c)
-{
-    const float sp = 0.20791169f, cp = 0.97814760f;   /* sin, cos 12 degrees */
-    memset(c, 0, sizeof *c);
-    c->width = W;
-    c->height = H;
-    c->fx = c->fy = 390.0f;
-    c->cx = 255.5f;
-    c->cy = 191.5f;
-    c->baseline_m = 0.12f;
-    const float R[9] = { 0.0f, -sp, cp, -1.0f, 0.0f, 0.0f, 0.0f, -cp, -sp };
-    memcpy(c->R_body_cam, R, sizeof R);
-    c->t_body_cam[2] = 1.0f;
-}
-
 int main(void)
 {
     sl_cfg_t cfg;
     sl_cfg_default(&cfg);
-    rig(&cfg.sup.cam);
+    lrv_ram_rig(&cfg.sup.cam, W, H);
     cfg.features = SL_FEATURES_CONV;
     cfg.conv = &lrv_conv_sup;
     cfg.w0 = &lrv_w0_conv;

@@ -19,22 +19,7 @@
 #include "lrplan.h"
 #include "srmap.h"
 #include "srplan.h"
-
-/* The nominal rig at 160x120 (lrv_ram_image.c's 512x384 one scaled by 5/16). */
-static void rig(sup_cam_t *c)
-{
-    const float sp = 0.20791169f, cp = 0.97814760f;   /* sin, cos 12 degrees */
-    memset(c, 0, sizeof *c);
-    c->width = 160;
-    c->height = 120;
-    c->fx = c->fy = 121.875f;
-    c->cx = 79.5f;
-    c->cy = 59.5f;
-    c->baseline_m = 0.12f;
-    const float R[9] = { 0.0f, -sp, cp, -1.0f, 0.0f, 0.0f, 0.0f, -cp, -sp };
-    memcpy(c->R_body_cam, R, sizeof R);
-    c->t_body_cam[2] = 1.0f;
-}
+#include "ram/lrv_ram_rig.h"
 
 fl_state_t g_fastloop_state;
 fl_out_t g_fastloop_out;
@@ -58,7 +43,7 @@ int main(void)
     sp_cfg_t pc;
     ctl_cfg_t cc;
     fl_cfg_default(&fc);
-    rig(&fc.cam);
+    lrv_ram_rig(&fc.cam, 160, 120);
     sm_cfg_default(&mc);
     hp_cfg_default(&hc);
     lp_cfg_default(&lc);
