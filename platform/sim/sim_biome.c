@@ -19,6 +19,20 @@
     [SIM_MAT_FENCE_WOOD] = { C(142, 126, 104), C(108, 96, 80) }, \
     [SIM_MAT_GLASS]      = { C(58, 68, 80), C(120, 135, 150) }
 
+/* The meadow's palette (also the lab world's). */
+#define MEADOW_SURFACES \
+    COMMON_SURFACES, \
+    [SIM_MAT_GRASS]       = { C(84, 116, 46), C(128, 142, 62) }, \
+    [SIM_MAT_DIRT]        = { C(118, 94, 70), C(96, 78, 58) }, \
+    [SIM_MAT_GRAVEL]      = { C(132, 126, 118), C(104, 98, 90) }, \
+    [SIM_MAT_LEAF_LITTER] = { C(128, 98, 60), C(96, 70, 44) }, \
+    [SIM_MAT_MUD]         = { C(72, 58, 44), C(56, 46, 36) }, \
+    [SIM_MAT_BARK]        = { C(92, 80, 68), C(62, 54, 46) }, \
+    [SIM_MAT_FOLIAGE]     = { C(62, 96, 40), C(92, 124, 52) }, \
+    [SIM_MAT_SCRUB]       = { C(118, 104, 84), C(150, 134, 108) }, \
+    [SIM_MAT_TALL_GRASS]  = { C(128, 142, 70), C(166, 160, 96) }, \
+    [SIM_MAT_ROCK]        = { C(140, 138, 130), C(112, 110, 104) },
+
 static const sim_biome_params_t k_biomes[SIM_BIOME_COUNT] = {
     [SIM_BIOME_MEADOW] = {
         .name = "meadow",
@@ -49,17 +63,7 @@ static const sim_biome_params_t k_biomes[SIM_BIOME_COUNT] = {
         },
         .conifer_share = 0.15f, .fences = 3, .buildings = 0, .vehicles = 0, .grass_patches = 3,
         .rgb = {
-            COMMON_SURFACES,
-            [SIM_MAT_GRASS]       = { C(84, 116, 46), C(128, 142, 62) },
-            [SIM_MAT_DIRT]        = { C(118, 94, 70), C(96, 78, 58) },
-            [SIM_MAT_GRAVEL]      = { C(132, 126, 118), C(104, 98, 90) },
-            [SIM_MAT_LEAF_LITTER] = { C(128, 98, 60), C(96, 70, 44) },
-            [SIM_MAT_MUD]         = { C(72, 58, 44), C(56, 46, 36) },
-            [SIM_MAT_BARK]        = { C(92, 80, 68), C(62, 54, 46) },
-            [SIM_MAT_FOLIAGE]     = { C(62, 96, 40), C(92, 124, 52) },
-            [SIM_MAT_SCRUB]       = { C(118, 104, 84), C(150, 134, 108) },
-            [SIM_MAT_TALL_GRASS]  = { C(128, 142, 70), C(166, 160, 96) },
-            [SIM_MAT_ROCK]        = { C(140, 138, 130), C(112, 110, 104) },
+            MEADOW_SURFACES
         },
         .haze_min_m = 600.0f, .haze_max_m = 1400.0f, .overcast_max = 0.4f,
     },
@@ -259,17 +263,7 @@ static const sim_biome_params_t k_lab = {
     .n_scatter = 0,
     .conifer_share = 0.0f, .fences = 0, .buildings = 0, .vehicles = 0, .grass_patches = 0,
     .rgb = {
-        COMMON_SURFACES,
-        [SIM_MAT_GRASS]       = { C(84, 116, 46), C(128, 142, 62) },
-        [SIM_MAT_DIRT]        = { C(118, 94, 70), C(96, 78, 58) },
-        [SIM_MAT_GRAVEL]      = { C(132, 126, 118), C(104, 98, 90) },
-        [SIM_MAT_LEAF_LITTER] = { C(128, 98, 60), C(96, 70, 44) },
-        [SIM_MAT_MUD]         = { C(72, 58, 44), C(56, 46, 36) },
-        [SIM_MAT_BARK]        = { C(92, 80, 68), C(62, 54, 46) },
-        [SIM_MAT_FOLIAGE]     = { C(62, 96, 40), C(92, 124, 52) },
-        [SIM_MAT_SCRUB]       = { C(118, 104, 84), C(150, 134, 108) },
-        [SIM_MAT_TALL_GRASS]  = { C(128, 142, 70), C(166, 160, 96) },
-        [SIM_MAT_ROCK]        = { C(140, 138, 130), C(112, 110, 104) },
+        MEADOW_SURFACES
     },
     .haze_min_m = 1500.0f, .haze_max_m = 2500.0f, .overcast_max = 0.1f,
 };
