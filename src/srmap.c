@@ -27,6 +27,8 @@ void sm_cfg_default(sm_cfg_t *cfg)
     grid_cfg_default(&cfg->far, SM_SRC_FAST | SM_SRC_SLOW);
     cfg->fast_min_obstacle_points = 2;
     cfg->slow_min_obstacle_points = 1;
+    cfg->footprint_length_m = 1.0f;
+    cfg->footprint_width_m = 0.7f;
     cfg->fast_max_age_ns = INT64_C(500000000);
     cfg->slow_max_age_ns = INT64_C(1500000000);
     cfg->period_ns = SM_PERIOD_NS;
@@ -54,6 +56,8 @@ const char *sm_cfg_check(const sm_cfg_t *c)
     if (c->fast_min_obstacle_points < 1 || c->fast_min_obstacle_points > 1000) return "fast_min_obstacle_points";
     if (c->slow_min_obstacle_points < 1 || c->slow_min_obstacle_points > 1000) return "slow_min_obstacle_points";
     if (c->free_max_obstacle_points < 0 || c->free_max_obstacle_points > 1000) return "free_max_obstacle_points";
+    if (!(c->footprint_length_m >= 0.0f && c->footprint_length_m <= 5.0f)) return "footprint_length_m";
+    if (!(c->footprint_width_m >= 0.0f && c->footprint_width_m <= 5.0f)) return "footprint_width_m";
     if (c->fast_max_age_ns < 0 || c->fast_max_age_ns > SM_MAX_AGE_NS) return "fast_max_age_ns";
     if (c->slow_max_age_ns < 0 || c->slow_max_age_ns > SM_MAX_AGE_NS) return "slow_max_age_ns";
     if (c->period_ns < 0) return "period_ns";
@@ -334,6 +338,32 @@ static void grid_out(const sm_grid_t *g, const sm_grid_cfg_t *gc, nav_grid_t *o)
         }
 }
 
+/* Footprint clearing: every cell of g whose centre lies under the body
+ * (half-length hl, half-width hw, metres) at the pose is made free (its
+ * evidence at most -free_at).  The cells tested are those of the body's
+ * bounding square, at most (2 * 2.5 m / cell + 2)^2. */
+static void grid_clear_footprint(sm_grid_t *g, const sm_grid_cfg_t *gc, const lrv_vehicle_pose_t *p, double hl,
+                                 double hw)
+{
+    if (!(hl > 0.0 && hw > 0.0)) return;
+    double sy, cy;
+    lrv_sincos_det(p->att_rad[2], &sy, &cy);
+    const double r = sqrt(hl * hl + hw * hw), c = 1e-3 * (double)g->cell_mm;
+    const double px = p->pos_m[0], py = p->pos_m[1];
+    const int64_t i0 = floor_div_s64(mm_of_m(px - r), g->cell_mm) - g->x0_mm / g->cell_mm;
+    const int64_t j0 = floor_div_s64(mm_of_m(py - r), g->cell_mm) - g->y0_mm / g->cell_mm;
+    const int64_t span = (int64_t)(2.0 * r / c) + 2;
+    for (int64_t j = j0 < 0 ? 0 : j0; j <= j0 + span && j < g->n; j++)
+        for (int64_t i = i0 < 0 ? 0 : i0; i <= i0 + span && i < g->n; i++) {
+            const double dx = 1e-3 * (double)(g->x0_mm + i * g->cell_mm) + 0.5 * c - px;
+            const double dy = 1e-3 * (double)(g->y0_mm + j * g->cell_mm) + 0.5 * c - py;
+            const double fx = dx * cy + dy * sy, fy = dy * cy - dx * sy;
+            if (fx < -hl || fx > hl || fy < -hw || fy > hw) continue;
+            int16_t *e = &g->e[j * g->n + i];
+            if (*e > -gc->free_at) *e = (int16_t)-gc->free_at;
+        }
+}
+
 /* Decay and scrolling to the step's time and pose. */
 static void advance(sm_state_t *s, const sm_in_t *in)
 {
@@ -365,6 +395,9 @@ lrv_status_t sm_step(sm_state_t *s, const sm_in_t *in, sm_out_t *out)
     out->pose = in->pose;
     advance(s, in);
     integrate_all(s, in, out);
+    const double hl = 0.5 * (double)s->cfg.footprint_length_m, hw = 0.5 * (double)s->cfg.footprint_width_m;
+    grid_clear_footprint(&s->near, &s->cfg.near, &in->pose, hl, hw);
+    grid_clear_footprint(&s->far, &s->cfg.far, &in->pose, hl, hw);
     grid_out(&s->near, &s->cfg.near, &out->near);
     grid_out(&s->far, &s->cfg.far, &out->far);
     (void)LRV_ASSERT(&s->tel, out->n_used >= 0 && out->n_used <= SM_SLOTS);

@@ -45,7 +45,15 @@
  * of the step clock that have passed since the previous step (ticks counted
  * from the first step's time: floor((t - t_first) / decay_ns)), so what no
  * camera sees any more (a cell behind the robot, beside it after a turn)
- * fades to unknown.  State: e >= obstacle_at NAV_CELL_OBSTACLE, e <=
+ * fades to unknown.  Footprint clearing: after the observations, every cell
+ * of both grids whose centre lies under the robot's body (footprint_length_m
+ * x footprint_width_m, centred on the step's pose, along its yaw) gets e =
+ * min(e, -free_at): the robot stands there without colliding, so nothing
+ * lethal is there.  It removes what no camera can see any more: a spurious
+ * obstacle seen from a distance (a mismatched stereo pixel) that the robot
+ * then drove onto, which would otherwise block every arc and the way back
+ * (the cameras see the ground only from about 1.6 m ahead of the body's
+ * centre).  State: e >= obstacle_at NAV_CELL_OBSTACLE, e <=
  * -free_at NAV_CELL_FREE, else NAV_CELL_UNKNOWN.
  * Defaults (both grids): e_max 96, hit 48, miss 16, obstacle_at 32, free_at
  * 16, decay 150 ms: one obstacle observation marks a cell at once (a new
@@ -128,6 +136,10 @@ typedef struct {
     int32_t slow_min_obstacle_points;   /* 1..1000 (1) */
     int32_t free_max_obstacle_points;   /* a free observation has at most this many obstacle points
                                            (and fewer than the source's minimum), 0..1000 (0) */
+    float footprint_length_m;   /* footprint clearing: cells whose centre lies under the robot's
+                                   body at the step's pose are free (the robot stands there
+                                   without colliding); 0..5 m, 0 off (1.0: SPEC 2) */
+    float footprint_width_m;    /* 0..5 m (0.7) */
     int64_t fast_max_age_ns;    /* 0..SM_MAX_AGE_NS (500 ms: five fast periods) */
     int64_t slow_max_age_ns;    /* 0..SM_MAX_AGE_NS (1.5 s: three slow periods) */
     lrv_clock_t clock;          /* times every step for the telemetry (default none) */

@@ -88,10 +88,13 @@ static sm_in_t input(int64_t t, double x, double y, double yaw)
     return in;
 }
 
+/* The defaults without footprint clearing: these tests place points where
+ * the robot stands (test_sm_footprint_clearing tests it). */
 static void init_default(sm_state_t *s)
 {
     sm_cfg_t cfg;
     sm_cfg_default(&cfg);
+    cfg.footprint_length_m = cfg.footprint_width_m = 0.0f;
     assert_int_equal(sm_init(s, &cfg), LRV_OK);
 }
 
@@ -99,6 +102,7 @@ static void init_no_decay(sm_state_t *s)
 {
     sm_cfg_t cfg;
     sm_cfg_default(&cfg);
+    cfg.footprint_length_m = cfg.footprint_width_m = 0.0f;
     cfg.near.decay_ns = cfg.far.decay_ns = SM_MAX_DECAY_NS;
     assert_int_equal(sm_init(s, &cfg), LRV_OK);
 }
@@ -576,7 +580,8 @@ static void test_sm_bad_input(void **state)
                                           "near.sources", "near.decay_ns", "far.e_max", "far.hit", "far.decay_ns",
                                           "fast_min_obstacle_points", "slow_min_obstacle_points", "fast_max_age_ns",
                                           "slow_max_age_ns", "period_ns", "free_max_obstacle_points",
-                                          "free_max_obstacle_points" };
+                                          "free_max_obstacle_points", "footprint_length_m", "footprint_width_m",
+                                          "footprint_length_m" };
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) {
         sm_cfg_default(&cfg);
         switch (k) {
@@ -596,7 +601,10 @@ static void test_sm_bad_input(void **state)
         case 13: cfg.slow_max_age_ns = SM_MAX_AGE_NS + 1; break;
         case 14: cfg.period_ns = -1; break;
         case 15: cfg.free_max_obstacle_points = -1; break;
-        default: cfg.free_max_obstacle_points = 1001; break;
+        case 16: cfg.free_max_obstacle_points = 1001; break;
+        case 17: cfg.footprint_length_m = -0.1f; break;
+        case 18: cfg.footprint_width_m = 5.5f; break;
+        default: cfg.footprint_length_m = NAN; break;
         }
         assert_string_equal(sm_cfg_check(&cfg), fields[k]);
         assert_int_equal(sm_init(&g_s, &cfg), LRV_ERR_RANGE);
@@ -652,6 +660,76 @@ static void test_sm_bad_input(void **state)
     in.stamp.t_ns = INT64_MAX;
     assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
     assert_int_equal(count_state(&g_out.far, NAV_CELL_UNKNOWN), 120 * 120);
+}
+
+/* Footprint clearing: obstacles seen from 2 m back, then the robot stands on
+ * one of them: the cells whose centres lie under its 1.0 x 0.7 m body (yawed
+ * 30 degrees) are free in both grids, one 0.30 m ahead of its front is not;
+ * with clearing off the cell under it stays an obstacle. */
+static void test_sm_footprint_clearing(void **state)
+{
+    (void)state;
+    const double yaw = 0.5235987755982988, x = 3.0, y = -2.0;
+    double sy, cy;
+    lrv_sincos_det(yaw, &sy, &cy);
+    /* body-frame (forward, left) m at the final pose -> world */
+#define W_OF(f, l) x + (f) * cy - (l) * sy, y + (f) * sy + (l) * cy
+    const double in_w[2] = { W_OF(0.20, 0.10) }, out_w[2] = { W_OF(0.80, 0.0) }, far_w[2] = { W_OF(2.5, -0.5) };
+#undef W_OF
+    for (int on = 0; on <= 1; on++) {
+        sm_cfg_t cfg;
+        sm_cfg_default(&cfg);
+        assert_true(cfg.footprint_length_m == 1.0f && cfg.footprint_width_m == 0.7f);
+        if (!on) cfg.footprint_length_m = cfg.footprint_width_m = 0.0f;
+        cfg.near.decay_ns = cfg.far.decay_ns = SM_MAX_DECAY_NS;
+        assert_int_equal(sm_init(&g_s, &cfg), LRV_OK);
+        /* step 1: seen from 2 m behind the final pose */
+        const double bx = x - 2.0 * cy, by = y - 2.0 * sy;
+        const lrv_vehicle_pose_t pb = pose_at(T0_NS, bx, by, yaw);
+        nav_point_t pts[6];
+        pts[0] = pts[1] = point_of_world(&pb, in_w[0], in_w[1], NAV_PT_OBSTACLE);
+        pts[2] = pts[3] = point_of_world(&pb, out_w[0], out_w[1], NAV_PT_OBSTACLE);
+        pts[4] = pts[5] = point_of_world(&pb, far_w[0], far_w[1], NAV_PT_OBSTACLE);
+        fast_msg(0, &pb, pts, 6);
+        sm_in_t in = input(T0_NS, bx, by, yaw);
+        in.fast[0] = &g_f[0];
+        assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
+        for (int g = 0; g < 2; g++) {
+            const nav_grid_t *gr = g ? &g_out.far : &g_out.near;
+            assert_int_equal(gr->state[cell_of(gr, in_w[0], in_w[1], NULL)], NAV_CELL_OBSTACLE);
+            assert_int_equal(gr->state[cell_of(gr, out_w[0], out_w[1], NULL)], NAV_CELL_OBSTACLE);
+        }
+        /* step 2: the robot at the final pose, no new message */
+        in = input(T0_NS + 100 * MS, x, y, yaw);
+        lrv_heap_guard_arm();
+        assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
+        assert_int_equal(lrv_heap_guard_disarm(), 0);
+        for (int g = 0; g < 2; g++) {
+            const nav_grid_t *gr = g ? &g_out.far : &g_out.near;
+            assert_int_equal(gr->state[cell_of(gr, in_w[0], in_w[1], NULL)], on ? NAV_CELL_FREE : NAV_CELL_OBSTACLE);
+            assert_int_equal(gr->state[cell_of(gr, out_w[0], out_w[1], NULL)], NAV_CELL_OBSTACLE);
+            assert_int_equal(gr->state[cell_of(gr, far_w[0], far_w[1], NULL)], NAV_CELL_OBSTACLE);
+            /* every free cell is under the body now or at step 1; with clearing on, every cell whose
+             * centre is under it now is free */
+            int under = 0;
+            for (int j = 0; j < gr->n; j++)
+                for (int i = 0; i < gr->n; i++) {
+                    const double c = gr->cell_mm / 1000.0;
+                    const double dx = gr->x0_mm / 1000.0 + (i + 0.5) * c - x, dy = gr->y0_mm / 1000.0 + (j + 0.5) * c - y;
+                    const double f = dx * cy + dy * sy, l = dy * cy - dx * sy;
+                    const double hw = 0.5 * (double)0.7f;   /* the module's half-width */
+                    if (fabs(fabs(f) - 0.5) < 1e-6 || fabs(fabs(l) - hw) < 1e-6) continue;   /* on the edge */
+                    const int is_under = fabs(f) <= 0.5 && fabs(l) <= hw;
+                    const int st = gr->state[j * NAV_GRID_MAX_N + i];
+                    under += is_under;
+                    const int under_b = fabs(f + 2.0) <= 0.5 + 1e-6 && fabs(l) <= hw + 1e-6;   /* step 1's pose */
+                    if (st == NAV_CELL_FREE) assert_true(is_under || (on && under_b));
+                    if (on && is_under) assert_int_equal(st, NAV_CELL_FREE);
+                }
+            assert_true(under >= (g ? 12 : 60));   /* 0.7 m^2: ~70 near cells, ~17 far ones */
+            if (!on) assert_int_equal(count_state(gr, NAV_CELL_FREE), 0);
+        }
+    }
 }
 
 /* Golden hash: 30 steps of a robot driving a curve at 1 m/s with two eyes'
@@ -722,6 +800,7 @@ int main(void)
         cmocka_unit_test(test_sm_clear_on_free),
         cmocka_unit_test(test_sm_turn_in_place),
         cmocka_unit_test(test_sm_messages),
+        cmocka_unit_test(test_sm_footprint_clearing),
         cmocka_unit_test(test_sm_golden),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
