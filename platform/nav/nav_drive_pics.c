@@ -234,6 +234,9 @@ static void paths_box(const sim_course_t *c, const nd_path_t *paths, int n, floa
     box[2] = fminf(box[2] + 15.0f, lim); box[3] = fminf(box[3] + 15.0f, lim);
 }
 
+/* The path plot is at least this wide, so its legend lines fit. */
+#define ND_PLOT_MIN_W_PX 600.0f
+
 static void draw_paths(sim_map_image_t *im, const sim_course_t *c, const nd_path_t *paths, int n)
 {
     static const float col[4][3] = { { 0.1f, 0.35f, 1.0f }, { 1.0f, 0.5f, 0.0f }, { 0.9f, 0.1f, 0.9f }, { 0.0f, 0.8f, 0.8f } };
@@ -277,6 +280,12 @@ lrv_status_t nd_plot_paths(sim_biome_t biome, uint64_t seed, const char *course,
         paths_box(c, paths, n, box);
         const float ext = fmaxf(box[2] - box[0], box[3] - box[1]);
         const float scale = fmaxf(2.0f, fminf(12.0f, 900.0f / ext));   /* 900 px or so across */
+        const float min_w = ND_PLOT_MIN_W_PX / scale;                     /* room for the legend */
+        if (box[2] - box[0] < min_w) {
+            const float grow = 0.5f * (min_w - (box[2] - box[0]));
+            box[0] -= grow;
+            box[2] += grow;
+        }
         if ((st = sim_map_image_init_box(&im, box[0], box[1], box[2], box[3], scale)) != LRV_OK) {
             snprintf(err, err_len, "cannot make the plot's image");
         } else {
