@@ -51,17 +51,17 @@ mkdir -p "$OUT/runs" "$OUT/paths" "$OUT/png"
 t_start=$(date +%s)
 
 # The runs still to drive: name biome seed course lr.
-todo=()
+pending=()
 for c in "${COURSE_LIST[@]}"; do
     b=${c%%:*}
     course=${c#*:}
     for lr in on off; do
         name="$b-${SEED[$b]}-$course-$lr"
-        [ -s "$OUT/runs/$name.json" ] || todo+=("$name $b ${SEED[$b]} $course $lr")
+        [ -s "$OUT/runs/$name.json" ] || pending+=("$name $b ${SEED[$b]} $course $lr")
     done
 done
 total=$((${#COURSE_LIST[@]} * 2))
-echo "courses: ${#COURSE_LIST[@]} courses x long range on/off = $total runs, ${#todo[@]} to drive," \
+echo "courses: ${#COURSE_LIST[@]} courses x long range on/off = $total runs, ${#pending[@]} to drive," \
      "$JOBS at a time, time limit ${TIME_LIMIT} s simulated" >&2
 
 declare -A RUNNING=()   # pid -> run name
@@ -93,11 +93,11 @@ reap() {   # waits for one run to end and reports it
 }
 
 n=0
-for job in "${todo[@]}"; do
+for job in "${pending[@]}"; do
     read -r name b seed course lr <<< "$job"
     while [ "${#RUNNING[@]}" -ge "$JOBS" ]; do reap; done
     n=$((n + 1))
-    echo "courses: [$n/${#todo[@]}] driving $name ..." >&2
+    echo "courses: [$n/${#pending[@]}] driving $name ..." >&2
     png=()
     if [ "$PNG_EVERY" -gt 0 ]; then
         rm -rf "$OUT/png/$name" && mkdir -p "$OUT/png/$name"
@@ -124,5 +124,5 @@ done
 
 elapsed=$(( $(date +%s) - t_start ))
 /usr/bin/python3 scripts/courses_report.py "$OUT" "$elapsed" "$JOBS" "$TIME_LIMIT" "${COURSE_LIST[@]}"
-echo "courses: wrote $OUT/courses.md, path plots in $OUT/paths/ ($elapsed s for ${#todo[@]} runs, $JOBS at a time)" >&2
+echo "courses: wrote $OUT/courses.md, path plots in $OUT/paths/ ($elapsed s for ${#pending[@]} runs, $JOBS at a time)" >&2
 [ "$failed" -eq 0 ] || { echo "courses: $failed runs failed" >&2; exit 1; }
