@@ -8,7 +8,7 @@
 #include "lrv_fixed.h"
 #include "lrv_math.h"
 
-static void grid_cfg_default(sm_grid_cfg_t *g, uint32_t sources)
+static void grid_cfg_default(sm_grid_cfg_t *g, uint32_t sources, uint32_t marking)
 {
     g->e_max = 96;
     g->hit = 48;
@@ -16,6 +16,7 @@ static void grid_cfg_default(sm_grid_cfg_t *g, uint32_t sources)
     g->obstacle_at = 32;
     g->free_at = 16;
     g->sources = sources;
+    g->marking = marking;
     g->decay_ns = INT64_C(150000000);
 }
 
@@ -23,8 +24,8 @@ void sm_cfg_default(sm_cfg_t *cfg)
 {
     if (!cfg) return;
     memset(cfg, 0, sizeof *cfg);
-    grid_cfg_default(&cfg->near, SM_SRC_FAST);
-    grid_cfg_default(&cfg->far, SM_SRC_FAST | SM_SRC_SLOW);
+    grid_cfg_default(&cfg->near, SM_SRC_FAST, SM_SRC_FAST);
+    grid_cfg_default(&cfg->far, SM_SRC_FAST | SM_SRC_SLOW, SM_SRC_SLOW);
     cfg->fast_min_obstacle_points = 2;
     cfg->slow_min_obstacle_points = 1;
     cfg->footprint_length_m = 1.0f;
@@ -43,6 +44,7 @@ static const char *grid_cfg_check(const sm_grid_cfg_t *g, int far)
     if (g->obstacle_at < 1 || g->obstacle_at > g->e_max) return far ? "far.obstacle_at" : "near.obstacle_at";
     if (g->free_at < 1 || g->free_at > g->e_max) return far ? "far.free_at" : "near.free_at";
     if (g->sources > (SM_SRC_FAST | SM_SRC_SLOW)) return far ? "far.sources" : "near.sources";
+    if ((g->marking & ~g->sources) != 0) return far ? "far.marking" : "near.marking";
     if (g->decay_ns < INT64_C(1000000) || g->decay_ns > SM_MAX_DECAY_NS) return far ? "far.decay_ns" : "near.decay_ns";
     return NULL;
 }
@@ -205,14 +207,15 @@ static void grid_scroll(sm_grid_t *g, int64_t ci, int64_t cj)
 }
 
 /* One message's counts into observations, and the counts cleared. */
-static void grid_observe(sm_grid_t *g, const sm_grid_cfg_t *gc, int32_t min_obst, int32_t free_max)
+static void grid_observe(sm_grid_t *g, const sm_grid_cfg_t *gc, uint32_t src, int32_t min_obst, int32_t free_max)
 {
     const int32_t nn = g->n * g->n;
+    const int marks = (gc->marking & src) != 0;
     for (int32_t c = 0; c < nn; c++) {
         const int32_t e = g->e[c];
-        if (g->n_obst[c] >= min_obst)
-            g->e[c] = (int16_t)(e + gc->hit > gc->e_max ? gc->e_max : e + gc->hit);
-        else if (g->n_gnd[c] > 0 && g->n_obst[c] <= free_max)
+        if (g->n_obst[c] >= min_obst) {
+            if (marks) g->e[c] = (int16_t)(e + gc->hit > gc->e_max ? gc->e_max : e + gc->hit);
+        } else if (g->n_gnd[c] > 0 && g->n_obst[c] <= free_max)
             g->e[c] = (int16_t)(e - gc->miss < -gc->e_max ? -gc->e_max : e - gc->miss);
     }
     memset(g->n_obst, 0, (size_t)nn * sizeof g->n_obst[0]);
@@ -286,8 +289,8 @@ static void msg_integrate(sm_state_t *s, const msg_t *m, sm_out_t *out)
         if (to_far) out->n_far += grid_count(&s->far, wx, wy, obst);
     }
     const int32_t min_obst = src == SM_SRC_FAST ? s->cfg.fast_min_obstacle_points : s->cfg.slow_min_obstacle_points;
-    if (to_near) grid_observe(&s->near, &s->cfg.near, min_obst, s->cfg.free_max_obstacle_points);
-    if (to_far) grid_observe(&s->far, &s->cfg.far, min_obst, s->cfg.free_max_obstacle_points);
+    if (to_near) grid_observe(&s->near, &s->cfg.near, src, min_obst, s->cfg.free_max_obstacle_points);
+    if (to_far) grid_observe(&s->far, &s->cfg.far, src, min_obst, s->cfg.free_max_obstacle_points);
 }
 
 /* Checks every slot and integrates the usable messages in capture order. */

@@ -65,8 +65,13 @@
  * the pose's drift.  Which grid a source feeds: near the fast loop (0..5 m,
  * its 10 cm cells); far the slow stereo and the fast loop too (cfg
  * *.sources), so the far grid is complete from the robot out to 12 m and not
- * unknown inside the slow stereo's 4 m.  Why these values:
- * docs/tuning/srmap.md.
+ * unknown inside the slow stereo's 4 m.  Which sources mark obstacles in a
+ * grid (cfg *.marking): near the fast loop, far the slow stereo only; the
+ * fast loop's obstacle points in the far grid only stop a cell being cleared.
+ * (Marking the far grid's 20 cm cells with two fast-loop points, four times
+ * the area of a near cell for the same count, put spurious obstacles there
+ * that the near grid did not have, and they stayed when the robot reached
+ * them, in the cameras' blind zone: every arc and the way back blocked.)
  *
  * Messages a slot offers are skipped (out->msg_status says why) when not
  * newer than the last integrated (SM_MSG_REPEAT), captured after the step's
@@ -127,6 +132,8 @@ typedef struct {
     int32_t obstacle_at;        /* e >= this: obstacle, 1..e_max (32) */
     int32_t free_at;            /* e <= -this: free, 1..e_max (16) */
     uint32_t sources;           /* SM_SRC_* feeding this grid (near FAST, far FAST | SLOW) */
+    uint32_t marking;           /* of those, the ones whose obstacle observations mark it: the
+                                   others only clear (near FAST, far SLOW); within sources */
     int64_t decay_ns;           /* e moves one unit toward 0 per this, 1 ms..SM_MAX_DECAY_NS (150 ms) */
 } sm_grid_cfg_t;
 

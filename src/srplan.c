@@ -37,6 +37,7 @@ typedef struct {
     grid_view_t g[2];
     double px, py, yaw, c0, s0;  /* the pose */
     double hl, hw;               /* footprint half length and width */
+    box_t start;                 /* the footprint at the pose (relative, so at 0, 0) */
     ccd_t ccd;
 } step_t;
 
@@ -79,6 +80,7 @@ void sp_cfg_default(sp_cfg_t *cfg)
     cfg->max_attempts = 3;
     cfg->turn_timeout_ns = INT64_C(8000000000);
     cfg->back_timeout_ns = INT64_C(4000000000);
+    cfg->stuck_retry_ns = INT64_C(5000000000);
     cfg->pose_max_age_ns = 3 * SP_PERIOD_NS;
     cfg->map_max_age_ns = 3 * SP_PERIOD_NS;
     cfg->plan_max_age_ns = INT64_C(2000000000);
@@ -138,6 +140,7 @@ static const char *check_recovery(const sp_cfg_t *c)
     if (c->max_attempts < 1 || c->max_attempts > 100) return "max_attempts";
     if (c->turn_timeout_ns <= 0) return "turn_timeout_ns";
     if (c->back_timeout_ns <= 0) return "back_timeout_ns";
+    if (c->stuck_retry_ns <= 0) return "stuck_retry_ns";
     if (c->pose_max_age_ns < 0) return "pose_max_age_ns";
     if (c->map_max_age_ns < 0) return "map_max_age_ns";
     if (c->plan_max_age_ns < 0) return "plan_max_age_ns";
@@ -292,12 +295,10 @@ static int32_t sat_count(const int32_t *sat, const int r[4])
 
 /* ---- footprint against cells ----------------------------------------- */
 
-/* 1 if footprint level `level` at (cx, cy, heading c, sn) touches the cell
+/* 1 if the footprint foot0 inflated by m on every side touches the cell
  * centred at (qx, qy) with half side h. */
-static int cell_hits(const sp_state_t *s, const step_t *x, const box_t *foot0, int level,
-                     double qx, double qy, double h)
+static int cell_hits_m(const step_t *x, const box_t *foot0, double m, double qx, double qy, double h)
 {
-    const double m = s->cfg.margin_m[level];
     const double hx = x->hl + m, hy = x->hw + m;
     const double dx = qx - foot0->cx, dy = qy - foot0->cy;
     const double u = dx * foot0->c + dy * foot0->s, v = dy * foot0->c - dx * foot0->s;
@@ -306,6 +307,22 @@ static int cell_hits(const sp_state_t *s, const step_t *x, const box_t *foot0, i
     const box_t foot = { foot0->cx, foot0->cy, foot0->c, foot0->s, hx, hy, FOOT_HZ };
     const box_t cell = { qx, qy, 1.0, 0.0, h, h, CELL_HZ };
     return ccdGJKIntersect(&foot, &cell, &x->ccd) ? 1 : 0;
+}
+
+static int cell_hits(const sp_state_t *s, const step_t *x, const box_t *foot0, int level,
+                     double qx, double qy, double h)
+{
+    return cell_hits_m(x, foot0, s->cfg.margin_m[level], qx, qy, h);
+}
+
+/* A cell already within the safety margin of the footprint at the pose (a
+ * contact cell) blocks a sample only when it touches the bare footprint:
+ * the robot may move away from what it stands beside without touching it,
+ * rather than count every move, the way back included, as blocked. */
+static int blocks(const sp_state_t *s, const step_t *x, const box_t *foot0, double qx, double qy, double h)
+{
+    if (!cell_hits_m(x, &x->start, s->cfg.margin_m[0], qx, qy, h)) return 1;
+    return cell_hits_m(x, foot0, 0.0, qx, qy, h);
 }
 
 /* The level count (<= lim) of the footprint foot0 against one grid. */
@@ -324,7 +341,10 @@ static int grid_levels(const sp_state_t *s, const step_t *x, const grid_view_t *
         for (int i = r[0]; i <= r[1]; i++) {
             if (row[i] != NAV_CELL_OBSTACLE) continue;
             const double qx = g->ox + (i + 0.5) * g->cm;
-            while (lim > 0 && cell_hits(s, x, foot0, lim - 1, qx, qy, g->half)) lim--;
+            while (lim > 0 && cell_hits(s, x, foot0, lim - 1, qx, qy, g->half)) {
+                if (lim == 1 && !blocks(s, x, foot0, qx, qy, g->half)) break;
+                lim--;
+            }
             if (lim == 0) return 0;
         }
     }
@@ -453,6 +473,7 @@ static void make_step(sp_state_t *s, const sp_in_t *in, step_t *x)
     lrv_sincos_det(x->yaw, &x->s0, &x->c0);
     x->hl = 0.5 * s->cfg.length_m;
     x->hw = 0.5 * s->cfg.width_m;
+    x->start = (box_t){ 0.0, 0.0, x->c0, x->s0, x->hl, x->hw, FOOT_HZ };
     build_sat(s->sat[0], in->near);
     build_sat(s->sat[1], in->far);
     make_view(&x->g[0], in->near, s->sat[0], x->px, x->py);
@@ -662,10 +683,15 @@ static int back_step(sp_state_t *s, const step_t *x, const sp_in_t *in, sp_out_t
     return 0;
 }
 
-static int stuck_step(sp_state_t *s, sp_out_t *out, int best)
+static int stuck_step(sp_state_t *s, const step_t *x, const sp_in_t *in, sp_out_t *out, int best)
 {
     if (best >= 0) {
         s->rec_state = SP_REC_NONE;
+        return 0;
+    }
+    if (since(in->stamp.t_ns, s->rec_t0) > s->cfg.stuck_retry_ns) {
+        s->rec_attempts = 0;
+        enter_turn(s, x, in);
         return 0;
     }
     set_cmd(out, NAV_STOP, 0.0, 0.0, SP_REASON_STUCK);
@@ -701,7 +727,7 @@ static void decide(sp_state_t *s, const step_t *x, const sp_in_t *in, sp_out_t *
             break;
         case SP_REC_TURN: done = turn_step(s, x, in, out, best); break;
         case SP_REC_BACK: done = back_step(s, x, in, out, best); break;
-        default: done = stuck_step(s, out, best); break;
+        default: done = stuck_step(s, x, in, out, best); break;
         }
     }
     if (!LRV_ASSERT(&s->tel, done)) {

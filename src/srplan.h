@@ -82,7 +82,9 @@
  *          passed or the way back is blocked; then attempts + 1 and ->
  *          NONE if an arc is free, -> STUCK after max_attempts, else ->
  *          TURN.  Entered with the way back blocked: -> STUCK at once.
- *   STUCK  NAV_STOP, reason SP_REASON_STUCK, until an arc is free -> NONE.
+ *   STUCK  NAV_STOP, reason SP_REASON_STUCK, until an arc is free -> NONE,
+ *          or for stuck_retry_ns (5 s) -> TURN with no attempts (the maps
+ *          have changed meanwhile: decay, new points).
  * Every stop that is not the recovery's own (goal, bad or stale input)
  * resets the machine to NONE with no attempts.
  *
@@ -172,6 +174,7 @@ typedef struct {
     float back_dist_m;                     /* 0.05..SP_MAX_ARC_M */
     int32_t max_attempts;                  /* back-offs before STUCK, 1..100 */
     int64_t turn_timeout_ns, back_timeout_ns;   /* > 0 */
+    int64_t stuck_retry_ns;                /* STUCK this long -> TURN again, attempts reset; > 0 */
     int64_t pose_max_age_ns, map_max_age_ns, plan_max_age_ns;   /* >= 0 */
     lrv_clock_t clock;                     /* times the steps (default none) */
     int64_t period_ns;                     /* a step's budget (default SP_PERIOD_NS), >= 0 */

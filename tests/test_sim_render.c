@@ -828,25 +828,34 @@ static void test_sim_render_deterministic(void **state)
 }
 
 /* Culling whole chunks changes nothing: boxes in their own batches (culled
- * one by one) render the same rgb as the same boxes in one batch. */
+ * one by one, drawn one call each with ground truth asked for) render the same
+ * rgb as the same boxes in one batch rendered without ground truth (visible
+ * neighbouring chunks drawn by one call). */
 static void test_sim_render_culling_invisible(void **state)
 {
     sim_view_t v = view_at(calib(W_HI, H_HI, 390.0f, 255.5f, 191.5f), 0.0, 0.0, 1.0, 100.0 * DEG, 12.0 * DEG, 0.0);
     sim_frame_t f = frame_all(), f2;
     scene_b_t b;
-    uint32_t k;
+    uint32_t k, n_apart;
     (void)state;
     memset(&f2, 0, sizeof f2);
     f2.rgb = g_rgb2;
     box_scene(&b);
     assert_int_equal(sim_render_upload(&g_r, &b.s), LRV_OK);
     assert_int_equal(sim_render_view(&g_r, &v, &f), LRV_OK);
+    n_apart = g_r.n_items;
+    for (k = 0; k < g_r.n_items; k++) {             /* runs of small triangles are at most 24 m across */
+        const sim_render_item_t *it = &g_r.items[k];
+        assert_true(it->hi[0] - it->lo[0] <= 24.0f && it->hi[1] - it->lo[1] <= 24.0f);
+        assert_true(it->count <= 3u * 4096u);
+    }
+    assert_true(n_apart > 300u * 300u / (24u * 24u));   /* the 300 m ground is cut into pieces */
     for (k = 2; k < b.s.n_batches; k++)             /* merge the boxes into batch 1 */
         b.s.batches[1].count += b.s.batches[k].count;
     b.s.n_batches = 2;
     assert_int_equal(sim_render_upload(&g_r, &b.s), LRV_OK);
-    assert_true(g_r.n_items < 40u);
-    assert_int_equal(sim_render_view(&g_r, &v, &f2), LRV_OK);
+    assert_true(g_r.n_items <= n_apart - 20u + 2u);   /* 20 boxes over 40 m: two runs */
+    assert_int_equal(sim_render_view(&g_r, &v, &f2), LRV_OK);   /* rgb only: joined draws */
     sim_scene_free(&b.s);
     assert_memory_equal(g_rgb, g_rgb2, sizeof g_rgb);
 }

@@ -186,6 +186,15 @@ static void test_sm_placement(void **state)
         assert_int_equal(g_out.near.state[cn], NAV_CELL_OBSTACLE);
         assert_int_equal(count_state(&g_out.near, NAV_CELL_OBSTACLE), 1);
         assert_int_equal(count_state(&g_out.near, NAV_CELL_FREE), 0);
+        /* the fast loop's obstacles do not mark the far grid (cfg far.marking) */
+        assert_int_equal(count_state(&g_out.far, NAV_CELL_OBSTACLE), 0);
+        /* the same point from the slow loop's stereo does, in its 20 cm cell */
+        slow_msg(0, &p, &pt, 1);
+        in.fast[0] = NULL;
+        in.slow[0] = &g_sl[0];
+        in.stamp.t_ns = t + 1;
+        assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
+        assert_int_equal(g_out.msg_status[2], SM_MSG_USED);
         if (m2 > 0.004) {
             assert_int_equal(g_out.far.state[cf], NAV_CELL_OBSTACLE);
             checked++;
@@ -577,7 +586,7 @@ static void test_sm_bad_input(void **state)
     assert_int_equal(sm_init(NULL, &cfg), LRV_ERR_ARG);
     assert_int_equal(sm_init(&g_s, NULL), LRV_ERR_ARG);
     static const char *const fields[] = { "near.e_max", "near.hit", "near.miss", "near.obstacle_at", "near.free_at",
-                                          "near.sources", "near.decay_ns", "far.e_max", "far.hit", "far.decay_ns",
+                                          "near.sources", "near.decay_ns", "far.marking", "far.e_max", "far.hit", "far.decay_ns",
                                           "fast_min_obstacle_points", "slow_min_obstacle_points", "fast_max_age_ns",
                                           "slow_max_age_ns", "period_ns", "free_max_obstacle_points",
                                           "free_max_obstacle_points", "footprint_length_m", "footprint_width_m",
@@ -592,18 +601,19 @@ static void test_sm_bad_input(void **state)
         case 4: cfg.near.free_at = 97; break;
         case 5: cfg.near.sources = 4; break;
         case 6: cfg.near.decay_ns = 999999; break;
-        case 7: cfg.far.e_max = 0; break;
-        case 8: cfg.far.hit = 0; break;
-        case 9: cfg.far.decay_ns = SM_MAX_DECAY_NS + 1; break;
-        case 10: cfg.fast_min_obstacle_points = 0; break;
-        case 11: cfg.slow_min_obstacle_points = 1001; break;
-        case 12: cfg.fast_max_age_ns = -1; break;
-        case 13: cfg.slow_max_age_ns = SM_MAX_AGE_NS + 1; break;
-        case 14: cfg.period_ns = -1; break;
-        case 15: cfg.free_max_obstacle_points = -1; break;
-        case 16: cfg.free_max_obstacle_points = 1001; break;
-        case 17: cfg.footprint_length_m = -0.1f; break;
-        case 18: cfg.footprint_width_m = 5.5f; break;
+        case 7: cfg.far.sources = SM_SRC_FAST; break;   /* marks from a source it is not fed */
+        case 8: cfg.far.e_max = 0; break;
+        case 9: cfg.far.hit = 0; break;
+        case 10: cfg.far.decay_ns = SM_MAX_DECAY_NS + 1; break;
+        case 11: cfg.fast_min_obstacle_points = 0; break;
+        case 12: cfg.slow_min_obstacle_points = 1001; break;
+        case 13: cfg.fast_max_age_ns = -1; break;
+        case 14: cfg.slow_max_age_ns = SM_MAX_AGE_NS + 1; break;
+        case 15: cfg.period_ns = -1; break;
+        case 16: cfg.free_max_obstacle_points = -1; break;
+        case 17: cfg.free_max_obstacle_points = 1001; break;
+        case 18: cfg.footprint_length_m = -0.1f; break;
+        case 19: cfg.footprint_width_m = 5.5f; break;
         default: cfg.footprint_length_m = NAN; break;
         }
         assert_string_equal(sm_cfg_check(&cfg), fields[k]);
@@ -691,8 +701,10 @@ static void test_sm_footprint_clearing(void **state)
         pts[2] = pts[3] = point_of_world(&pb, out_w[0], out_w[1], NAV_PT_OBSTACLE);
         pts[4] = pts[5] = point_of_world(&pb, far_w[0], far_w[1], NAV_PT_OBSTACLE);
         fast_msg(0, &pb, pts, 6);
+        slow_msg(0, &pb, pts, 6);      /* the far grid's obstacles come from the slow loop */
         sm_in_t in = input(T0_NS, bx, by, yaw);
         in.fast[0] = &g_f[0];
+        in.slow[0] = &g_sl[0];
         assert_int_equal(sm_step(&g_s, &in, &g_out), LRV_OK);
         for (int g = 0; g < 2; g++) {
             const nav_grid_t *gr = g ? &g_out.far : &g_out.near;
@@ -787,7 +799,7 @@ static void test_sm_golden(void **state)
     print_message("golden: near %d obstacle %d free, far %d obstacle %d free, hash 0x%08x\n",
                   count_state(&g_out.near, NAV_CELL_OBSTACLE), count_state(&g_out.near, NAV_CELL_FREE),
                   count_state(&g_out.far, NAV_CELL_OBSTACLE), count_state(&g_out.far, NAV_CELL_FREE), h);
-    assert_int_equal(h, 0x13e6c2d8u);
+    assert_int_equal(h, 0xec800f4du);   /* since far.marking: the fast loop no longer marks the far grid */
 }
 
 int main(void)

@@ -157,17 +157,27 @@ static int collect_cells(double px, double py)
     return n;
 }
 
-/* Reference level count of a footprint pose; *tight the least |gap| seen. */
-static int ref_levels(const sp_cfg_t *cf, int ncell, double cx, double cy, double c, double s, double *tight)
+/* Reference level count of a footprint pose; *tight the least |gap| seen.
+ * Contact cells (srplan.h): a cell within the safety margin of the
+ * footprint at the pose (heading yaw0, at the origin) counts at level 0 only
+ * when it touches the bare footprint. */
+static int ref_levels(const sp_cfg_t *cf, int ncell, double yaw0, double cx, double cy, double c, double s,
+                      double *tight)
 {
+    const double hl = 0.5 * cf->length_m, hw = 0.5 * cf->width_m, m0 = cf->margin_m[0];
     int lim = cf->n_levels;
     for (int q = 0; q < ncell; q++) {
+        const double g0 = sat_gap(0.0, 0.0, cos(yaw0), sin(yaw0), hl + m0, hw + m0, g_cells[q].qx, g_cells[q].qy,
+                                  g_cells[q].h);
+        const double gb = sat_gap(cx, cy, c, s, hl, hw, g_cells[q].qx, g_cells[q].qy, g_cells[q].h);
+        if (fabs(g0) < *tight) *tight = fabs(g0);
+        if (fabs(gb) < *tight) *tight = fabs(gb);
         for (int l = lim - 1; l >= 0; l--) {
             const double m = cf->margin_m[l];
-            const double g = sat_gap(cx, cy, c, s, 0.5 * cf->length_m + m, 0.5 * cf->width_m + m,
-                                     g_cells[q].qx, g_cells[q].qy, g_cells[q].h);
+            const double g = sat_gap(cx, cy, c, s, hl + m, hw + m, g_cells[q].qx, g_cells[q].qy, g_cells[q].h);
             if (fabs(g) < *tight) *tight = fabs(g);
             if (g > 0.0) break;
+            if (l == 0 && g0 <= 0.0 && gb > 0.0) break;   /* a contact cell the bare footprint misses */
             lim = l;
         }
     }
@@ -191,7 +201,7 @@ static void ref_arc(const sp_cfg_t *cf, int ncell, double yaw, double v, int k, 
         const double sj = j * ds, ph = kap * sj;
         const double u = kap == 0.0 ? sj : sin(ph) / kap, w = kap == 0.0 ? 0.0 : (1.0 - cos(ph)) / kap;
         const double cx = cos(yaw) * u - sin(yaw) * w, cy = sin(yaw) * u + cos(yaw) * w;
-        const int l = ref_levels(cf, ncell, cx, cy, cos(yaw + ph), sin(yaw + ph), tight);
+        const int l = ref_levels(cf, ncell, yaw, cx, cy, cos(yaw + ph), sin(yaw + ph), tight);
         if (l == 0) {
             *blocked = 1;
             break;
@@ -550,8 +560,9 @@ static void test_boxed_in_moving(void **state)
 }
 
 /* Boxed in with wheels that slip (the pose never changes): the turn times
- * out after 8 s, the back-off after 4 s, three times, then STUCK stops and
- * stays stopped until the way is clear. */
+ * out after 8 s, the back-off after 4 s, three times, then STUCK stops for
+ * 5 s (stuck_retry_ns) and the machine starts again with a turn and no
+ * attempts; it drives as soon as the way is clear. */
 static void test_boxed_in_stuck(void **state)
 {
     (void)state;
@@ -559,10 +570,10 @@ static void test_boxed_in_stuck(void **state)
     const double cx = 5.0, cy = 5.0;
     maps_init(cx, cy);
     ring(cx, cy, 1.6, 1.75);
-    int64_t t = T0, turn_t0 = -1;
+    int64_t t = T0, turn_t0 = -1, stuck_t0 = -1, retry_t = -1;
     uint32_t last = SP_REC_NONE;
     int turns = 0, backs = 0, stuck_steps = 0;
-    for (int n = 0; n < 500; n++, t += DT) {
+    for (int n = 0; n < 450; n++, t += DT) {     /* 45 s: ends in the fourth turn */
         sp_in_t in = make_in(t, cx, cy, 0.3, cx - 30.0, cy);
         assert_int_equal(sp_step(&g_s, &in, &g_out), LRV_OK);
         if (g_out.rec_state != last) {
@@ -570,9 +581,18 @@ static void test_boxed_in_stuck(void **state)
                 turns++;
                 turn_t0 = t;
                 assert_true(g_out.rec_since_ns == t);
+                if (last == SP_REC_STUCK) {          /* the retry */
+                    assert_int_equal(turns, 4);
+                    assert_int_equal(g_out.rec_attempts, 0);
+                    retry_t = t;
+                }
             } else if (g_out.rec_state == SP_REC_BACK) {
                 backs++;
                 assert_true(t - turn_t0 > INT64_C(8000000000) && t - turn_t0 <= INT64_C(8000000000) + DT);
+            } else if (g_out.rec_state == SP_REC_STUCK) {
+                assert_int_equal(turns, 3);
+                assert_int_equal(backs, 3);
+                stuck_t0 = t;
             }
             last = g_out.rec_state;
         }
@@ -583,9 +603,10 @@ static void test_boxed_in_stuck(void **state)
             stuck_steps++;
         }
     }
-    assert_int_equal(turns, 3);
-    assert_int_equal(backs, 3);
-    assert_true(stuck_steps > 100);
+    assert_true(stuck_t0 > 0 && retry_t > 0);
+    assert_true(retry_t - stuck_t0 > INT64_C(5000000000) && retry_t - stuck_t0 <= INT64_C(5000000000) + DT);
+    assert_int_equal(stuck_steps, 51);
+    assert_int_equal(turns, 4);
     /* the ring goes away: it drives again */
     maps_init(cx, cy);
     sp_in_t in = make_in(t, cx, cy, 0.3, cx - 30.0, cy);
@@ -593,6 +614,48 @@ static void test_boxed_in_stuck(void **state)
     assert_int_equal(g_out.cmd.mode, NAV_DRIVE);
     assert_int_equal(g_out.rec_state, SP_REC_NONE);
     assert_int_equal(g_out.rec_attempts, 0);
+}
+
+/* Standing beside an obstacle: cells 0.03 m from the footprint's left side
+ * (inside the 0.10 m safety margin at the pose: contact cells) leave the
+ * straight arcs free at the least clearance, since the bare footprint never
+ * touches them; a cell further ahead at the same gap is no contact cell and
+ * blocks every straight arc that reaches it; cells that the bare footprint
+ * touches at the pose block all the straight arcs at their first sample. */
+static void test_contact_escape(void **state)
+{
+    (void)state;
+    init_default();
+    const double px = 0.03, py = 0.02;     /* left side at y 0.37, the cells from 0.40 */
+    maps_init(px, py);
+    for (double x = -0.25; x < 0.3; x += 0.1) {
+        assert_true(grid_mark(&g_near, x, 0.45, NAV_CELL_OBSTACLE));
+        assert_true(grid_mark(&g_near, x, 0.55, NAV_CELL_OBSTACLE));
+    }
+    sp_in_t in = make_in(T0, px, py, 0.0, 30.0, py);
+    assert_int_equal(sp_step(&g_s, &in, &g_out), LRV_OK);
+    for (int k = 0; k < 3; k++) {
+        assert_false(g_out.arcs[ARC(k, STRAIGHT)].blocked);
+        assert_int_equal(g_out.arcs[ARC(k, STRAIGHT)].clear_level, 1);
+    }
+    assert_true(check_against_ref(px, py, 0.0, 0.0) > 1e-6);
+    assert_int_equal(g_out.cmd.mode, NAV_DRIVE);
+    /* a cell 1.5 m ahead, 0.03 m beside the path: not a contact cell */
+    assert_true(grid_mark(&g_near, 1.55, 0.45, NAV_CELL_OBSTACLE));
+    in = make_in(T0 + DT, px, py, 0.0, 30.0, py);
+    assert_int_equal(sp_step(&g_s, &in, &g_out), LRV_OK);
+    for (int k = 0; k < 3; k++) assert_true(g_out.arcs[ARC(k, STRAIGHT)].blocked);
+    assert_true(check_against_ref(px, py, 0.0, 0.0) > 1e-6);
+    /* cells under the bare footprint's side */
+    maps_init(px, py);
+    for (double x = -0.25; x < 0.3; x += 0.1) assert_true(grid_mark(&g_near, x, 0.35, NAV_CELL_OBSTACLE));
+    in = make_in(T0 + 2 * DT, px, py, 0.0, 30.0, py);
+    assert_int_equal(sp_step(&g_s, &in, &g_out), LRV_OK);
+    for (int k = 0; k < 3; k++) {
+        assert_true(g_out.arcs[ARC(k, STRAIGHT)].blocked);
+        assert_true(fabs(g_out.arcs[ARC(k, STRAIGHT)].free_m) < 1e-6f);
+    }
+    assert_true(check_against_ref(px, py, 0.0, 0.0) > 1e-6);
 }
 
 /* Boxed in so tightly that neither turning nor backing is free: STUCK at
@@ -907,6 +970,7 @@ int main(void)
         cmocka_unit_test(test_goal_stop),
         cmocka_unit_test(test_boxed_in_moving),
         cmocka_unit_test(test_boxed_in_stuck),
+        cmocka_unit_test(test_contact_escape),
         cmocka_unit_test(test_boxed_tight),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_stale_input),

@@ -15,7 +15,8 @@
 #define SR_MAX_SIDE   8192          /* largest view or shadow map side accepted */
 #define SR_R_TOL      1e-5          /* |R^T R - I| accepted per element */
 #define SR_CULL_MARGIN_M 0.05       /* a chunk is culled only this far outside */
-#define SR_CHUNK_TRIS 4096u         /* triangles per culling chunk */
+#define SR_CHUNK_TRIS 4096u         /* triangles per culling chunk, at most */
+#define SR_CHUNK_SPAN_M 24.0f       /* and its bounds' width and depth, at most */
 
 /* ---- context ------------------------------------------------------------------ */
 
@@ -219,44 +220,67 @@ static void scene_bounds(sim_renderer_t *r, const sim_scene_t *s)
         }
 }
 
-/* Number of items: every batch cut into runs of SR_CHUNK_TRIS triangles. */
-static uint64_t count_items(const sim_scene_t *s)
+static float span_xy(const float lo[3], const float hi[3])
 {
-    uint64_t n = 0;
-    uint32_t i;
-    for (i = 0; i < s->n_batches; i++)
-        n += ((uint64_t)s->batches[i].count + 3u * SR_CHUNK_TRIS - 1u) / (3u * SR_CHUNK_TRIS);
-    return n;
+    return fmaxf(hi[0] - lo[0], hi[1] - lo[1]);
 }
 
-/* Cuts the batches into items with their bounds.  A terrain batch is
- * emitted row by row, so its chunks are compact strips that culling can
- * drop; cutting changes neither the triangles nor their order. */
-static void make_items(sim_renderer_t *r, const sim_scene_t *s)
+/* Cuts the batches into items with their bounds, or only counts them when
+ * items is NULL: a batch is cut in scene order into runs of at most
+ * SR_CHUNK_TRIS triangles, and a run is closed before a triangle would make
+ * its bounds wider or deeper than SR_CHUNK_SPAN_M (a run of larger triangles,
+ * the skirt, is not cut by size), so that culling drops what is out of view.
+ * The terrain is emitted tile by tile (sim_world_scene.c), so its items are
+ * its tiles.  Cutting changes neither the triangles nor their order. */
+static uint64_t cut_items(const sim_scene_t *s, sim_render_item_t *items)
 {
-    uint32_t i, j, first, n = 0;
-    int k;
-    for (i = 0; i < s->n_batches; i++)
-        for (first = s->batches[i].first; first < s->batches[i].first + s->batches[i].count;
-             first += 3u * SR_CHUNK_TRIS) {
-            sim_render_item_t *it = &r->items[n++];
-            uint32_t end = s->batches[i].first + s->batches[i].count;
-            it->batch = i;
-            it->first = first;
-            it->count = end - first < 3u * SR_CHUNK_TRIS ? end - first : 3u * SR_CHUNK_TRIS;
-            for (k = 0; k < 3; k++) {
-                it->lo[k] = HUGE_VALF;
-                it->hi[k] = -HUGE_VALF;
-            }
-            for (j = it->first; j < it->first + it->count; j++) {
-                const float *p = s->vertices[s->indices[j]].pos;
+    uint64_t n = 0;
+    uint32_t i, t;
+    int k, q;
+    for (i = 0; i < s->n_batches; i++) {
+        const sim_batch_t *b = &s->batches[i];
+        sim_render_item_t cur;
+        cur.count = 0;
+        for (t = 0; 3u * t < b->count; t++) {
+            const uint32_t first = b->first + 3u * t;
+            float lo[3] = { HUGE_VALF, HUGE_VALF, HUGE_VALF }, hi[3] = { -HUGE_VALF, -HUGE_VALF, -HUGE_VALF };
+            float ulo[3], uhi[3];
+            for (q = 0; q < 3; q++) {
+                const float *p = s->vertices[s->indices[first + (uint32_t)q]].pos;
                 for (k = 0; k < 3; k++) {
-                    if (p[k] < it->lo[k]) it->lo[k] = p[k];
-                    if (p[k] > it->hi[k]) it->hi[k] = p[k];
+                    lo[k] = fminf(lo[k], p[k]);
+                    hi[k] = fmaxf(hi[k], p[k]);
                 }
             }
+            if (cur.count) {
+                for (k = 0; k < 3; k++) {
+                    ulo[k] = fminf(cur.lo[k], lo[k]);
+                    uhi[k] = fmaxf(cur.hi[k], hi[k]);
+                }
+                if (cur.count >= 3u * SR_CHUNK_TRIS ||
+                    (span_xy(ulo, uhi) > SR_CHUNK_SPAN_M && span_xy(cur.lo, cur.hi) <= SR_CHUNK_SPAN_M)) {
+                    if (items) items[n] = cur;
+                    n++;
+                    cur.count = 0;
+                } else {
+                    memcpy(lo, ulo, sizeof lo);
+                    memcpy(hi, uhi, sizeof hi);
+                }
+            }
+            if (!cur.count) {
+                cur.batch = i;
+                cur.first = first;
+            }
+            cur.count += 3u;
+            memcpy(cur.lo, lo, sizeof lo);
+            memcpy(cur.hi, hi, sizeof hi);
         }
-    r->n_items = n;
+        if (cur.count) {
+            if (items) items[n] = cur;
+            n++;
+        }
+    }
+    return n;
 }
 
 static lrv_status_t upload_buffers(sim_renderer_t *r, const sim_scene_t *s)
@@ -302,14 +326,14 @@ lrv_status_t sim_render_upload(sim_renderer_t *r, const sim_scene_t *scene)
     if (st != LRV_OK)
         return st;
     r->batches = (sim_batch_t *)malloc((size_t)scene->n_batches * sizeof(sim_batch_t));
-    r->items = (sim_render_item_t *)malloc((size_t)(count_items(scene) + 1u) * sizeof(sim_render_item_t));
+    r->items = (sim_render_item_t *)malloc((size_t)(cut_items(scene, NULL) + 1u) * sizeof(sim_render_item_t));
     if (!r->batches || !r->items) {
         drop_scene(r);
         return sr_fail(r, LRV_ERR_SIZE, "upload", "out of memory for the batch table");
     }
     memcpy(r->batches, scene->batches, (size_t)scene->n_batches * sizeof(sim_batch_t));
     r->n_batches = scene->n_batches;
-    make_items(r, scene);
+    r->n_items = (uint32_t)cut_items(scene, r->items);
     r->any_caster = 0;
     for (i = 0; i < r->n_batches; i++)
         r->any_caster |= r->batches[i].casts_shadow != 0;
@@ -365,17 +389,27 @@ static lrv_status_t check_view(const sim_renderer_t *r, const sim_view_t *v)
 
 enum { PASS_SHADOW, PASS_COLOR, PASS_GT };
 
+static void draw_range(uint32_t first, uint32_t count)
+{
+    if (count)
+        glDrawElements(GL_TRIANGLES, (GLsizei)count, GL_UNSIGNED_INT, (const void *)((uintptr_t)first * sizeof(uint32_t)));
+}
+
 /* Draws the chunks of a pass that are not entirely outside cull, the
  * opaque batches first, then the alpha-tested ones, each in scene order (the
  * same order in every pass).  p[0] is the plain program, p[1] (if
- * variants == 2) the alpha-tested one; their uniforms are set.  Culling only
- * skips work: a culled chunk has no fragment in the pass.  (One draw call
- * per chunk, ~6 us each in llvmpipe; glMultiDrawElements is no faster.) */
+ * variants == 2) the alpha-tested one; their uniforms are set, and with ids
+ * the per-batch object id, material and class too.  Culling only skips work:
+ * a culled chunk has no fragment in the pass.  Chunks that follow each other
+ * in the index buffer under the same program and texture (and batch, with
+ * ids) are drawn by one call: the same triangles in the same order, so the
+ * same pixels, for fewer calls (~6 us each in llvmpipe; glMultiDrawElements
+ * is no faster). */
 static void draw_batches(const sim_renderer_t *r, const sim_render_prog_t *p, int variants, int pass,
-                         const sr_planes_t *cull)
+                         const sr_planes_t *cull, int ids)
 {
     GLuint bound = (GLuint)-1;
-    uint32_t i, last = UINT32_MAX;
+    uint32_t i, last = UINT32_MAX, first = 0, count = 0;
     int cur = -1, sweep;
     glActiveTexture(GL_TEXTURE0);
     glBindVertexArray(r->vao);
@@ -384,28 +418,37 @@ static void draw_batches(const sim_renderer_t *r, const sim_render_prog_t *p, in
             const sim_render_item_t *it = &r->items[i];
             const sim_batch_t *b = &r->batches[it->batch];
             GLuint t = r->tex[b->material] ? r->tex[b->material] : r->tex_grey;
-            int a = variants == 2 && b->alpha_test != 0;
+            int a = variants == 2 && b->alpha_test != 0, samples = a || pass == PASS_COLOR;
             if ((b->alpha_test != 0) != sweep || (pass == PASS_SHADOW && !b->casts_shadow) ||
                 sr_box_outside(cull, it->lo, it->hi, SR_CULL_MARGIN_M))
                 continue;
+            /* The next item joins the pending draw when it follows it in the
+             * index buffer under the same program, texture and uniforms. */
+            if (count && it->first == first + count && a == cur && (!samples || t == bound) &&
+                (!ids || it->batch == last)) {
+                count += it->count;
+                continue;
+            }
+            draw_range(first, count);
+            first = it->first;
+            count = it->count;
             if (a != cur) {
                 glUseProgram(p[a].prog);
                 cur = a;
                 last = UINT32_MAX;
             }
-            if (t != bound && (a || pass == PASS_COLOR)) {   /* only these sample the texture */
+            if (t != bound && samples) {
                 glBindTexture(GL_TEXTURE_2D, t);
                 bound = t;
             }
-            if (pass == PASS_GT && it->batch != last) {
+            if (ids && it->batch != last) {
                 glUniform1ui(p[a].id, b->object_id);
                 glUniform1ui(p[a].mat, b->material);
                 glUniform1ui(p[a].cls, b->cls);
                 last = it->batch;
             }
-            glDrawElements(GL_TRIANGLES, (GLsizei)it->count, GL_UNSIGNED_INT,
-                           (const void *)((uintptr_t)it->first * sizeof(uint32_t)));
         }
+    draw_range(first, count);
     glBindVertexArray(0);
 }
 
@@ -434,7 +477,7 @@ static lrv_status_t shadow_pass(sim_renderer_t *r, const sim_view_t *v, sr_light
         glUniformMatrix4fv(r->p_shadow[a].light, 1, GL_FALSE, lb->ndc);
     }
     sr_light_planes(lb, &cull);
-    draw_batches(r, r->p_shadow, 2, PASS_SHADOW, &cull);
+    draw_batches(r, r->p_shadow, 2, PASS_SHADOW, &cull, 0);
     glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_DEPTH_CLAMP);
     if (sr_gl_check(r, "shadow pass") != LRV_OK)
@@ -524,7 +567,7 @@ static lrv_status_t color_pass(sim_renderer_t *r, const sim_view_t *v, const flo
     set_color_uniforms(r, &r->p_color, v, view, proj, lb);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, r->tex_shadow);
-    draw_batches(r, &r->p_color, 1, PASS_COLOR, cull);
+    draw_batches(r, &r->p_color, 1, PASS_COLOR, cull, 0);
     sky_pass(r, v);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, 0);
@@ -571,7 +614,7 @@ static lrv_status_t depth_pass(sim_renderer_t *r, const sim_view_t *v, const flo
         glUniformMatrix4fv(r->p_gt[a].view, 1, GL_FALSE, view);
         glUniformMatrix4fv(r->p_gt[a].proj, 1, GL_FALSE, proj);
     }
-    draw_batches(r, r->p_gt, 2, PASS_GT, cull);
+    draw_batches(r, r->p_gt, 2, PASS_GT, cull, gt);   /* ids are read only with gt */
     glDepthFunc(GL_LESS);
     if (!gt)
         return sr_gl_check(r, "depth pass");

@@ -138,8 +138,8 @@ typedef struct {
     int texel_m, depth_per_m, texel_uv, id, mat, cls, R, intr;
 } sim_render_prog_t;
 
-/* A run of at most 4096 triangles of one batch with its bounds: the unit
- * of culling (private). */
+/* A run of at most 4096 triangles of one batch, at most 24 m across, with
+ * its bounds: the unit of culling (private). */
 typedef struct {
     uint32_t batch, first, count;       /* batch index; indices [first, first + count) */
     float lo[3], hi[3];                 /* bounds of its vertices, world */

@@ -188,8 +188,9 @@ const sim_obstacle_t *sim_world_obstacle(const sim_world_t *w, uint16_t id);
 /* Builds the renderable scene of w into *s (any previous content ignored):
  * the terrain mesh first (SIM_WORLD_VERTS^2 grid vertices, row-major like
  * height[], then a coarse skirt reaching SIM_SCENE_SKIRT_M so that the
- * horizon is ground, not void), one batch per terrain material and class,
- * then one batch per obstacle part; all textures and the lighting.  Batch
+ * horizon is ground, not void), one batch per terrain material and class
+ * (its triangles 16x16-cell tile by tile, for the renderer's culling), then
+ * one batch per obstacle part; all textures and the lighting.  Batch
  * object_id 0 is the terrain.  LRV_ERR_ARG on NULL; on error *s is freed. */
 #define SIM_SCENE_SKIRT_M 2000.0f
 lrv_status_t sim_world_build_scene(const sim_world_t *w, sim_scene_t *s);

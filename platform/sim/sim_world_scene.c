@@ -160,11 +160,17 @@ static void ground_uv(uint32_t salt, float x, float y, float *u, float *v)
     *v = (y + wy) / SIM_GROUND_TEX_M;
 }
 
+/* The terrain's triangles are emitted tile by tile, row-major within a tile,
+ * so that the renderer's culling runs (sim_render.c) are compact tiles. */
+#define TERRAIN_TILE  16
+#define TERRAIN_TILES (SIM_WORLD_CELLS / TERRAIN_TILE)
+_Static_assert(SIM_WORLD_CELLS % TERRAIN_TILE == 0, "terrain tiles must divide the grid");
+
 static void build_terrain(mb_t *m, const sim_world_t *w, uint32_t salt)
 {
     const int N = SIM_WORLD_VERTS;
     uint8_t *cls = malloc((size_t)SIM_WORLD_CELLS * SIM_WORLD_CELLS * 2u);
-    int i, j, mat, c;
+    int i, j, mat, c, tile, k;
     if (!cls) { m->err = LRV_ERR_SIZE; return; }
     for (j = 0; j < N; j++)
         for (i = 0; i < N; i++) {
@@ -194,10 +200,13 @@ static void build_terrain(mb_t *m, const sim_world_t *w, uint32_t salt)
     for (mat = SIM_MAT_GRASS; mat <= SIM_MAT_MUD; mat++)
         for (c = SIM_CLASS_TRAVERSABLE; c <= SIM_CLASS_LETHAL; c++) {
             mb_begin(m, 0, (uint8_t)mat, (uint8_t)c, 1, 0);
-            for (j = 0; j < SIM_WORLD_CELLS; j++)
-                for (i = 0; i < SIM_WORLD_CELLS; i++) {
-                    uint32_t cc = cidx(i, j), sw = vidx(i, j), se = vidx(i + 1, j), nw = vidx(i, j + 1), ne = vidx(i + 1, j + 1);
+            for (tile = 0; tile < TERRAIN_TILES * TERRAIN_TILES; tile++)
+                for (k = 0; k < TERRAIN_TILE * TERRAIN_TILE; k++) {
+                    uint32_t cc, sw, se, nw, ne;
                     int t;
+                    i = (tile % TERRAIN_TILES) * TERRAIN_TILE + k % TERRAIN_TILE;
+                    j = (tile / TERRAIN_TILES) * TERRAIN_TILE + k / TERRAIN_TILE;
+                    cc = cidx(i, j); sw = vidx(i, j); se = vidx(i + 1, j); nw = vidx(i, j + 1); ne = vidx(i + 1, j + 1);
                     for (t = 0; t < 2; t++) {
                         if (w->tri_mat[2 * cc + t] != mat || cls[2 * cc + t] != c) continue;
                         if (w->diag[cc] == 0) {
