@@ -8,7 +8,8 @@
 # the arm64/i386 multiarch libraries that `make cross` links against; --train
 # adds Debian's CPU PyTorch for the offline trainers in scripts/ (`make
 # weights`; ~200 MB, not needed to build, run or test lrv) and matplotlib for
-# the plots of `make eval`.
+# the plots of `make eval`, and scikit-learn for the LLE baselines of `make
+# drlim`.
 set -euo pipefail
 
 host_pkgs=(
@@ -28,7 +29,7 @@ cross_pkgs=(
 )
 
 train_pkgs=(
-  python3 python3-numpy python3-torch python3-matplotlib
+  python3 python3-numpy python3-torch python3-matplotlib python3-sklearn
 )
 
 want=("${host_pkgs[@]}")
