@@ -119,7 +119,8 @@ LIBS_TEST  := -lcmocka -lccd -lzstd -lm
 LIBS_HOST  := $(shell pkg-config --libs osmesa 2>/dev/null) -lccd $(PKG_OPENCV) -lz
 
 PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(BIN)/lrv-simcheck $(BIN)/lrv-simmap \
-            $(BIN)/lrv-supervise $(BIN)/lrv-stereo $(BIN)/lrv-dataset $(BIN)/lrv-replay $(BIN)/lrv-drive
+            $(BIN)/lrv-supervise $(BIN)/lrv-stereo $(BIN)/lrv-dataset $(BIN)/lrv-replay $(BIN)/lrv-drive \
+            $(BIN)/lrv-objrender
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
@@ -360,6 +361,10 @@ $(BIN)/lrv-simmap: $(OUT)/obj/platform/sim/sim_world_map_main.o $(HOST_LIB) $(PL
 	$(HOST_LINK)
 
 $(BIN)/lrv-replay: $(OUT)/obj/platform/tools/lrv_replay_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
+	@mkdir -p $(@D)
+	$(HOST_LINK)
+
+$(BIN)/lrv-objrender: $(OUT)/obj/platform/tools/lrv_objrender_main.o $(HOST_LIB) $(PLAT_LIB) $(FLIGHT_LIB)
 	@mkdir -p $(@D)
 	$(HOST_LINK)
 

@@ -140,17 +140,19 @@ def pair_distance(za, zb):
 
 
 def train_siamese(net, x, epoch_pairs, margin, epochs, lr, seed, tag, batch=128,
-                  time_limit=None):
+                  on_epoch=None):
     """Trains net (shared weights: both members of a pair go through the same
     module) on the pairs epoch_pairs(epoch) returns: (pairs int64 [P, 2],
-    labels float [P], 0 similar / 1 dissimilar).  Adam, lr; returns the mean
-    loss of each epoch and the training time in seconds."""
+    labels float [P], 0 similar / 1 dissimilar).  Adam, lr; on_epoch(epoch,
+    loss), if given, runs after each epoch (validation; its time is not
+    counted).  Returns the mean loss of each epoch and the training time in
+    seconds."""
     import torch
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     xt = torch.as_tensor(x)
     opt = torch.optim.Adam(net.parameters(), lr=lr)
-    losses, t0 = [], time.time()
+    losses, t0, train_s = [], time.time(), 0.0
     for ep in range(epochs):
         pairs, labels = epoch_pairs(ep)
         order = rng.permutation(len(pairs))
@@ -166,11 +168,12 @@ def train_siamese(net, x, epoch_pairs, margin, epochs, lr, seed, tag, batch=128,
             opt.step()
             tot += loss.item() * len(p)
         losses.append(tot / len(pairs))
-        log(tag, f"epoch {ep + 1}/{epochs}: loss {losses[-1]:.4f} ({time.time() - t0:.0f} s)")
-        if time_limit is not None and time.time() - t0 > time_limit:
-            log(tag, f"stopping: training time limit {time_limit:.0f} s reached")
-            break
-    return losses, time.time() - t0
+        train_s += time.time() - t0
+        log(tag, f"epoch {ep + 1}/{epochs}: loss {losses[-1]:.4f} ({train_s:.0f} s)")
+        if on_epoch is not None:
+            on_epoch(ep, losses[-1])
+        t0 = time.time()
+    return losses, train_s
 
 
 def embed(net, x, batch=512):
