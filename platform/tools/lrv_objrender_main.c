@@ -53,12 +53,12 @@ static const box_t plane[N_BOX] = {
 
 /* Sun direction (towards the sun, world), sun intensity, ambient. */
 static const float lights[N_LIGHT][5] = {
-    {  0.5f,  0.5f, 0.7f, 1.2f, 0.15f },
-    { -0.6f,  0.3f, 0.5f, 1.2f, 0.15f },
-    {  0.0f, -0.8f, 0.4f, 1.2f, 0.15f },
-    {  0.0f,  0.0f, 1.0f, 0.8f, 0.30f },
-    {  0.9f, -0.2f, 0.2f, 1.5f, 0.10f },
-    { -0.3f, -0.4f, 0.8f, 0.4f, 0.50f },
+    {  0.5f,  0.5f, 0.7f, 1.6f, 0.20f },   /* bright, high */
+    { -0.6f,  0.3f, 0.5f, 0.6f, 0.05f },   /* dim, from the side */
+    {  0.0f, -0.8f, 0.4f, 1.2f, 0.05f },   /* low, hard shadows */
+    {  0.0f,  0.0f, 1.0f, 0.25f, 0.10f },  /* dark, overhead */
+    {  0.9f, -0.2f, 0.2f, 2.0f, 0.05f },   /* grazing */
+    { -0.3f, -0.4f, 0.8f, 0.8f, 0.60f },   /* bright and flat */
 };
 
 static void box_mesh(const box_t *b, sim_vertex_t *v, uint32_t *idx, uint32_t base)

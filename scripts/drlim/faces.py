@@ -9,13 +9,18 @@ subsampling, C3 45 maps 6x6 (20x15) partially connected to S2 (each map sees
 subsampling (5x5), C5 250 maps 5x5 (1x1), F6 50 outputs.  Subsampling layers
 average, then scale and shift each map by trainable coefficients (LeNet-5).
 
-Split (seed 3.3.1): SET1 = subjects 1-35, SET2 = subjects 36-40.  Of SET1's
-pairs, 750 genuine and 750 impostor ones drawn by --seed are the validation
-set; training uses the other 825 genuine pairs and, every epoch, as many
-fresh random impostor pairs from the rest.  The epoch kept is the one with
-the lowest validation FR at 5% FA (ties: lower validation loss).
+Split (seed 3.3.1): SET1 = subjects 1-35, SET2 = subjects 36-40.  Training
+uses subjects 1-30 of SET1: of their pairs, 750 genuine and 750 impostor ones
+drawn by --seed are the seed's validation set (unused pairs of seen
+subjects), the other 600 genuine pairs and, every epoch, as many fresh random
+impostor pairs from the rest train the net.  Subjects 31-35 are a second
+validation set of unseen people (all 1225 pairs of their 50 images, 225
+genuine): the epoch kept is the one with the lowest FR at 5% FA on it (ties:
+lower loss on it).  The seed's validation cannot do that job: its images are
+training images, and its error keeps falling while the test error rises.
 Measured: FR at FA 10, 7.5 and 5% on
-  validation  the 1500 validation pairs, scored by -||G(x1) - G(x2)||;
+  validation  the seed's 1500 validation pairs, scored by -||G(x1) - G(x2)||;
+  unseen val  the pairs of subjects 31-35, the same way;
   test        the Gaussian-model verification of seed 3.4: each SET2 subject
               modelled by the mean and covariance of the outputs of its
               images 1-5 (covariance + trace/50 on the diagonal: five
@@ -154,13 +159,18 @@ def experiment(args):
     import torch
     torch.set_num_threads(args.threads)
     x, subj, num = load_faces(C.data_root(args.data))
-    s1, s2 = subj <= 35, subj > 35
+    s1, sv, s2 = subj <= 30, (subj > 30) & (subj <= 35), subj > 35
     x1, subj1 = x[s1], subj[s1]
+    xv, subjv = x[sv], subj[sv]
     x2, subj2, num2 = x[s2], subj[s2], num[s2]
     rng = np.random.default_rng(args.seed)
     tr_gen, imp_pool, val, val_y = set1_pairs(subj1, rng)
-    C.log(TAG, f"SET1 {len(x1)} images: {len(tr_gen)} training genuine pairs, impostor pool "
+    a, b = np.triu_indices(len(xv), 1)
+    uval = np.stack([a, b], 1)
+    uval_y = (subjv[a] != subjv[b]).astype(np.float64)
+    C.log(TAG, f"subjects 1-30, {len(x1)} images: {len(tr_gen)} training genuine pairs, impostor pool "
                f"{len(imp_pool)}, validation {int((val_y == 0).sum())} genuine + {int((val_y == 1).sum())} impostor; "
+               f"subjects 31-35: {int((uval_y == 0).sum())} + {int((uval_y == 1).sum())} unseen validation pairs; "
                f"SET2 {len(x2)} images")
 
     def sampler(ep):
@@ -174,10 +184,13 @@ def experiment(args):
 
     def on_epoch(ep, train_loss):
         fr, vloss, _ = val_measure(net, x1, val, val_y, args.margin)
-        history.append({"epoch": ep + 1, "train_loss": train_loss, "val_loss": vloss, "val_fr": fr})
-        C.log(TAG, f"epoch {ep + 1}: validation FR at FA 10/7.5/5% = "
-                   + "/".join(f"{100 * v:.2f}" for v in fr) + f" %, loss {vloss:.4f}")
-        key = (fr[2], vloss)
+        ufr, uloss, _ = val_measure(net, xv, uval, uval_y, args.margin)
+        history.append({"epoch": ep + 1, "train_loss": train_loss, "val_loss": vloss, "val_fr": fr,
+                        "unseen_val_loss": uloss, "unseen_val_fr": ufr})
+        C.log(TAG, f"epoch {ep + 1}: FR at FA 10/7.5/5%: validation "
+                   + "/".join(f"{100 * v:.2f}" for v in fr) + " %, unseen validation "
+                   + "/".join(f"{100 * v:.2f}" for v in ufr) + f" % (loss {uloss:.4f})")
+        key = (ufr[2], uloss)
         if best[0] is None or key < best[0][0]:
             best[0] = (key, ep + 1, copy.deepcopy(net.state_dict()))
 
@@ -186,6 +199,7 @@ def experiment(args):
     best = best[0]
     net.load_state_dict(best[2])
     fr_val, _, s_val = val_measure(net, x1, val, val_y, args.margin)
+    fr_uval, _, s_uval = val_measure(net, xv, uval, uval_y, args.margin)
     z2 = C.embed(net, x2)
     g, i = gaussian_verification(z2, subj2, num2)
     fr_test = C.fr_at_fa(g, i, FA_RATES)
@@ -197,15 +211,17 @@ def experiment(args):
     res = {"config": {k: getattr(args, k) for k in ("seed", "epochs", "margin", "lr", "batch", "threads")},
            "epoch_kept": best[1], "train_seconds": round(t_train, 1), "history": history,
            "fa_rates": FA_RATES,
-           "fr_validation": fr_val, "fr_test_gaussian": fr_test, "fr_test_pairs": fr_pairs,
+           "fr_validation": fr_val, "fr_unseen_validation": fr_uval, "fr_test_gaussian": fr_test, "fr_test_pairs": fr_pairs,
            "test_trials": {"gaussian_genuine": int(len(g)), "gaussian_impostor": int(len(i)),
                            "pairs_genuine": int(same.sum()), "pairs_impostor": int((~same).sum())},
            "seed_table_3_1": SEED_TABLE}
-    for name, v in (("validation", fr_val), ("test (Gaussian model)", fr_test), ("test pairs", fr_pairs)):
+    C.log(TAG, f"kept epoch {best[1]} of {args.epochs}")
+    for name, v in (("validation", fr_val), ("unseen validation", fr_uval), ("test (Gaussian model)", fr_test), ("test pairs", fr_pairs)):
         C.log(TAG, f"{name}: FR at FA 10/7.5/5% = " + "/".join(f"{100 * q:.2f}" for q in v) + " %")
     if args.out:
         plot_roc(os.path.join(args.out, "faces_roc.png"),
                  [("validation pairs", s_val[val_y == 0], s_val[val_y == 1]),
+                  ("unseen validation pairs", s_uval[uval_y == 0], s_uval[uval_y == 1]),
                   ("test, Gaussian model", g, i), ("test pairs", st[same], st[~same])])
         plot_history(os.path.join(args.out, "faces_loss.png"), history)
         with open(os.path.join(args.out, "faces.json"), "w") as f:
@@ -240,7 +256,8 @@ def plot_history(path, history):
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ep = [h["epoch"] for h in history]
     ax.plot(ep, [h["train_loss"] for h in history], label="training")
-    ax.plot(ep, [h["val_loss"] for h in history], label="validation")
+    ax.plot(ep, [h["val_loss"] for h in history], label="validation (seen subjects)")
+    ax.plot(ep, [h["unseen_val_loss"] for h in history], label="validation (subjects 31-35)")
     ax.set_xlabel("epoch")
     ax.set_ylabel("mean contrastive loss")
     ax.legend()
