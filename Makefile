@@ -124,7 +124,8 @@ PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(B
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
-        bench timing fuzz simcheck supcheck replaycheck eval courses ram ram-images weights deps-train sheets install clean help run
+        bench timing fuzz simcheck supcheck replaycheck eval courses ram ram-images weights deps-train sheets install clean help run \
+        drlim
 
 help:
 	@echo "make run        log a held-out world, replay the long-range slow loop on it, print its error"
@@ -143,6 +144,7 @@ help:
 	@echo "make eval       every feature extractor vs ground truth on held-out worlds (seed fig. 6.2, 6.3) -> build/eval/"
 	@echo "make ram        static RAM of one eye's slow loop and of each navigation module (host, aarch64) -> build/ram.md"
 	@echo "make sheets     one contact sheet per biome -> build/sheets/"
+	@echo "make drlim      the seed's DrLIM experiments: digits, faces, a rendered object -> build/drlim/"
 	@echo "make install    programs into PREFIX=$(PREFIX)/bin"
 	@echo "make deps       install missing Debian packages (root); deps-train adds PyTorch for make weights"
 
@@ -173,6 +175,7 @@ check-tests: $(TESTS) $(FLIGHT_LIB) $(OUT)/obj/tests/heap_symbol_probe.o
 	@NM=$(NM) PROBE_OBJ=$(OUT)/obj/tests/heap_symbol_probe.o \
 	    INCLUDE_PROBE_FLIGHT="$(CC) $(filter-out -MMD -MP,$(CFLAGS_BASE)) $(INCS_FLIGHT) -fsyntax-only tests/flight_include_probe.c" \
 	    INCLUDE_PROBE_HOST="$(CC) $(filter-out -MMD -MP,$(CFLAGS)) -fsyntax-only tests/flight_include_probe.c" \
+	    $(if $(filter host,$(T)),DRLIM_CHECK="/usr/bin/python3 scripts/drlim/quickcheck.py") \
 	    scripts/run_tests.sh "$(T)" "$(OUT)/tests" "$(RUNNER)" \
 	    $(call obj,$(FLIGHT_SRC))
 
@@ -250,6 +253,13 @@ ram: all
 	@$(MAKE) --no-print-directory T=host ram-images
 	@if command -v aarch64-linux-gnu-gcc >/dev/null; then $(MAKE) --no-print-directory T=aarch64 ram-images; fi
 	@scripts/ram.sh $(BUILD) > $(BUILD)/ram.md && cat $(BUILD)/ram.md
+
+# The seed's chapters 2 and 3: DrLIM on MNIST digits (shifted, with prior
+# knowledge), on an object rendered under changing light (lrv-objrender),
+# and face verification on the AT&T faces; plots and drlim.md in build/drlim/
+# (scripts/drlim/, docs/drlim.md).  SEED picks the splits and weights.
+drlim: all deps-train
+	@SEED=$(or $(SEED),1) nice -n 10 scripts/drlim/run.sh $(BUILD)/drlim
 
 # One contact sheet per biome into build/sheets/ (the README's are in docs/sim/).
 sheets: all

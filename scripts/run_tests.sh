@@ -84,6 +84,26 @@ if [[ -n "${INCLUDE_PROBE_FLIGHT:-}" && -n "${INCLUDE_PROBE_HOST:-}" ]]; then
   total_pass=$((total_pass + inc_pass)); total_fail=$((total_fail + inc_fail))
 fi
 
+# The DrLIM experiments' quick checks (scripts/drlim/quickcheck.py, TAP;
+# host build only): counted like a suite.
+if [[ -n "${DRLIM_CHECK:-}" ]]; then
+  log="$logs/drlim-quickcheck.log"; start=$(date +%s.%N)
+  OMP_NUM_THREADS=1 timeout 900 $DRLIM_CHECK >"$log" 2>&1; rc=$?
+  secs=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN{printf "%.1f", e-s}')
+  plan=$(grep -m1 -oE '^1\.\.[0-9]+' "$log" | cut -d. -f3)
+  pass=$(grep -cE '^ok [0-9]+' "$log"); skip=$(grep -cE '^not ok [0-9]+ # SKIP' "$log")
+  fail=$(( $(grep -cE '^not ok [0-9]+' "$log") - skip ))
+  [[ -n "$plan" ]] || plan=$((pass + fail + skip))
+  (( plan - pass - fail - skip > 0 )) && fail=$((plan - pass - skip))
+  (( rc != 0 && fail == 0 )) && fail=1
+  note=""; (( skip > 0 )) && note=" ($skip skipped: $(grep -m1 -E '# SKIP' "$log" | sed 's/.*# SKIP //'))"
+  printf '[%s] %-28s %4d passed, %d failed  %6ss%s\n' "$cfg" "drlim-quickcheck" "$pass" "$fail" "$secs" "$note"
+  if (( fail > 0 )); then
+    grep -E '^not ok|^# ' "$log" | head -20 | sed 's/^/    /'; echo "    full log: $log"
+  fi
+  total_pass=$((total_pass + pass)); total_fail=$((total_fail + fail)); total_skip=$((total_skip + skip))
+fi
+
 mkdir -p build
 echo "$cfg $total_pass $total_fail" > "build/test-summary-$cfg.txt"
 (( total_skip > 0 )) && echo "$cfg: $total_skip skipped (see the suites above)"

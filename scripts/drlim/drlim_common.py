@@ -140,17 +140,19 @@ def pair_distance(za, zb):
 
 
 def train_siamese(net, x, epoch_pairs, margin, epochs, lr, seed, tag, batch=128,
-                  on_epoch=None):
+                  on_epoch=None, augment=None):
     """Trains net (shared weights: both members of a pair go through the same
     module) on the pairs epoch_pairs(epoch) returns: (pairs int64 [P, 2],
     labels float [P], 0 similar / 1 dissimilar).  Adam, lr; on_epoch(epoch,
     loss), if given, runs after each epoch (validation; its time is not
-    counted).  Returns the mean loss of each epoch and the training time in
+    counted); augment(images, generator), if given, distorts each batch's
+    images (each member of a pair on its own).  Returns the mean loss of each epoch and the training time in
     seconds."""
     import torch
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     xt = torch.as_tensor(x)
+    gen = torch.Generator().manual_seed(seed)
     opt = torch.optim.Adam(net.parameters(), lr=lr)
     losses, t0, train_s = [], time.time(), 0.0
     for ep in range(epochs):
@@ -161,7 +163,10 @@ def train_siamese(net, x, epoch_pairs, margin, epochs, lr, seed, tag, batch=128,
         tot = 0.0
         for s in range(0, len(pairs), batch):
             p = pairs[s:s + batch]
-            za, zb = net(xt[p[:, 0]]), net(xt[p[:, 1]])
+            xa, xb = xt[p[:, 0]], xt[p[:, 1]]
+            if augment is not None:
+                xa, xb = augment(xa, gen), augment(xb, gen)
+            za, zb = net(xa), net(xb)
             loss = contrastive_loss(pair_distance(za, zb), labels[s:s + batch], margin)
             opt.zero_grad()
             loss.backward()

@@ -103,6 +103,22 @@ def make_net():
         nn.Flatten(), nn.Linear(250, 50))        # F6 50
 
 
+def augment(x, gen, max_shift=2):
+    """Each image mirrored left-right with probability 1/2 and shifted by up
+    to max_shift pixels each way (edges replicated): faces of one person
+    differ by such changes, and 300 images are few for 330k weights."""
+    import torch
+    n, _, h, w = x.shape
+    flip = torch.rand(n, generator=gen) < 0.5
+    x = torch.where(flip[:, None, None, None], x.flip(3), x)
+    pad = torch.nn.functional.pad(x, (max_shift,) * 4, mode="replicate")
+    dy = torch.randint(0, 2 * max_shift + 1, (n,), generator=gen)
+    dx = torch.randint(0, 2 * max_shift + 1, (n,), generator=gen)
+    rows = (dy[:, None] + torch.arange(h)[None])[:, :, None].expand(n, h, w)
+    cols = (dx[:, None] + torch.arange(w)[None])[:, None, :].expand(n, h, w)
+    return pad[torch.arange(n)[:, None, None], 0, rows, cols][:, None]
+
+
 def set1_pairs(subj, rng, n_val=750):
     """SET1's pairs split as the docstring says: (train genuine, the
     impostor pool, validation pairs [1500, 2], validation labels)."""
@@ -195,7 +211,8 @@ def experiment(args):
             best[0] = (key, ep + 1, copy.deepcopy(net.state_dict()))
 
     _, t_train = C.train_siamese(net, x1, sampler, args.margin, args.epochs, args.lr, args.seed,
-                                 TAG, batch=args.batch, on_epoch=on_epoch)
+                                 TAG, batch=args.batch, on_epoch=on_epoch,
+                                 augment=None if args.no_augment else augment)
     best = best[0]
     net.load_state_dict(best[2])
     fr_val, _, s_val = val_measure(net, x1, val, val_y, args.margin)
@@ -208,7 +225,8 @@ def experiment(args):
     st = pair_scores(z2, tp)
     same = subj2[a] == subj2[b]
     fr_pairs = C.fr_at_fa(st[same], st[~same], FA_RATES)
-    res = {"config": {k: getattr(args, k) for k in ("seed", "epochs", "margin", "lr", "batch", "threads")},
+    res = {"config": {k: getattr(args, k) for k in ("seed", "epochs", "margin", "lr", "batch", "threads",
+                                                    "no_augment")},
            "epoch_kept": best[1], "train_seconds": round(t_train, 1), "history": history,
            "fa_rates": FA_RATES,
            "fr_validation": fr_val, "fr_unseen_validation": fr_uval, "fr_test_gaussian": fr_test, "fr_test_pairs": fr_pairs,
@@ -276,6 +294,7 @@ def main():
     ap.add_argument("--lr", type=float, default=1e-3, help="Adam step (default 1e-3)")
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
+    ap.add_argument("--no-augment", action="store_true", help="train on the images as they are")
     args = ap.parse_args()
     if args.out:
         os.makedirs(args.out, exist_ok=True)
