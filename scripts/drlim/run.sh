@@ -13,7 +13,7 @@ seed=${SEED:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 py=/usr/bin/python3
 mkdir -p "$out"
-export LP_NUM_THREADS=1 OMP_NUM_THREADS=1
+export LP_NUM_THREADS=1 OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 start=$(date +%s)
 "$py" "$here/digits.py" --out "$out" --seed "$seed" 2>&1 | tee "$out/digits.log" &
 a=$!
