@@ -7,7 +7,7 @@
 # printed as they come.  Data: LRV_DATA (default ../shared/data beside the
 # repository).
 set -euo pipefail
-case "${1:-}" in -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 out=${1:-build/drlim}
 seed=${SEED:-1}
 here=$(cd "$(dirname "$0")" && pwd)
