@@ -162,7 +162,7 @@ all: deps
 
 programs: $(PROGRAMS)
 
-test: deps
+test: deps deps-train
 	@$(MAKE) --no-print-directory T=host programs check-tests
 
 # The Middlebury data the host suites test on: LRV_DATA, else ../shared/data
