@@ -244,18 +244,7 @@ def experiment(args):
 
 
 def plot_losses(path, losses):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    for name, l in losses.items():
-        ax.plot(np.arange(1, len(l) + 1), l, label=name)
-    ax.set_xlabel("epoch")
-    ax.set_ylabel("mean contrastive loss")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    C.plot_curves(path, [(name, np.arange(1, len(l) + 1), l) for name, l in losses.items()])
 
 
 def main():
@@ -263,21 +252,12 @@ def main():
     ap.add_argument("--data", help="shared data folder (default $LRV_DATA, else ../shared/data)")
     ap.add_argument("--out", default="build/drlim", help="output folder (default build/drlim)")
     ap.add_argument("--seed", type=int, default=1, help="the split, pairs and initial weights (default 1)")
-    ap.add_argument("--epochs", type=int, default=12)
+    C.add_training_args(ap, epochs=12, batch=128)
     ap.add_argument("--pairs-per-epoch", type=int, default=10000,
                     help="similar pairs an epoch, as many dissimilar (default 10000)")
-    ap.add_argument("--margin", type=float, default=1.0, help="m of equation 2.4 (default 1)")
-    ap.add_argument("--lr", type=float, default=1e-3, help="Adam step (default 1e-3)")
-    ap.add_argument("--batch", type=int, default=128)
-    ap.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     ap.add_argument("--per-class", type=int, help="keep only this many digits of each class")
     ap.add_argument("--no-lle", action="store_true", help="skip the LLE baselines")
-    args = ap.parse_args()
-    if args.out:
-        os.makedirs(args.out, exist_ok=True)
-    t0 = time.time()
-    experiment(args)
-    C.log(TAG, f"done in {time.time() - t0:.0f} s")
+    C.run_experiment(ap.parse_args(), experiment, TAG)
 
 
 if __name__ == "__main__":

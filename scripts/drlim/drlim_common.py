@@ -259,3 +259,39 @@ def roc(genuine_score, impostor_score):
     fa = np.array([(impostor_score >= t).mean() for t in thr])
     fr = np.array([(genuine_score < t).mean() for t in thr])
     return fa, fr
+
+
+# ---- the scripts' shared front and back ends -----------------------------------
+
+def add_training_args(ap, epochs, batch):
+    """The options every experiment takes: data, output, seed are its own."""
+    ap.add_argument("--epochs", type=int, default=epochs, help=f"training epochs (default {epochs})")
+    ap.add_argument("--margin", type=float, default=1.0, help="m of equation 2.4 (default 1)")
+    ap.add_argument("--lr", type=float, default=1e-3, help="Adam step (default 1e-3)")
+    ap.add_argument("--batch", type=int, default=batch, help=f"pairs a batch (default {batch})")
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
+
+
+def run_experiment(args, experiment, tag):
+    """Makes the output folder, runs experiment(args) and logs its time."""
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+    t0 = time.time()
+    experiment(args)
+    log(tag, f"done in {time.time() - t0:.0f} s")
+
+
+def plot_curves(path, curves, xlabel="epoch", ylabel="mean contrastive loss"):
+    """One line a (label, xs, ys) of curves, into a small PNG."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for label, xs, ys in curves:
+        ax.plot(xs, ys, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

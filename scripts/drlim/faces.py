@@ -268,20 +268,10 @@ def plot_roc(path, curves):
 
 
 def plot_history(path, history):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(5, 3.5))
     ep = [h["epoch"] for h in history]
-    ax.plot(ep, [h["train_loss"] for h in history], label="training")
-    ax.plot(ep, [h["val_loss"] for h in history], label="validation (seen subjects)")
-    ax.plot(ep, [h["unseen_val_loss"] for h in history], label="validation (subjects 31-35)")
-    ax.set_xlabel("epoch")
-    ax.set_ylabel("mean contrastive loss")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    C.plot_curves(path, [("training", ep, [h["train_loss"] for h in history]),
+                         ("validation (seen subjects)", ep, [h["val_loss"] for h in history]),
+                         ("validation (subjects 31-35)", ep, [h["unseen_val_loss"] for h in history])])
 
 
 def main():
@@ -289,18 +279,9 @@ def main():
     ap.add_argument("--data", help="shared data folder (default $LRV_DATA, else ../shared/data)")
     ap.add_argument("--out", default="build/drlim", help="output folder (default build/drlim)")
     ap.add_argument("--seed", type=int, default=1, help="pairs, split of SET1's pairs, initial weights (default 1)")
-    ap.add_argument("--epochs", type=int, default=20)
-    ap.add_argument("--margin", type=float, default=1.0, help="m of equation 2.4 (default 1)")
-    ap.add_argument("--lr", type=float, default=1e-3, help="Adam step (default 1e-3)")
-    ap.add_argument("--batch", type=int, default=64)
-    ap.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
+    C.add_training_args(ap, epochs=20, batch=64)
     ap.add_argument("--no-augment", action="store_true", help="train on the images as they are")
-    args = ap.parse_args()
-    if args.out:
-        os.makedirs(args.out, exist_ok=True)
-    t0 = time.time()
-    experiment(args)
-    C.log(TAG, f"done in {time.time() - t0:.0f} s")
+    C.run_experiment(ap.parse_args(), experiment, TAG)
 
 
 if __name__ == "__main__":

@@ -178,19 +178,10 @@ def main():
     ap.add_argument("--out", default="build/drlim", help="output folder (default build/drlim)")
     ap.add_argument("--seed", type=int, default=1, help="split, pairs and initial weights (default 1)")
     ap.add_argument("--n-train", type=int, default=660)
-    ap.add_argument("--epochs", type=int, default=60)
-    ap.add_argument("--margin", type=float, default=1.0, help="m of equation 2.4 (default 1)")
-    ap.add_argument("--lr", type=float, default=1e-3, help="Adam step (default 1e-3)")
-    ap.add_argument("--batch", type=int, default=128)
+    C.add_training_args(ap, epochs=60, batch=128)
     ap.add_argument("--dissimilar-share", type=int, default=1,
                     help="dissimilar pairs an epoch per similar pair (default 1)")
-    ap.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
-    args = ap.parse_args()
-    if args.out:
-        os.makedirs(args.out, exist_ok=True)
-    t0 = time.time()
-    experiment(args)
-    C.log(TAG, f"done in {time.time() - t0:.0f} s")
+    C.run_experiment(ap.parse_args(), experiment, TAG)
 
 
 if __name__ == "__main__":
