@@ -13,6 +13,8 @@
  *  - GT range: a level rig 1.5 m up, pixels at known depth and bearing;
  *  - error: a GT class image vs painted images with a known number of
  *    disagreeing pixels in each band and class;
+ *  - balanced error, lethal recall and precision of a hand-built
+ *    confusion, overall, by band, pooled and in the degenerate cases;
  *  - adaptation: levels and frames-to-recover of known per-frame series;
  *  - the driver on logs written here (a ray-cast box scene of the slow
  *    loop's suite with analytic ground truth): state carried from one log
@@ -424,6 +426,103 @@ static void test_error_counts(void **state)
  * The classifier says obstacle everywhere: on the label pixels it is wrong
  * on the 64 + 96 traversable ones; over the image on every traversable
  * pixel (all but the 64 + 32 lethal). */
+/* Balanced error, lethal recall and precision from a hand-built confusion:
+ * one row of 100 pixels per band b (range 5, 20, 45, 80, 150 m); band 0:
+ * 20 lethal GT pixels, 15 called lethal (tp 15, fn 5), 80 traversable, 8
+ * called lethal (fp 8, tn 72); band 1: the same; bands 2..3: all
+ * traversable GT, called traversable (tn 100 each); band 4: 50 lethal all
+ * called traversable (fn 50), 50 traversable all called lethal (fp 50). */
+static void test_balanced_metrics(void **state)
+{
+    (void)state;
+    enum { N = 5 * 100 };
+    static uint8_t bgt[N], bcls[N];
+    static float brange[N];
+    static const float r_of[5] = { 5.0f, 20.0f, 45.0f, 80.0f, 150.0f };
+    for (int b = 0; b < 5; b++)
+        for (int u = 0; u < 100; u++) {
+            const int i = b * 100 + u;
+            brange[i] = r_of[b];
+            int gl = 0, cl = 0;
+            if (b <= 1) {
+                gl = u < 20;
+                cl = u < 15 || (u >= 20 && u < 28);
+            } else if (b == 4) {
+                gl = u < 50;
+                cl = !gl;
+            }
+            bgt[i] = gl ? LRV_GT_LETHAL : LRV_GT_TRAVERSABLE;
+            bcls[i] = cl ? (u & 1 ? LRV_CLASS_OBSTACLE : LRV_CLASS_FOOTLINE)
+                            : (u & 1 ? LRV_CLASS_GROUND : LRV_CLASS_SUPER_GROUND);
+        }
+    lrv_rp_eval_t acc;
+    memset(&acc, 0, sizeof acc);
+    lrv_rp_eval_frame(bgt, brange, bcls, NULL, N, &acc);
+    assert_int_equal(acc.cls.gt_lethal, 20 + 20 + 50);
+    assert_int_equal(acc.cls.missed, 5 + 5 + 50);
+    lrv_rp_confusion_t c = lrv_rp_confusion(&acc.cls, 0, 0);
+    assert_int_equal(c.tp, 15);
+    assert_int_equal(c.fn, 5);
+    assert_int_equal(c.fp, 8);
+    assert_int_equal(c.tn, 72);
+    /* band 0: (5/20 + 8/80) / 2 = 0.175; recall 15/20; precision 15/23 */
+    assert_float_equal(lrv_rp_balanced_error(&c), 0.175, 1e-12);
+    assert_float_equal(lrv_rp_lethal_recall(&c), 0.75, 1e-12);
+    assert_float_equal(lrv_rp_lethal_precision(&c), 15.0 / 23.0, 1e-12);
+    /* bands 2..3: no lethal GT, nothing called lethal: the traversable rate alone */
+    c = lrv_rp_confusion(&acc.cls, 2, 3);
+    assert_int_equal(c.tn, 200);
+    assert_int_equal(c.tp + c.fn + c.fp, 0);
+    assert_float_equal(lrv_rp_balanced_error(&c), 0.0, 0.0);
+    assert_float_equal(lrv_rp_lethal_recall(&c), 0.0, 0.0);
+    assert_float_equal(lrv_rp_lethal_precision(&c), 0.0, 0.0);
+    /* band 4: everything wrong */
+    c = lrv_rp_confusion(&acc.cls, 4, 4);
+    assert_float_equal(lrv_rp_balanced_error(&c), 1.0, 1e-12);
+    assert_float_equal(lrv_rp_lethal_recall(&c), 0.0, 0.0);
+    assert_float_equal(lrv_rp_lethal_precision(&c), 0.0, 0.0);
+    /* overall: tp 30, fn 60, fp 66, tn 344: (60/90 + 66/410) / 2 */
+    c = lrv_rp_confusion(&acc.cls, 0, 4);
+    assert_int_equal(c.tp, 30);
+    assert_int_equal(c.fn, 60);
+    assert_int_equal(c.fp, 66);
+    assert_int_equal(c.tn, 344);
+    assert_int_equal(c.tp + c.fn + c.fp + c.tn, acc.cls.px);
+    assert_float_equal(lrv_rp_balanced_error(&c), 0.5 * (60.0 / 90.0 + 66.0 / 410.0), 1e-12);
+    assert_float_equal(lrv_rp_lethal_recall(&c), 30.0 / 90.0, 1e-12);
+    assert_float_equal(lrv_rp_lethal_precision(&c), 30.0 / 96.0, 1e-12);
+    assert_float_equal(lrv_rp_error(&acc.cls, 0, 4), 126.0 / 500.0, 1e-12);
+    /* clamped bands as lrv_rp_error; pooled sums add */
+    lrv_rp_confusion_t cc = lrv_rp_confusion(&acc.cls, -2, 99);
+    assert_int_equal(cc.fp, c.fp);
+    lrv_rp_eval_t sum;
+    memset(&sum, 0, sizeof sum);
+    lrv_rp_eval_add(&sum, &acc);
+    lrv_rp_eval_add(&sum, &acc);
+    cc = lrv_rp_confusion(&sum.cls, 0, 4);
+    assert_int_equal(cc.tp, 60);
+    assert_int_equal(cc.tn, 688);
+    assert_float_equal(lrv_rp_balanced_error(&cc), lrv_rp_balanced_error(&c), 1e-12);
+    /* all traversable: balanced error 0.5 however rare lethal is */
+    const lrv_rp_confusion_t trav = { 0, 1, 0, 999 };
+    assert_float_equal(lrv_rp_balanced_error(&trav), 0.5, 1e-12);
+    /* only lethal GT: the lethal rate alone; nothing at all: 0 */
+    const lrv_rp_confusion_t leth = { 3, 1, 0, 0 }, none = { 0, 0, 0, 0 };
+    assert_float_equal(lrv_rp_balanced_error(&leth), 0.25, 1e-12);
+    assert_float_equal(lrv_rp_balanced_error(&none), 0.0, 0.0);
+    /* the floor and all-traversable references keep the same counts */
+    static int16_t owner[N];
+    static int32_t scratch[2 * 5];
+    for (int i = 0; i < N; i++) owner[i] = (int16_t)(i / 100);
+    lrv_rp_eval_floor(bgt, brange, owner, 5, N, scratch, &acc);
+    c = lrv_rp_confusion(&acc.trav, 0, 4);
+    assert_int_equal(c.fn, 90);
+    assert_int_equal(c.tp + c.fp, 0);
+    assert_float_equal(lrv_rp_balanced_error(&c), 0.5, 1e-12);
+    c = lrv_rp_confusion(&acc.floor, 0, 4);   /* each row's majority: traversable, band 4 a tie */
+    assert_int_equal(c.fn, 90);
+}
+
 static void test_label_error_known(void **state)
 {
     (void)state;
@@ -804,6 +903,7 @@ int main(void)
         cmocka_unit_test(test_paint_label_tiles),
         cmocka_unit_test(test_gt_range),
         cmocka_unit_test(test_error_counts),
+        cmocka_unit_test(test_balanced_metrics),
         cmocka_unit_test(test_label_error_known),
         cmocka_unit_test(test_median),
         cmocka_unit_test(test_adapt_known),

@@ -235,6 +235,12 @@ static void add_px(lrv_rp_err_t *e, int band, int cls, int gt_lethal)
     e->band_wrong[band] += wrong;
     e->class_px[cls]++;
     e->class_wrong[cls] += wrong;
+    if (gt_lethal) {
+        e->gt_lethal++;
+        e->missed += wrong;
+        e->band_gt_lethal[band]++;
+        e->band_missed[band] += wrong;
+    }
 }
 
 void lrv_rp_eval_frame(const uint8_t *gt_cls, const float *range_m, const uint8_t *cls_img,
@@ -267,6 +273,12 @@ static void err_add(lrv_rp_err_t *a, const lrv_rp_err_t *b)
     for (int c = 0; c < LRV_CLASSES; c++) {
         a->class_px[c] += b->class_px[c];
         a->class_wrong[c] += b->class_wrong[c];
+    }
+    a->gt_lethal += b->gt_lethal;
+    a->missed += b->missed;
+    for (int k = 0; k < LRV_RP_BANDS; k++) {
+        a->band_gt_lethal[k] += b->band_gt_lethal[k];
+        a->band_missed[k] += b->band_missed[k];
     }
 }
 
@@ -307,6 +319,43 @@ double lrv_rp_class_error(const lrv_rp_err_t *e, int cls)
 {
     if (!lrv_class_valid(cls) || e->class_px[cls] <= 0) return 0.0;
     return (double)e->class_wrong[cls] / (double)e->class_px[cls];
+}
+
+lrv_rp_confusion_t lrv_rp_confusion(const lrv_rp_err_t *e, int lo, int hi)
+{
+    lrv_rp_confusion_t c = { 0, 0, 0, 0 };
+    if (lo < 0) lo = 0;
+    if (hi >= LRV_RP_BANDS) hi = LRV_RP_BANDS - 1;
+    for (int b = lo; b <= hi; b++) {
+        const int64_t l = e->band_gt_lethal[b], fn = e->band_missed[b];
+        const int64_t fp = e->band_wrong[b] - fn;
+        c.tp += l - fn;
+        c.fn += fn;
+        c.fp += fp;
+        c.tn += e->band_px[b] - l - fp;
+    }
+    return c;
+}
+
+double lrv_rp_balanced_error(const lrv_rp_confusion_t *c)
+{
+    const int64_t pos = c->tp + c->fn, neg = c->fp + c->tn;
+    if (pos > 0 && neg > 0) return 0.5 * ((double)c->fn / (double)pos + (double)c->fp / (double)neg);
+    if (pos > 0) return (double)c->fn / (double)pos;
+    if (neg > 0) return (double)c->fp / (double)neg;
+    return 0.0;
+}
+
+double lrv_rp_lethal_recall(const lrv_rp_confusion_t *c)
+{
+    const int64_t pos = c->tp + c->fn;
+    return pos > 0 ? (double)c->tp / (double)pos : 0.0;
+}
+
+double lrv_rp_lethal_precision(const lrv_rp_confusion_t *c)
+{
+    const int64_t called = c->tp + c->fp;
+    return called > 0 ? (double)c->tp / (double)called : 0.0;
 }
 
 /* ---- adaptation ---------------------------------------------------------- */

@@ -86,6 +86,10 @@ typedef struct {
     int64_t px, wrong;                /* covered GT pixels, of them binarised wrong */
     int64_t band_px[LRV_RP_BANDS], band_wrong[LRV_RP_BANDS];
     int64_t class_px[LRV_CLASSES], class_wrong[LRV_CLASSES];   /* by painted class 0..4 */
+    /* by ground truth: lethal GT pixels (of px) and of them called traversable (missed);
+     * traversable GT pixels are px - gt_lethal, of them called lethal wrong - missed */
+    int64_t gt_lethal, missed;
+    int64_t band_gt_lethal[LRV_RP_BANDS], band_missed[LRV_RP_BANDS];
 } lrv_rp_err_t;
 
 typedef struct {
@@ -154,6 +158,25 @@ double lrv_rp_error(const lrv_rp_err_t *e, int lo, int hi);
 int64_t lrv_rp_pixels(const lrv_rp_err_t *e, int lo, int hi);
 /* Error of the pixels painted class cls (0..4), 0 when none or out of range. */
 double lrv_rp_class_error(const lrv_rp_err_t *e, int cls);
+
+/* The binarised confusion over bands lo..hi (clamped as lrv_rp_error), GT
+ * lethal = positive: tp lethal called lethal, fn lethal called traversable,
+ * fp traversable called lethal, tn traversable called traversable. */
+typedef struct {
+    int64_t tp, fn, fp, tn;
+} lrv_rp_confusion_t;
+lrv_rp_confusion_t lrv_rp_confusion(const lrv_rp_err_t *e, int lo, int hi);
+/* From a confusion, as fractions:
+ *  balanced error   (fn / (tp + fn) + fp / (fp + tn)) / 2, the mean of the
+ *                   lethal and traversable error rates; a class with no GT
+ *                   pixel is left out (the other's rate alone), 0 with none;
+ *  lethal recall    tp / (tp + fn), 0 when there is no lethal GT pixel;
+ *  lethal precision tp / (tp + fp), 0 when nothing is called lethal.
+ * Calling everything traversable gives balanced error 0.5 whenever both
+ * classes are present, however rare lethal is. */
+double lrv_rp_balanced_error(const lrv_rp_confusion_t *c);
+double lrv_rp_lethal_recall(const lrv_rp_confusion_t *c);
+double lrv_rp_lethal_precision(const lrv_rp_confusion_t *c);
 
 /* Median of n values (n <= LRV_RP_MEDIAN_MAX; even n: the mean of the
  * middle two); 0 for n <= 0 or n too large.  x is not changed. */

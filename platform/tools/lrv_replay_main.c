@@ -281,6 +281,15 @@ static void print_eval(const char *title, const lrv_rp_totals_t *t)
            "pixels %.2f%%\n",
            100.0 * lrv_rp_error(&e->lab, 0, LRV_RP_BANDS - 1), (long long)e->lab.px,
            100.0 * lrv_sup_eval_ratio(e->lab.px, e->gt_px), 100.0 * lrv_rp_error(&e->cls_on_lab, 0, LRV_RP_BANDS - 1));
+    {
+        const lrv_rp_confusion_t cc = lrv_rp_confusion(&e->cls, 0, LRV_RP_BANDS - 1);
+        const lrv_rp_confusion_t cl = lrv_rp_confusion(&e->lab, 0, LRV_RP_BANDS - 1);
+        printf("  balanced error (mean of the lethal and traversable error rates): classifier %.2f%% (lethal recall "
+               "%.2f%%, precision %.2f%%), stereo labels %.2f%% (recall %.2f%%, precision %.2f%%)\n",
+               100.0 * lrv_rp_balanced_error(&cc), 100.0 * lrv_rp_lethal_recall(&cc),
+               100.0 * lrv_rp_lethal_precision(&cc), 100.0 * lrv_rp_balanced_error(&cl),
+               100.0 * lrv_rp_lethal_recall(&cl), 100.0 * lrv_rp_lethal_precision(&cl));
+    }
     printf("  references on the classifier's pixels: one GT-majority class per window (the painting's floor) "
            "%.2f%%, everything traversable %.2f%%\n",
            100.0 * lrv_rp_error(&e->floor, 0, LRV_RP_BANDS - 1), 100.0 * lrv_rp_error(&e->trav, 0, LRV_RP_BANDS - 1));
@@ -441,6 +450,35 @@ static void class_obj(FILE *f, const char *ind, const char *key, const lrv_rp_er
     fprintf(f, "},\n");
 }
 
+/* prefix + balanced_error, lethal_recall, lethal_precision (fractions) overall
+ * and _by_band, and the confusion counts behind them (tp, fn, fp, tn; GT
+ * lethal = positive) overall and by band, so that runs pool exactly. */
+static void json_metrics(FILE *f, const char *ind, const char *prefix, const lrv_rp_err_t *e)
+{
+    static const char *const names[3] = { "balanced_error", "lethal_recall", "lethal_precision" };
+    for (int m = 0; m < 3; m++) {
+        lrv_rp_confusion_t c = lrv_rp_confusion(e, 0, LRV_RP_BANDS - 1);
+        const double v = m == 0 ? lrv_rp_balanced_error(&c) : m == 1 ? lrv_rp_lethal_recall(&c) : lrv_rp_lethal_precision(&c);
+        fprintf(f, "%s\"%s%s\": %.6f,\n%s\"%s%s_by_band\": {", ind, prefix, names[m], v, ind, prefix, names[m]);
+        for (int b = 0; b < LRV_RP_BANDS; b++) {
+            c = lrv_rp_confusion(e, b, b);
+            const double vb =
+                m == 0 ? lrv_rp_balanced_error(&c) : m == 1 ? lrv_rp_lethal_recall(&c) : lrv_rp_lethal_precision(&c);
+            fprintf(f, "\"%s\": %.6f%s", lrv_rp_band_name(b), vb, b + 1 < LRV_RP_BANDS ? ", " : "");
+        }
+        fprintf(f, "},\n");
+    }
+    lrv_rp_confusion_t c = lrv_rp_confusion(e, 0, LRV_RP_BANDS - 1);
+    fprintf(f, "%s\"%sconfusion\": {\"tp\": %lld, \"fn\": %lld, \"fp\": %lld, \"tn\": %lld},\n%s\"%sconfusion_by_band\": {",
+            ind, prefix, (long long)c.tp, (long long)c.fn, (long long)c.fp, (long long)c.tn, ind, prefix);
+    for (int b = 0; b < LRV_RP_BANDS; b++) {
+        c = lrv_rp_confusion(e, b, b);
+        fprintf(f, "\"%s\": {\"tp\": %lld, \"fn\": %lld, \"fp\": %lld, \"tn\": %lld}%s", lrv_rp_band_name(b),
+                (long long)c.tp, (long long)c.fn, (long long)c.fp, (long long)c.tn, b + 1 < LRV_RP_BANDS ? ", " : "");
+    }
+    fprintf(f, "},\n");
+}
+
 /* The evaluation keys of a totals object (no braces; ends with a comma line). */
 static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
 {
@@ -462,6 +500,7 @@ static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
     band_obj(f, ind, "coverage_by_band", &e->cls, e->gt_band_px, 2);
     class_obj(f, ind, "error_by_class", &e->cls, 0);
     class_obj(f, ind, "pixels_by_class", &e->cls, 1);
+    json_metrics(f, ind, "", &e->cls);
     fprintf(f, "%s\"stereo_label_error\": %.6f,\n%s\"stereo_label_coverage\": %.6f,\n%s\"stereo_label_pixels\": %lld,\n",
             ind, lrv_rp_error(&e->lab, 0, LRV_RP_BANDS - 1), ind, lrv_sup_eval_ratio(e->lab.px, e->gt_px), ind,
             (long long)e->lab.px);
@@ -470,12 +509,16 @@ static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
     band_obj(f, ind, "stereo_label_coverage_by_band", &e->lab, e->gt_band_px, 2);
     class_obj(f, ind, "stereo_label_error_by_class", &e->lab, 0);
     class_obj(f, ind, "stereo_label_pixels_by_class", &e->lab, 1);
+    json_metrics(f, ind, "stereo_label_", &e->lab);
     fprintf(f, "%s\"classifier_error_on_label_pixels\": %.6f,\n", ind, lrv_rp_error(&e->cls_on_lab, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "classifier_error_on_label_pixels_by_band", &e->cls_on_lab, NULL, 0);
+    json_metrics(f, ind, "classifier_on_label_pixels_", &e->cls_on_lab);
     fprintf(f, "%s\"error_floor\": %.6f,\n", ind, lrv_rp_error(&e->floor, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "error_floor_by_band", &e->floor, NULL, 0);
+    json_metrics(f, ind, "floor_", &e->floor);
     fprintf(f, "%s\"error_all_traversable\": %.6f,\n", ind, lrv_rp_error(&e->trav, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "error_all_traversable_by_band", &e->trav, NULL, 0);
+    json_metrics(f, ind, "all_traversable_", &e->trav);
 }
 
 static void json_num_or_null(FILE *f, double x)
