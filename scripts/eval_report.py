@@ -69,6 +69,23 @@ def pool(pairs):
     return (s / px if px else None), px
 
 
+def conf_of(j, prefix=""):
+    """(overall, by band) confusion counts of lrv-replay's JSON for a prefix, None when absent (older JSON)."""
+    if prefix + "confusion" not in j:
+        return None
+    return j[prefix + "confusion"], j[prefix + "confusion_by_band"]
+
+
+def balanced(c):
+    """(balanced error, lethal recall, lethal precision) of confusion counts, None entries when undefined."""
+    if c is None:
+        return None, None, None
+    pos, neg, called = c["tp"] + c["fn"], c["fp"] + c["tn"], c["tp"] + c["fp"]
+    rates = [r for r in ((c["fn"] / pos) if pos else None, (c["fp"] / neg) if neg else None) if r is not None]
+    be = sum(rates) / len(rates) if rates else None
+    return be, (c["tp"] / pos if pos else None), (c["tp"] / called if called else None)
+
+
 def label_name(label, feat):
     n = NAMES.get(label, label)
     return n if label == feat or NAMES.get(feat) == n else f"{n} (--features {feat})"
@@ -82,12 +99,27 @@ class Row:
         self.world = {}    # biome -> (error, pixels, frame-eyes)
         self.band = {}     # biome -> {band: (error, pixels)}
         self.gt = {}       # biome -> ground-truth pixels (for coverage)
+        self.conf = {}     # biome -> (overall {tp, fn, fp, tn}, {band: {tp, fn, fp, tn}}) when the JSON has them
 
-    def add(self, b, err, px, frames, bands, gt=None):
+    def add(self, b, err, px, frames, bands, gt=None, conf=None):
         self.world[b] = (err, px, frames)
         self.band[b] = bands
         if gt is not None:
             self.gt[b] = gt
+        if conf is not None:
+            self.conf[b] = conf
+
+    def confusion(self, band=None, biome=None):
+        """Pooled confusion counts (over worlds, or one world), None without them."""
+        bs = [biome] if biome else list(self.conf)
+        if not bs or any(b not in self.conf for b in bs):
+            return None
+        tot = dict(tp=0, fn=0, fp=0, tn=0)
+        for b in bs:
+            c = self.conf[b][0] if band is None else self.conf[b][1][band]
+            for k in tot:
+                tot[k] += c[k]
+        return tot
 
     def complete(self):
         return all(b in self.world for b in BIOMES)
@@ -189,7 +221,7 @@ def main(argv):
         j = r["j"]
         rows[(m["label"], m["mode"])].add(
             r["biome"], j["error_overall"], j["pixels"], j["frames_gt"],
-            {bd: (j["error_by_band"][bd], j["pixels_by_band"][bd]) for bd in BANDS}, j["gt_pixels"])
+            {bd: (j["error_by_band"][bd], j["pixels_by_band"][bd]) for bd in BANDS}, j["gt_pixels"], conf_of(j))
         by_biome[r["biome"]].append(r)
         if j.get("series_dropped"):
             warnings.append(f"{r['name']}: lrv-replay dropped {j['series_dropped']} per-frame entries: the per-frame "
@@ -221,12 +253,13 @@ def main(argv):
         ref_run[b] = rs[0]["name"]
         stereo.add(b, j0["stereo_label_error"], j0["stereo_label_pixels"], j0["frames_supervised"],
                    {bd: (j0["stereo_label_error_by_band"][bd], j0["stereo_label_pixels_by_band"][bd]) for bd in BANDS},
-                   j0["gt_pixels"])
+                   j0["gt_pixels"], conf_of(j0, "stereo_label_"))
         floor.add(b, j0["error_floor"], j0["pixels"], j0["frames_gt"],
-                  {bd: (j0["error_floor_by_band"][bd], j0["pixels_by_band"][bd]) for bd in BANDS}, j0["gt_pixels"])
+                  {bd: (j0["error_floor_by_band"][bd], j0["pixels_by_band"][bd]) for bd in BANDS}, j0["gt_pixels"],
+                  conf_of(j0, "floor_"))
         alltrav.add(b, j0["error_all_traversable"], j0["pixels"], j0["frames_gt"],
                     {bd: (j0["error_all_traversable_by_band"][bd], j0["pixels_by_band"][bd]) for bd in BANDS},
-                    j0["gt_pixels"])
+                    j0["gt_pixels"], conf_of(j0, "all_traversable_"))
         for r in rs[1:]:
             if stereo_sig(r["j"]) != stereo_sig(j0):
                 warnings.append(f"{b}: the stereo labels of {r['name']} differ from {rs[0]['name']}'s "
@@ -338,6 +371,10 @@ def main(argv):
                     f"(`{best[0]}`), {pct(e)} over the five worlds ({num(fe)} frame-eyes, {num(px)} pixels); "
                     f"the seed's best, DrLIM fine-tuned, has {GOAL:.2f}% (goal {'met' if 100 * e <= GOAL else 'not met'}"
                     f", {100 * e - GOAL:+.2f} points).")
+        be, rec, prec = balanced(rows[best].confusion())
+        if be is not None:
+            head.append(f"Its balanced error is {pct(be)} (goal at most 15%), lethal recall {pct(rec)}, "
+                        f"precision {pct(prec)}.")
         if len(ranked) > 1:
             head.append("Ranking: " + ", ".join(f"`{k[0]}` {pct(rows[k].overall()[0])}" for k in ranked) + ".")
         incomplete = [k[0] for k in keys if k[1] == "online" and not rows[k].complete()]
@@ -419,6 +456,32 @@ def main(argv):
         cells = [f"{row.world[b][2]} / {num(row.world[b][1])}" if b in row.world else "-" for b in BIOMES]
         cells += [num(row.by_band(bd)[1]) for bd in BANDS]
         L.append(f"| {row.title} | {fe} / {num(px)} | {cov} | " + " | ".join(cells) + " |")
+
+    # Table 2b: balanced error, lethal recall and precision (pooled from the confusion counts)
+    def bal_line(row):
+        cells = []
+        for scope in [None] + BIOMES + BANDS:
+            if scope is None:
+                c = row.confusion()
+            elif scope in BIOMES:
+                c = row.confusion(biome=scope) if scope in row.conf else None
+            else:
+                c = row.confusion(band=scope)
+            be, rec, prec = balanced(c)
+            cells.append("-" if be is None else f"{pct(be)} ({pct(rec, 0) if rec is not None else '-'} / "
+                         f"{pct(prec, 0) if prec is not None else '-'})")
+        return f"| {row.title} | " + " | ".join(cells) + " |"
+
+    bal_rows = [rows[k] for k in keys] + [stereo, floor, alltrav]
+    if any(r.conf for r in bal_rows):
+        L += ["", "## Balanced error, lethal recall and precision", "",
+              "Balanced error: the mean of the lethal and the traversable error rates (GT lethal pixels called "
+              "traversable / GT lethal pixels, and the converse), so calling everything traversable scores 50% "
+              "however rare lethal is; in brackets lethal recall / lethal precision. Pooled over worlds and bands "
+              "from lrv-replay's confusion counts (not averaged), on the same pixels as the error table.", "",
+              hdr3, sep3]
+        for row in bal_rows:
+            L.append(bal_line(row))
 
     # Table 3: classifier vs stereo labels on the same pixels
     L += ["", "## The classifier against its own training labels (seed figure 6.3)", "",
