@@ -123,7 +123,7 @@ PROGRAMS := $(BIN)/lrv-log $(BIN)/lrv-timing $(BIN)/lrv-bench $(BIN)/lrv-sim $(B
 
 # ---- top-level targets -----------------------------------------------------
 .PHONY: all deps deps-cross test check-tests asan cross cross-aarch64 cross-i686 \
-        bench timing fuzz simcheck supcheck replaycheck eval courses ram ram-images weights deps-train sheets install clean help run
+        bench timing fuzz simcheck supcheck replaycheck decompose eval courses ram ram-images weights deps-train sheets install clean help run
 
 help:
 	@echo "make run        log a held-out world, replay the long-range slow loop on it, print its error"
@@ -138,6 +138,7 @@ help:
 	@echo "                and their W0s -> weights/, tests/golden_conv_sup.h"
 	@echo "make supcheck   stereo supervisor vs ground truth, held-out worlds -> build/supcheck/supcheck.md"
 	@echo "make replaycheck long-range classifier vs ground truth, held-out worlds -> build/replaycheck/replaycheck.md"
+	@echo "make decompose  where the classifier's error comes from, training-seed validation worlds -> build/decompose/"
 	@echo "make courses    every course of the held-out worlds driven closed loop, long range on and off (fig. 6.15) -> build/courses/"
 	@echo "make eval       every feature extractor vs ground truth on held-out worlds (seed fig. 6.2, 6.3) -> build/eval/"
 	@echo "make ram        static RAM of one eye's slow loop and of each navigation module (host, aarch64) -> build/ram.md"
@@ -226,6 +227,12 @@ supcheck: all
 # biome, both extractors, online and fixed W0, and the adaptation runs.
 replaycheck: all
 	@scripts/replaycheck.sh $(BUILD)/replaycheck
+
+# Issue 15: the classifier's error split into window resolution, features and
+# online classifier, label coverage, label noise, online learning, settings
+# and the painting rule, on training-seed validation worlds (never held out).
+decompose: all deps-train
+	@scripts/decompose.sh $(BUILD)/decompose
 
 # Seed figures 6.2 and 6.3: every extractor (and DrLIM fine-tuned with fixed
 # W0, and the stereo labels) against ground truth on the held-out worlds.

@@ -331,12 +331,14 @@ sup_rect_t sl_label_rect(sup_rect_t r)
     return r;
 }
 
-static lrv_status_t add_samples(sl_state_t *s, int64_t t_ns, sl_out_t *out)
+static lrv_status_t add_samples(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
 {
+    const int64_t t_ns = in->stamp.t_ns;
     const pyr_window_t *win = s->pyr_out.win;
     for (int i = 0; i < s->n_win; i++) s->rect[i] = sl_label_rect(win[i].rect);
     const lrv_status_t st = sup_label_windows(&s->sup, s->rect, s->n_win, s->lab);
     if (st != LRV_OK) return st;
+    if (in->teacher && in->teacher(in->teacher_ctx, s->rect, s->n_win, s->lab)) return LRV_ERR_STATE;
     for (int i = 0; i < s->n_win; i++) {
         const int cls = s->lab[i].cls;
         if (!lrv_class_valid(cls)) continue;
@@ -404,11 +406,11 @@ static lrv_status_t see(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
 }
 
 /* Steps 4-8 on a frame whose pyramid succeeded. */
-static lrv_status_t learn_and_classify(sl_state_t *s, int64_t t_ns, sl_out_t *out)
+static lrv_status_t learn_and_classify(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
 {
     lrv_status_t st = sl_features(s);
     if (st == LRV_OK && out->supervised) {
-        st = add_samples(s, t_ns, out);
+        st = add_samples(s, in, out);
         if (st == LRV_OK) {
             int32_t n = 0;
             st = sl_train(s, &n);
@@ -451,7 +453,7 @@ lrv_status_t sl_step(sl_state_t *s, const sl_in_t *in, sl_out_t *out)
     out->n_stereo = 0;
     out->reserved3 = 0;
     if (st == LRV_OK) st = sup_stereo_points(&s->sup, &s->cfg.stereo_pts, out->stereo, SL_MAX_STEREO, &out->n_stereo);
-    if (st == LRV_OK && s->pyr_valid) st = learn_and_classify(s, in->stamp.t_ns, out);
+    if (st == LRV_OK && s->pyr_valid) st = learn_and_classify(s, in, out);
     end_frame(s, st, out);
     lrv_telemetry_stop(&s->tel, &s->cfg.clock, t0);
     return st;

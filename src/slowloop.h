@@ -207,11 +207,22 @@ typedef struct {
     uint16_t reserved2;              /* 0 */
 } sl_point_t;
 
+/* An external teacher (evaluation tools only; NULL on the robot): called in
+ * step 5 right after sup_label_windows with the n label rectangles and
+ * their supervisor labels, it may rewrite any label (cls, p_uq1_15, g, o;
+ * LRV_CLASS_NONE: no label) before the samples are taken; the range and
+ * off-image rules still apply.  Nonzero return: the frame fails
+ * (LRV_ERR_STATE).  lrv-replay --teacher uses it to train on ground-truth
+ * labels and so separate the labels' share of the error from the rest. */
+typedef int (*sl_teacher_fn)(void *ctx, const sup_rect_t *rects, int n, sup_label_t *labels);
+
 typedef struct {
     lrv_stamp_t stamp;               /* capture time (strictly increasing) and the eye's frame count */
     lrv_vehicle_pose_t pose;         /* measured pose at capture; copied to the output */
     int32_t width, height;           /* must be cfg.sup.cam's */
     const uint8_t *left_rgb, *right_rgb;   /* rectified, width * height * 3, read during the step */
+    sl_teacher_fn teacher;           /* NULL: the supervisor's labels (the robot) */
+    void *teacher_ctx;
 } sl_in_t;
 
 enum { SL_PLANE_FITTED = 0, SL_PLANE_HELD = 1, SL_PLANE_DEFAULT = 2 };

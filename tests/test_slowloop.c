@@ -138,7 +138,7 @@ static int64_t g_t_ns;
 
 static lrv_status_t step(const uint8_t *l, const uint8_t *r)
 {
-    sl_in_t in = { { 0, 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, l, r };
+    sl_in_t in = { { 0, 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, l, r, NULL, NULL };
     if (g_s.ready && g_s.frame == 0) g_t_ns = INT64_C(1000000000);
     in.stamp.t_ns = g_t_ns;
     in.stamp.seq = (uint32_t)g_s.frame;
@@ -857,7 +857,7 @@ static void test_sl_bad_args(void **state)
 
     cfg_for(&cfg, SL_FEATURES_CONV);
     init_with(&cfg);
-    sl_in_t in = { { INT64_C(1000000000), 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, g_l, g_r };
+    sl_in_t in = { { INT64_C(1000000000), 0, 0 }, { 0, { 0, 0, 0 }, { 0, 0, 0 }, 0 }, W, H, g_l, g_r, NULL, NULL };
     assert_int_equal(sl_step(NULL, &in, &g_out), LRV_ERR_ARG);
     assert_int_equal(sl_step(&g_s, NULL, &g_out), LRV_ERR_ARG);
     assert_int_equal(sl_step(&g_s, &in, NULL), LRV_ERR_ARG);

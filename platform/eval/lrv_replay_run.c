@@ -17,6 +17,7 @@ lrv_status_t lrv_rp_run_init(lrv_rp_run_t *r, const lrv_rp_run_cfg_t *cfg)
 {
     if (!r || !cfg) return LRV_ERR_ARG;
     if (cfg->eye_mask < 1 || cfg->eye_mask > 3 || !cfg->w0) return LRV_ERR_ARG;
+    if (cfg->teacher < LRV_RP_TEACHER_STEREO || cfg->teacher > LRV_RP_TEACHER_ORACLE_ALL) return LRV_ERR_ARG;
     if (cfg->features == SL_FEATURES_RBF ? !cfg->rbf : cfg->features == SL_FEATURES_CONV ? !cfg->conv : 1)
         return LRV_ERR_ARG;
     memset(r, 0, sizeof *r);
@@ -97,6 +98,40 @@ static void totals_add_frame(lrv_rp_totals_t *t, const sl_out_t *o, lrv_status_t
     }
 }
 
+/* sl_teacher_fn of the oracles (lrv_replay_run.h). */
+static int oracle_teacher(void *ctx, const sup_rect_t *rects, int n, sup_label_t *labels)
+{
+    lrv_rp_run_t *r = ctx;
+    const lrv_gt_frame_t *gt = r->range_ok ? r->teach_gt : NULL;
+    for (int i = 0; i < n; i++) {
+        sup_label_t *lb = &labels[i];
+        const int had = lrv_class_valid(lb->cls);
+        memset(lb->p_uq1_15, 0, sizeof lb->p_uq1_15);
+        lb->cls = LRV_CLASS_NONE;
+        if (!gt || (r->cfg.teacher == LRV_RP_TEACHER_ORACLE && !had)) continue;
+        const sup_rect_t q = rects[i];
+        const int tx = q.x + q.w / 4, ty = q.y + q.h / 4, tw = q.w / 2, th = q.h / 2;
+        const int u0 = tx < 0 ? 0 : tx, v0 = ty < 0 ? 0 : ty;
+        const int u1 = tx + tw > W ? W : tx + tw, v1 = ty + th > H ? H : ty + th;
+        int64_t nt = 0, nl = 0;
+        for (int v = v0; v < v1; v++)
+            for (int u = u0; u < u1; u++) {
+                const int p = v * W + u;
+                if (r->range[p] < 0.0f) continue;
+                nl += gt->cls[p] == LRV_GT_LETHAL;
+                nt += gt->cls[p] == LRV_GT_TRAVERSABLE;
+            }
+        if (nt + nl == 0) continue;
+        const int lethal = nl > nt;
+        lb->cls = lethal ? LRV_CLASS_SUPER_OBSTACLE : LRV_CLASS_SUPER_GROUND;
+        lb->p_uq1_15[lb->cls] = 32768;
+        lb->g_uq1_15 = lethal ? 0 : 32768;
+        lb->o_uq1_15 = lethal ? 32768 : 0;
+        lb->f_uq1_15 = 0;
+    }
+    return 0;
+}
+
 /* Runs one frame-eye from r->left/right[eye]; 0, or -1 to stop the run. */
 static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, int64_t t_ns, const lrv_gt_frame_t *gt,
                    lrv_rp_frame_fn fn, void *ctx)
@@ -104,6 +139,13 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, int64_t t_
     sl_state_t *s = &r->sl[eye];
     sl_in_t in = { .stamp = { t_ns, frame, 0 }, .pose = r->pose, .width = W, .height = H,
                    .left_rgb = r->left[eye], .right_rgb = r->right[eye] };
+    r->teach_gt = gt;
+    r->range_ok = 0;
+    if (r->cfg.teacher != LRV_RP_TEACHER_STEREO) {
+        in.teacher = oracle_teacher;
+        in.teacher_ctx = r;
+        r->range_ok = gt && lrv_rp_gt_range(&s->cfg.sup.cam, gt, r->range) >= 0;
+    }
     const uint64_t t0 = lrv_timing_now_ns();
     const lrv_status_t st = sl_step(s, &in, &r->out);
     const double ms = (double)(lrv_timing_now_ns() - t0) * 1e-6;

@@ -65,7 +65,26 @@ typedef struct {
     int quiet_records;                   /* 1: count bad records without a line each */
     int32_t lr_q0_31, decay_q0_31;           /* SGD learning rate and decay toward W0, Q0.31; <= 0: sl_cfg_default's */
     float label_max_m;                   /* > 0: sl_cfg_t.label_max_range_m; 0: sl_cfg_default's */
+    int teacher;                         /* lrv_rp_teacher_t: whose labels the loop learns from */
 } lrv_rp_run_cfg_t;
+
+/* Teachers (diagnosis only, lrv-replay --teacher; the robot has only the
+ * supervisor).  The oracles label a window by the ground-truth majority of
+ * the counted pixels of its label tile (the central w/2 x h/2 of its label
+ * rectangle, the tile the stereo labels are scored on): lethal > traversable
+ * super-obstacle, else super-ground (p one-hot, G or O 1); no counted pixel,
+ * or a frame without ground truth: no label.
+ *  LRV_RP_TEACHER_STEREO      the supervisor's labels (the default);
+ *  LRV_RP_TEACHER_ORACLE      the oracle on exactly the windows the
+ *                             supervisor labelled (same coverage, no label
+ *                             noise beyond the tile's resolution);
+ *  LRV_RP_TEACHER_ORACLE_ALL  the oracle on every window of a supervised
+ *                             frame (with label_max_m 1000: out to the
+ *                             horizon, what the features and classifier can
+ *                             do with perfect, complete labels).
+ * With an oracle the "stereo labels" of the report are the oracle's, so their
+ * error is the tiles' own floor. */
+typedef enum { LRV_RP_TEACHER_STEREO = 0, LRV_RP_TEACHER_ORACLE = 1, LRV_RP_TEACHER_ORACLE_ALL = 2 } lrv_rp_teacher_t;
 
 /* Counters of a log or of the whole run. */
 typedef struct {
@@ -132,6 +151,8 @@ typedef struct {
     float dist[LRV_RP_W * LRV_RP_H], range[LRV_RP_W * LRV_RP_H];
     uint8_t wcls[SL_MAX_POINTS], wlab[SL_MAX_POINTS];
     int16_t owner[LRV_RP_W * LRV_RP_H];  /* lrv_rp_paint_owner */
+    const lrv_gt_frame_t *teach_gt;      /* the frame the teacher labels from (NULL: none) */
+    int range_ok;                        /* range holds teach_gt's */
     int32_t floor_scratch[2 * SL_MAX_POINTS];
     lrv_log_reader_t reader;
 } lrv_rp_run_t;

@@ -76,6 +76,12 @@ static void usage(FILE *f)
             "                 slow loop's)\n"
             "  --label-max M  only windows whose centre ground point is within M metres train\n"
             "                 (default the slow loop's)\n"
+            "  --teacher T    whose labels the loop learns from (diagnosis; default stereo):\n"
+            "                 stereo (the supervisor), oracle (the ground-truth majority of each\n"
+            "                 label tile, on the windows the supervisor labelled), oracle-all (on\n"
+            "                 every window of a supervised frame; with --label-max 1000 out to the\n"
+            "                 horizon).  With an oracle the 'stereo labels' figures are the\n"
+            "                 oracle's (their error: the tiles' own floor)\n"
             "  --eye E        left, right or both (default both)\n"
             "  --frames N     at most N frames per eye of each log (default: all)\n"
             "  --png DIR      per frame DIR/<eye>-<frame>.png (several logs: DIR/<log#>-<eye>-<frame>.png):\n"
@@ -113,6 +119,7 @@ typedef struct {
     int extractor, fixed_w0, eye_mask, max_frames, quiet, png_every;   /* extractor: lrv_extractor_at() */
     int lr_log2, decay_log2;          /* 0: default */
     int label_max_m;                  /* 0: default */
+    int teacher;                      /* lrv_rp_teacher_t */
 } opts_t;
 
 static int parse_args(int argc, char **argv, opts_t *o)
@@ -130,12 +137,17 @@ static int parse_args(int argc, char **argv, opts_t *o)
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
         else if (!strcmp(a, "--png") || !strcmp(a, "--json") || !strcmp(a, "--eye") || !strcmp(a, "--frames") ||
                  !strcmp(a, "--features") || !strcmp(a, "--png-every") || !strcmp(a, "--lr") ||
-                 !strcmp(a, "--decay") || !strcmp(a, "--label-max")) {
+                 !strcmp(a, "--decay") || !strcmp(a, "--label-max") || !strcmp(a, "--teacher")) {
             if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
             i++;
             if (!strcmp(a, "--png")) o->png = v;
             else if (!strcmp(a, "--json")) o->json = v;
-            else if (!strcmp(a, "--eye")) {
+            else if (!strcmp(a, "--teacher")) {
+                if (!strcmp(v, "stereo")) o->teacher = LRV_RP_TEACHER_STEREO;
+                else if (!strcmp(v, "oracle")) o->teacher = LRV_RP_TEACHER_ORACLE;
+                else if (!strcmp(v, "oracle-all")) o->teacher = LRV_RP_TEACHER_ORACLE_ALL;
+                else { fprintf(stderr, PROG ": --teacher must be stereo, oracle or oracle-all, not '%s'\n", v); return -1; }
+            } else if (!strcmp(a, "--eye")) {
                 if (!strcmp(v, "left")) o->eye_mask = 1;
                 else if (!strcmp(v, "right")) o->eye_mask = 2;
                 else if (!strcmp(v, "both")) o->eye_mask = 3;
@@ -550,6 +562,8 @@ static int write_json(const opts_t *o, double median)
     fprintf(f, "],\n  \"features\": \"%s\",\n  \"fixed_w0\": %s,\n  \"eye\": \"%s\",\n",
             lrv_extractor_at(o->extractor)->name, o->fixed_w0 ? "true" : "false",
             o->eye_mask == 3 ? "both" : o->eye_mask == 1 ? "left" : "right");
+    fprintf(f, "  \"teacher\": \"%s\",\n",
+            o->teacher == LRV_RP_TEACHER_ORACLE ? "oracle" : o->teacher == LRV_RP_TEACHER_ORACLE_ALL ? "oracle-all" : "stereo");
     {
         sl_cfg_t d;
         sl_cfg_default(&d);
@@ -651,6 +665,7 @@ int main(int argc, char **argv)
     if (o.lr_log2) cfg.lr_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
     if (o.decay_log2) cfg.decay_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
+    cfg.teacher = o.teacher;
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");
         return 1;
