@@ -52,6 +52,7 @@ void sup_cfg_default(sup_cfg_t *cfg)
     cfg->foot_cell = 4;
     cfg->foot_min_per_px = 2 * 16;     /* 2 projected points per pixel of the cell */
     cfg->min_cover_uq1_15 = 13107;        /* 0.4 */
+    cfg->foot_rows = SUP_FOOT_ROWS_LOWER;   /* issue 15: docs/tuning/supervisor-labels.md */
     cfg->period_ns = INT64_C(500000000);
 }
 
@@ -86,6 +87,7 @@ const char *sup_cfg_check(const sup_cfg_t *c)
         return "moments thresholds: need low_mean <= high_mean and 0 <= low_var <= high_var";
     if (c->foot_cell < 2 || c->foot_cell > SUP_FOOT_CELL_MAX) return "foot_cell outside 2..8";
     if (c->foot_min_per_px < 1) return "foot_min_per_px below 1";
+    if (c->foot_rows != SUP_FOOT_ROWS_CENTRE && c->foot_rows != SUP_FOOT_ROWS_LOWER) return "foot_rows not 0 or 1";
     if (c->min_cover_uq1_15 < 0 || c->min_cover_uq1_15 > 32768) return "min_cover_uq1_15 outside 0..32768";
     return NULL;
 }

@@ -65,6 +65,8 @@
 
 /* Classes: lrv_class.h (0..4, LRV_CLASS_NONE = no label). */
 
+enum { SUP_FOOT_ROWS_CENTRE = 0, SUP_FOOT_ROWS_LOWER = 1 };
+
 /* Per-pixel flags of the point maps. */
 enum {
     SUP_PIX_GROUND = 0x01,   /* a ground point (G) */
@@ -112,6 +114,12 @@ typedef struct {
     int foot_cell;              /* footline cell side, px */
     int32_t foot_min_per_px;    /* projected obstacle points per cell pixel to be a footline cell, Q4 */
     int32_t min_cover_uq1_15;      /* a window needs this share of its weight with points */
+    int32_t foot_rows;          /* the rows of a window whose footline cells make its F:
+                                 * SUP_FOOT_ROWS_CENTRE its central half (h/4 .. 3h/4, the
+                                 * label tile), SUP_FOOT_ROWS_LOWER the lower half of that
+                                 * (h/2 .. 3h/4, the default: a foot there has the tile mostly
+                                 * above it, the obstacle, so a footline tile is mostly lethal;
+                                 * a foot in the tile's upper half leaves it mostly ground) */
     lrv_clock_t clock;          /* times every sup_step for the telemetry (default none) */
     int64_t period_ns;          /* a step's budget for the telemetry (default 500 ms, the slow loop's) */
 } sup_cfg_t;

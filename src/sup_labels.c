@@ -42,11 +42,12 @@ static int gt(int32_t x_uq1_15, int num, int den) { return (int64_t)x_uq1_15 * d
 static int lt(int32_t x_uq1_15, int num, int den) { return (int64_t)x_uq1_15 * den < (int64_t)num * 32768; }
 
 /* F of a window: Gaussian weight of its columns that have a footline cell in
- * the central half of its rows. */
+ * the central half of its rows (cfg.foot_rows: or the lower half of that). */
 static int32_t footline_share(const sup_state_t *s, const sup_rect_t *r, const uint16_t *tx)
 {
     const int cell = s->cfg.foot_cell, W = s->cfg.cam.width, H = s->cfg.cam.height;
-    int yb0 = r->y + r->h / 4, yb1 = r->y + (3 * r->h) / 4;   /* [yb0, yb1) */
+    int yb0 = r->y + (s->cfg.foot_rows == SUP_FOOT_ROWS_LOWER ? r->h / 2 : r->h / 4);
+    int yb1 = r->y + (3 * r->h) / 4;   /* [yb0, yb1) */
     if (yb0 < 0) yb0 = 0;
     if (yb1 > H) yb1 = H;
     if (yb1 <= yb0) return 0;

@@ -764,14 +764,14 @@ static int on_frame(void *ctx, const lrv_rp_frame_t *f)
 static void run_init(int fixed_w0)
 {
     assert_int_equal(k_rbf_model_init(lrv_rbf_centres, lrv_rbf_beta_uq0_32, &g_rbf), LRV_OK);
-    const lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, fixed_w0, 3, -1, NULL, &g_rbf, &lrv_w0_rbf, 1, 0, 0, 0.0f };
+    const lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, fixed_w0, 3, -1, NULL, &g_rbf, &lrv_w0_rbf, 1, 0, 0, 0.0f, LRV_RP_TEACHER_STEREO, 0, { NULL }, { 0 } };
     assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_OK);
 }
 
 static void test_run_bad_cfg(void **state)
 {
     (void)state;
-    lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, 0, 3, -1, NULL, NULL, &lrv_w0_rbf, 1, 0, 0, 0.0f };
+    lrv_rp_run_cfg_t cfg = { SL_FEATURES_RBF, 0, 3, -1, NULL, NULL, &lrv_w0_rbf, 1, 0, 0, 0.0f, LRV_RP_TEACHER_STEREO, 0, { NULL }, { 0 } };
     assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);   /* no RBF model */
     cfg.features = SL_FEATURES_CONV;
     assert_int_equal(lrv_rp_run_init(&g_run, &cfg), LRV_ERR_ARG);   /* no conv weights */

@@ -417,6 +417,11 @@ static void test_sl_learns(void **state)
     make_w0(0);
     sl_cfg_t cfg;
     cfg_for(&cfg, SL_FEATURES_CONV);
+    /* the box scene's label mix this test was sized for (footline windows among
+     * them): the centre-half footline rows; the default's lower half labels the
+     * box's foot windows ground or obstacle instead, which tests the supervisor,
+     * not the learning */
+    cfg.sup.foot_rows = SUP_FOOT_ROWS_CENTRE;
     init_with(&cfg);
     int agree = 0, labelled = 0, agree_lethal = 0;
     int conf[LRV_CLASSES][LRV_CLASSES] = { { 0 } };
@@ -647,7 +652,7 @@ static void test_sl_golden(void **state)
     }
     h = lrv_test_fnv1a(h, weights(), sizeof(k_logreg_weights_t));
     print_message("golden: 3 frames, %d points, hash 0x%08x\n", g_out.n_points, h);
-    assert_int_equal(h, 0xcc0a4b3au);
+    assert_int_equal(h, 0x6d24d5f3u);   /* issue 15: the supervisor's foot_rows LOWER (was 0xcc0a4b3a) */
 }
 
 /* ---- the stereo points 4..12 m (sl_out_t.stereo, sup_stereo_points) ------ */

@@ -446,7 +446,7 @@ static void test_sup_deterministic(void **state)
     assert_true(h[0] == h[1]);
     /* the same on x86-64, aarch64 and i686 (SPEC 5); changes with any
      * parameter or kernel change, on purpose */
-    assert_true(h[0] == 0x5a30fef5628c6fb2ull);
+    assert_true(h[0] == 0x458ecb3306e2a7acull);   /* issue 15: foot_rows SUP_FOOT_ROWS_LOWER (was 0x5a30fef5628c6fb2) */
 }
 
 /* sup_stereo_points' bound and its errors (its points are checked against

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "eval/lrv_rig.h"
+#include "eval/lrv_sup_set.h"
 #include "timing/lrv_timing.h"
 
 #define W LRV_RP_W
@@ -18,6 +19,7 @@ lrv_status_t lrv_rp_run_init(lrv_rp_run_t *r, const lrv_rp_run_cfg_t *cfg)
     if (!r || !cfg) return LRV_ERR_ARG;
     if (cfg->eye_mask < 1 || cfg->eye_mask > 3 || !cfg->w0) return LRV_ERR_ARG;
     if (cfg->teacher < LRV_RP_TEACHER_STEREO || cfg->teacher > LRV_RP_TEACHER_ORACLE_ALL) return LRV_ERR_ARG;
+    if (cfg->n_sup_set < 0 || cfg->n_sup_set > LRV_RP_MAX_SUP_SET) return LRV_ERR_ARG;
     if (cfg->features == SL_FEATURES_RBF ? !cfg->rbf : cfg->features == SL_FEATURES_CONV ? !cfg->conv : 1)
         return LRV_ERR_ARG;
     memset(r, 0, sizeof *r);
@@ -41,6 +43,11 @@ static lrv_status_t init_eye(lrv_rp_run_t *r, int eye, const sup_cam_t *cam)
     if (r->cfg.lr_q0_31 > 0) cfg.sgd.lr_q0_31 = r->cfg.lr_q0_31;
     if (r->cfg.decay_q0_31 > 0) cfg.sgd.decay_q0_31 = r->cfg.decay_q0_31;
     if (r->cfg.label_max_m > 0.0f) cfg.label_max_range_m = r->cfg.label_max_m;
+    for (int k = 0; k < r->cfg.n_sup_set; k++)
+        if (lrv_sup_cfg_set(&cfg.sup, r->cfg.sup_set_key[k], r->cfg.sup_set_val[k], NULL, NULL)) {
+            snprintf(r->err, sizeof r->err, "unknown supervisor parameter in '%s'", r->cfg.sup_set_key[k]);
+            return LRV_ERR_ARG;
+        }
     const char *bad = sl_cfg_check(&cfg);
     if (!bad) bad = sup_cfg_check(&cfg.sup);
     if (!bad) bad = pyr_cfg_check(&cfg.pyr);

@@ -47,6 +47,7 @@
 #define LRV_RP_W 512
 #define LRV_RP_H 384
 #define LRV_RP_MAX_LOGS 64
+#define LRV_RP_MAX_SUP_SET 16            /* --set overrides of the supervisor, most */
 #define LRV_RP_MAX_SERIES 20000          /* frames over all logs (each eye's pooled) */
 #define LRV_RP_MAX_TIMES 200000          /* frame-eyes timed for the median */
 #define LRV_RP_ADAPT_FACTOR 1.2          /* "back within 1.2x" */
@@ -66,6 +67,9 @@ typedef struct {
     int32_t lr_q0_31, decay_q0_31;           /* SGD learning rate and decay toward W0, Q0.31; <= 0: sl_cfg_default's */
     float label_max_m;                   /* > 0: sl_cfg_t.label_max_range_m; 0: sl_cfg_default's */
     int teacher;                         /* lrv_rp_teacher_t: whose labels the loop learns from */
+    int n_sup_set;                       /* supervisor overrides (lrv_sup_set.h), applied in order */
+    const char *sup_set_key[LRV_RP_MAX_SUP_SET];   /* "name=..." (the part before '=' names it) */
+    long sup_set_val[LRV_RP_MAX_SUP_SET];
 } lrv_rp_run_cfg_t;
 
 /* Teachers (diagnosis only, lrv-replay --teacher; the robot has only the

@@ -27,6 +27,7 @@
 #include "eval/lrv_replay_eval.h"
 #include "eval/lrv_replay_run.h"
 #include "eval/lrv_sup_eval.h"
+#include "eval/lrv_sup_set.h"
 #include "slowloop.h"
 
 #define PROG "lrv-replay"
@@ -82,6 +83,7 @@ static void usage(FILE *f)
             "                 every window of a supervised frame; with --label-max 1000 out to the\n"
             "                 horizon).  With an oracle the 'stereo labels' figures are the\n"
             "                 oracle's (their error: the tiles' own floor)\n"
+            "  --set K=V      override a supervisor parameter (sup.h sup_cfg_t; repeatable): %s\n"
             "  --eye E        left, right or both (default both)\n"
             "  --frames N     at most N frames per eye of each log (default: all)\n"
             "  --png DIR      per frame DIR/<eye>-<frame>.png (several logs: DIR/<log#>-<eye>-<frame>.png):\n"
@@ -109,7 +111,8 @@ static void usage(FILE *f)
             "    the change before the first one within 1.2x of the level (0: at once), 'never' when\n"
             "    none is; 'sustained' = the first of 3 consecutive frames within.\n"
             "  references: the painting's floor (each window its pixels' ground-truth majority) and\n"
-            "    the error of calling every covered pixel traversable, on the classifier's pixels.\n");
+            "    the error of calling every covered pixel traversable, on the classifier's pixels.\n",
+            lrv_sup_cfg_set_names());
 }
 
 typedef struct {
@@ -120,6 +123,9 @@ typedef struct {
     int lr_log2, decay_log2;          /* 0: default */
     int label_max_m;                  /* 0: default */
     int teacher;                      /* lrv_rp_teacher_t */
+    int n_set;
+    const char *set_key[LRV_RP_MAX_SUP_SET];
+    long set_val[LRV_RP_MAX_SUP_SET];
 } opts_t;
 
 static int parse_args(int argc, char **argv, opts_t *o)
@@ -135,6 +141,25 @@ static int parse_args(int argc, char **argv, opts_t *o)
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); exit(0); }
         else if (!strcmp(a, "--fixed-w0")) o->fixed_w0 = 1;
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (!strcmp(a, "--set")) {
+            char *end;
+            if (!v || !strchr(v, '=') || o->n_set >= LRV_RP_MAX_SUP_SET) {
+                fprintf(stderr, PROG ": --set needs KEY=VALUE (at most %d)\n", LRV_RP_MAX_SUP_SET);
+                return -1;
+            }
+            errno = 0;
+            const long n = strtol(strchr(v, '=') + 1, &end, 10);
+            if (errno || *end || end == strchr(v, '=') + 1) {
+                fprintf(stderr, PROG ": --set %s: the value must be an integer\n", v);
+                return -1;
+            }
+            sup_cfg_t probe;
+            sup_cfg_default(&probe);
+            if (lrv_sup_cfg_set(&probe, v, n, stderr, PROG)) return -1;
+            o->set_key[o->n_set] = v;
+            o->set_val[o->n_set++] = n;
+            i++;
+        }
         else if (!strcmp(a, "--png") || !strcmp(a, "--json") || !strcmp(a, "--eye") || !strcmp(a, "--frames") ||
                  !strcmp(a, "--features") || !strcmp(a, "--png-every") || !strcmp(a, "--lr") ||
                  !strcmp(a, "--decay") || !strcmp(a, "--label-max") || !strcmp(a, "--teacher")) {
@@ -570,6 +595,12 @@ static int write_json(const opts_t *o, double median)
         const double lr = o->lr_log2 ? ldexp(1.0, -o->lr_log2) : d.sgd.lr_q0_31 / 2147483648.0;
         const double dc = o->decay_log2 ? ldexp(1.0, -o->decay_log2) : d.sgd.decay_q0_31 / 2147483648.0;
         fprintf(f, "  \"sgd_lr\": %.9g,\n  \"sgd_decay\": %.9g,\n", lr, dc);
+        fprintf(f, "  \"sup_set\": [");
+        for (int k = 0; k < o->n_set; k++) {
+            json_str(f, o->set_key[k]);
+            fprintf(f, "%s", k + 1 < o->n_set ? ", " : "");
+        }
+        fprintf(f, "],\n");
     }
     fprintf(f, "  \"definitions\": {\"error\": ");
     json_str(f, k_def_error);
@@ -666,6 +697,11 @@ int main(int argc, char **argv)
     if (o.decay_log2) cfg.decay_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
     cfg.teacher = o.teacher;
+    cfg.n_sup_set = o.n_set;
+    for (int k = 0; k < o.n_set; k++) {
+        cfg.sup_set_key[k] = o.set_key[k];
+        cfg.sup_set_val[k] = o.set_val[k];
+    }
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");
         return 1;

@@ -17,6 +17,7 @@
 #include "cv/lrv_cv_ref.h"
 #include "cv/lrv_image_io.h"
 #include "eval/lrv_sup_eval.h"
+#include "eval/lrv_sup_set.h"
 #include "log/lrv_log.h"
 #include "sup.h"
 #include "eval/lrv_rig.h"
@@ -163,32 +164,7 @@ typedef struct {
 
 static int apply_set(sup_cfg_t *c, const char *kv, long v)
 {
-    static const struct { const char *k; size_t off; } f[] = {
-        { "ground_thresh_mm", offsetof(sup_cfg_t, ground_thresh_mm) },
-        { "low_mean_mm", offsetof(sup_cfg_t, low_mean_mm) },
-        { "high_mean_mm", offsetof(sup_cfg_t, high_mean_mm) },
-        { "low_var_mm2", offsetof(sup_cfg_t, low_var_mm2) },
-        { "high_var_mm2", offsetof(sup_cfg_t, high_var_mm2) },
-        { "region_min_points", offsetof(sup_cfg_t, region_min_points) },
-        { "foot_min_per_px", offsetof(sup_cfg_t, foot_min_per_px) },
-        { "min_cover_uq1_15", offsetof(sup_cfg_t, min_cover_uq1_15) },
-        { "min_plane0_pct", offsetof(sup_cfg_t, min_plane0_pct) },
-        { "min_facet_permille", offsetof(sup_cfg_t, min_facet_permille) },
-        { "facet_join_mm", offsetof(sup_cfg_t, facet_join_mm) },
-        { "facet_join_pct", offsetof(sup_cfg_t, facet_join_pct) },
-        { "facet_margin_mm", offsetof(sup_cfg_t, facet_margin_mm) },
-        { "facet_near_pct", offsetof(sup_cfg_t, facet_near_pct) },
-        { "face_rise_mm", offsetof(sup_cfg_t, face_rise_mm) },
-    };
-    const size_t klen = (size_t)(strchr(kv, '=') - kv);
-    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
-        if (strlen(f[i].k) == klen && !strncmp(f[i].k, kv, klen)) {
-            *(int32_t *)((char *)c + f[i].off) = (int32_t)v;
-            return 0;
-        }
-    }
-    fprintf(stderr, "lrv-supervise: --set: unknown parameter in '%s' (see --help)\n", kv);
-    return -1;
+    return lrv_sup_cfg_set(c, kv, v, stderr, "lrv-supervise");
 }
 
 
