@@ -16,7 +16,7 @@ void sl_cfg_default(sl_cfg_t *cfg)
     pyr_cfg_default(&cfg->pyr);
     cfg->features = SL_FEATURES_CONV;
     cfg->sgd.lr_q0_31 = INT32_C(1) << 27;       /* 2^-4 (tuned on training worlds, slowloop.h) */
-    cfg->sgd.decay_q0_31 = INT32_C(1) << 15;    /* 2^-16 */
+    cfg->sgd.decay_q0_31 = INT32_C(1) << 21;    /* 2^-10 (issue 15, training worlds: docs/tuning/slowloop.md) */
     cfg->fixed_w0 = 0;
     cfg->ring_cap = SL_RING_CAP;
     cfg->expire_ns = SL_EXPIRE_NS;

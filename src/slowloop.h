@@ -167,7 +167,7 @@ typedef struct {
 } sl_cfg_t;
 
 /* Defaults: sup_cfg_default, pyr_cfg_default, conv features, lr 2^-4
- * (Q0.31 2^27) and decay 2^-16 per sample (2^15), label_max_range_m 15 m
+ * (Q0.31 2^27) and decay 2^-10 per sample (2^21), label_max_range_m 15 m
  * (the supervisor's max_range_m), ring_cap 1000, expire 10 s, hold 5 s,
  * default plane n = (0, 0, 1), d = 0, no clock, period 500 ms; weight
  * pointers NULL and sup.cam
