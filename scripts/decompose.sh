@@ -29,6 +29,7 @@
 #       DECOMP_JOBS     runs at a time (default 2)
 #       DECOMP_LOGS     where the logs are kept (default build/val/logs)
 #       DECOMP_TAG      a name for this run's figures in the report
+#       DECOMP_BASELINE an earlier OUT whose figures are shown beside ("before")
 #       BIN             the programs (default build/bin)
 set -euo pipefail
 if [ "${1:-}" = -h ] || [ "${1:-}" = --help ]; then
@@ -105,6 +106,8 @@ done
 wait
 echo "decompose: $n runs in $(( $(date +%s) - t0 )) s" >&2
 [ ! -s "$OUT/runs/failed" ] || die "failed runs: $(tr '\n' ' ' < "$OUT/runs/failed") (see $OUT/runs/*.err)"
-/usr/bin/python3 "$HERE/decompose_report.py" "$OUT" --worlds "$WORLDS" --tag "${DECOMP_TAG:-}"
+base=()
+[ -z "${DECOMP_BASELINE:-}" ] || base=(--baseline "$DECOMP_BASELINE")
+/usr/bin/python3 "$HERE/decompose_report.py" "$OUT" --worlds "$WORLDS" --tag "${DECOMP_TAG:-}" "${base[@]}"
 rm -rf "$OUT/png"
 echo "decompose: $OUT/decompose.md, worst frames in $OUT/worst/" >&2

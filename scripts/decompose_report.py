@@ -280,10 +280,14 @@ def main(argv):
         L.append(f"| {c} | {px:,} | {pct(wr / px if px else None)} | {pts(d)} |")
 
     # settings
+    import math
+    k_lr = round(-math.log2(st[0]["sgd_lr"])) if st[0].get("sgd_lr") else "?"
+    k_dc = round(-math.log2(st[0]["sgd_decay"])) if st[0].get("sgd_decay") else "?"
     L += ["", "## The online classifier's settings", "",
-          "Learning rate 2^-K per sample (default K 4) and decay toward W0 2^-K (default K 16), default labels.", "",
+          f"Learning rate 2^-K per sample and decay toward W0 2^-K (the default loop's: lr 2^-{k_lr}, decay "
+          f"2^-{k_dc}), the supervisor's labels.", "",
           "| setting | overall | balanced | " + " | ".join(f"{b} m" for b in BANDS) + " |", sep]
-    for v, title in [("default", "default (lr 2^-4, decay 2^-16)"), ("lr3", "lr 2^-3"), ("lr5", "lr 2^-5"),
+    for v, title in [("default", f"default (lr 2^-{k_lr}, decay 2^-{k_dc})"), ("lr3", "lr 2^-3"), ("lr5", "lr 2^-5"),
                      ("decay12", "decay 2^-12"), ("decay20", "decay 2^-20")]:
         f = summary["settings"].get(v)
         if f:
@@ -313,9 +317,10 @@ def main(argv):
     for err, px, w, fr in worst:
         for eye in ["left", "right"]:
             src = os.path.join(out, "png", w, f"{eye}-{fr:05d}.png")
+            dst = os.path.join(out, "worst", f"{w}-{eye}-{fr:05d}.png")
             if os.path.exists(src):
-                dst = os.path.join(out, "worst", f"{w}-{eye}-{fr:05d}.png")
                 shutil.copyfile(src, dst)
+            if os.path.exists(dst):   # copied now, or by an earlier report of the same runs
                 shown.append(os.path.basename(dst))
     L += ["", "## The worst frames (default loop)", "",
           "Highest per-frame error (both eyes pooled); triptychs (input | stereo labels | classifier) in "
