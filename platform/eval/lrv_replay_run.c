@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "eval/lrv_rig.h"
+#include "eval/lrv_sup_set.h"
 #include "timing/lrv_timing.h"
 
 #define W LRV_RP_W
@@ -17,6 +18,8 @@ lrv_status_t lrv_rp_run_init(lrv_rp_run_t *r, const lrv_rp_run_cfg_t *cfg)
 {
     if (!r || !cfg) return LRV_ERR_ARG;
     if (cfg->eye_mask < 1 || cfg->eye_mask > 3 || !cfg->w0) return LRV_ERR_ARG;
+    if (cfg->teacher < LRV_RP_TEACHER_STEREO || cfg->teacher > LRV_RP_TEACHER_ORACLE_ALL) return LRV_ERR_ARG;
+    if (cfg->n_sup_set < 0 || cfg->n_sup_set > LRV_RP_MAX_SUP_SET) return LRV_ERR_ARG;
     if (cfg->features == SL_FEATURES_RBF ? !cfg->rbf : cfg->features == SL_FEATURES_CONV ? !cfg->conv : 1)
         return LRV_ERR_ARG;
     memset(r, 0, sizeof *r);
@@ -40,6 +43,11 @@ static lrv_status_t init_eye(lrv_rp_run_t *r, int eye, const sup_cam_t *cam)
     if (r->cfg.lr_q0_31 > 0) cfg.sgd.lr_q0_31 = r->cfg.lr_q0_31;
     if (r->cfg.decay_q0_31 > 0) cfg.sgd.decay_q0_31 = r->cfg.decay_q0_31;
     if (r->cfg.label_max_m > 0.0f) cfg.label_max_range_m = r->cfg.label_max_m;
+    for (int k = 0; k < r->cfg.n_sup_set; k++)
+        if (lrv_sup_cfg_set(&cfg.sup, r->cfg.sup_set_key[k], r->cfg.sup_set_val[k], NULL, NULL)) {
+            snprintf(r->err, sizeof r->err, "unknown supervisor parameter in '%s'", r->cfg.sup_set_key[k]);
+            return LRV_ERR_ARG;
+        }
     const char *bad = sl_cfg_check(&cfg);
     if (!bad) bad = sup_cfg_check(&cfg.sup);
     if (!bad) bad = pyr_cfg_check(&cfg.pyr);
@@ -97,6 +105,40 @@ static void totals_add_frame(lrv_rp_totals_t *t, const sl_out_t *o, lrv_status_t
     }
 }
 
+/* sl_teacher_fn of the oracles (lrv_replay_run.h). */
+static int oracle_teacher(void *ctx, const sup_rect_t *rects, int n, sup_label_t *labels)
+{
+    lrv_rp_run_t *r = ctx;
+    const lrv_gt_frame_t *gt = r->range_ok ? r->teach_gt : NULL;
+    for (int i = 0; i < n; i++) {
+        sup_label_t *lb = &labels[i];
+        const int had = lrv_class_valid(lb->cls);
+        memset(lb->p_uq1_15, 0, sizeof lb->p_uq1_15);
+        lb->cls = LRV_CLASS_NONE;
+        if (!gt || (r->cfg.teacher == LRV_RP_TEACHER_ORACLE && !had)) continue;
+        const sup_rect_t q = rects[i];
+        const int tx = q.x + q.w / 4, ty = q.y + q.h / 4, tw = q.w / 2, th = q.h / 2;
+        const int u0 = tx < 0 ? 0 : tx, v0 = ty < 0 ? 0 : ty;
+        const int u1 = tx + tw > W ? W : tx + tw, v1 = ty + th > H ? H : ty + th;
+        int64_t nt = 0, nl = 0;
+        for (int v = v0; v < v1; v++)
+            for (int u = u0; u < u1; u++) {
+                const int p = v * W + u;
+                if (r->range[p] < 0.0f) continue;
+                nl += gt->cls[p] == LRV_GT_LETHAL;
+                nt += gt->cls[p] == LRV_GT_TRAVERSABLE;
+            }
+        if (nt + nl == 0) continue;
+        const int lethal = nl > nt;
+        lb->cls = lethal ? LRV_CLASS_SUPER_OBSTACLE : LRV_CLASS_SUPER_GROUND;
+        lb->p_uq1_15[lb->cls] = 32768;
+        lb->g_uq1_15 = lethal ? 0 : 32768;
+        lb->o_uq1_15 = lethal ? 32768 : 0;
+        lb->f_uq1_15 = 0;
+    }
+    return 0;
+}
+
 /* Runs one frame-eye from r->left/right[eye]; 0, or -1 to stop the run. */
 static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, int64_t t_ns, const lrv_gt_frame_t *gt,
                    lrv_rp_frame_fn fn, void *ctx)
@@ -104,6 +146,13 @@ static int process(lrv_rp_run_t *r, int log, int eye, uint32_t frame, int64_t t_
     sl_state_t *s = &r->sl[eye];
     sl_in_t in = { .stamp = { t_ns, frame, 0 }, .pose = r->pose, .width = W, .height = H,
                    .left_rgb = r->left[eye], .right_rgb = r->right[eye] };
+    r->teach_gt = gt;
+    r->range_ok = 0;
+    if (r->cfg.teacher != LRV_RP_TEACHER_STEREO) {
+        in.teacher = oracle_teacher;
+        in.teacher_ctx = r;
+        r->range_ok = gt && lrv_rp_gt_range(&s->cfg.sup.cam, gt, r->range) >= 0;
+    }
     const uint64_t t0 = lrv_timing_now_ns();
     const lrv_status_t st = sl_step(s, &in, &r->out);
     const double ms = (double)(lrv_timing_now_ns() - t0) * 1e-6;

@@ -27,6 +27,7 @@
 #include "eval/lrv_replay_eval.h"
 #include "eval/lrv_replay_run.h"
 #include "eval/lrv_sup_eval.h"
+#include "eval/lrv_sup_set.h"
 #include "slowloop.h"
 
 #define PROG "lrv-replay"
@@ -76,6 +77,13 @@ static void usage(FILE *f)
             "                 slow loop's)\n"
             "  --label-max M  only windows whose centre ground point is within M metres train\n"
             "                 (default the slow loop's)\n"
+            "  --teacher T    whose labels the loop learns from (diagnosis; default stereo):\n"
+            "                 stereo (the supervisor), oracle (the ground-truth majority of each\n"
+            "                 label tile, on the windows the supervisor labelled), oracle-all (on\n"
+            "                 every window of a supervised frame; with --label-max 1000 out to the\n"
+            "                 horizon).  With an oracle the 'stereo labels' figures are the\n"
+            "                 oracle's (their error: the tiles' own floor)\n"
+            "  --set K=V      override a supervisor parameter (sup.h sup_cfg_t; repeatable): %s\n"
             "  --eye E        left, right or both (default both)\n"
             "  --frames N     at most N frames per eye of each log (default: all)\n"
             "  --png DIR      per frame DIR/<eye>-<frame>.png (several logs: DIR/<log#>-<eye>-<frame>.png):\n"
@@ -103,7 +111,8 @@ static void usage(FILE *f)
             "    the change before the first one within 1.2x of the level (0: at once), 'never' when\n"
             "    none is; 'sustained' = the first of 3 consecutive frames within.\n"
             "  references: the painting's floor (each window its pixels' ground-truth majority) and\n"
-            "    the error of calling every covered pixel traversable, on the classifier's pixels.\n");
+            "    the error of calling every covered pixel traversable, on the classifier's pixels.\n",
+            lrv_sup_cfg_set_names());
 }
 
 typedef struct {
@@ -113,6 +122,10 @@ typedef struct {
     int extractor, fixed_w0, eye_mask, max_frames, quiet, png_every;   /* extractor: lrv_extractor_at() */
     int lr_log2, decay_log2;          /* 0: default */
     int label_max_m;                  /* 0: default */
+    int teacher;                      /* lrv_rp_teacher_t */
+    int n_set;
+    const char *set_key[LRV_RP_MAX_SUP_SET];
+    long set_val[LRV_RP_MAX_SUP_SET];
 } opts_t;
 
 static int parse_args(int argc, char **argv, opts_t *o)
@@ -128,14 +141,38 @@ static int parse_args(int argc, char **argv, opts_t *o)
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); exit(0); }
         else if (!strcmp(a, "--fixed-w0")) o->fixed_w0 = 1;
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (!strcmp(a, "--set")) {
+            char *end;
+            if (!v || !strchr(v, '=') || o->n_set >= LRV_RP_MAX_SUP_SET) {
+                fprintf(stderr, PROG ": --set needs KEY=VALUE (at most %d)\n", LRV_RP_MAX_SUP_SET);
+                return -1;
+            }
+            errno = 0;
+            const long n = strtol(strchr(v, '=') + 1, &end, 10);
+            if (errno || *end || end == strchr(v, '=') + 1) {
+                fprintf(stderr, PROG ": --set %s: the value must be an integer\n", v);
+                return -1;
+            }
+            sup_cfg_t probe;
+            sup_cfg_default(&probe);
+            if (lrv_sup_cfg_set(&probe, v, n, stderr, PROG)) return -1;
+            o->set_key[o->n_set] = v;
+            o->set_val[o->n_set++] = n;
+            i++;
+        }
         else if (!strcmp(a, "--png") || !strcmp(a, "--json") || !strcmp(a, "--eye") || !strcmp(a, "--frames") ||
                  !strcmp(a, "--features") || !strcmp(a, "--png-every") || !strcmp(a, "--lr") ||
-                 !strcmp(a, "--decay") || !strcmp(a, "--label-max")) {
+                 !strcmp(a, "--decay") || !strcmp(a, "--label-max") || !strcmp(a, "--teacher")) {
             if (!v) { fprintf(stderr, PROG ": %s needs a value\n", a); return -1; }
             i++;
             if (!strcmp(a, "--png")) o->png = v;
             else if (!strcmp(a, "--json")) o->json = v;
-            else if (!strcmp(a, "--eye")) {
+            else if (!strcmp(a, "--teacher")) {
+                if (!strcmp(v, "stereo")) o->teacher = LRV_RP_TEACHER_STEREO;
+                else if (!strcmp(v, "oracle")) o->teacher = LRV_RP_TEACHER_ORACLE;
+                else if (!strcmp(v, "oracle-all")) o->teacher = LRV_RP_TEACHER_ORACLE_ALL;
+                else { fprintf(stderr, PROG ": --teacher must be stereo, oracle or oracle-all, not '%s'\n", v); return -1; }
+            } else if (!strcmp(a, "--eye")) {
                 if (!strcmp(v, "left")) o->eye_mask = 1;
                 else if (!strcmp(v, "right")) o->eye_mask = 2;
                 else if (!strcmp(v, "both")) o->eye_mask = 3;
@@ -281,6 +318,15 @@ static void print_eval(const char *title, const lrv_rp_totals_t *t)
            "pixels %.2f%%\n",
            100.0 * lrv_rp_error(&e->lab, 0, LRV_RP_BANDS - 1), (long long)e->lab.px,
            100.0 * lrv_sup_eval_ratio(e->lab.px, e->gt_px), 100.0 * lrv_rp_error(&e->cls_on_lab, 0, LRV_RP_BANDS - 1));
+    {
+        const lrv_rp_confusion_t cc = lrv_rp_confusion(&e->cls, 0, LRV_RP_BANDS - 1);
+        const lrv_rp_confusion_t cl = lrv_rp_confusion(&e->lab, 0, LRV_RP_BANDS - 1);
+        printf("  balanced error (mean of the lethal and traversable error rates): classifier %.2f%% (lethal recall "
+               "%.2f%%, precision %.2f%%), stereo labels %.2f%% (recall %.2f%%, precision %.2f%%)\n",
+               100.0 * lrv_rp_balanced_error(&cc), 100.0 * lrv_rp_lethal_recall(&cc),
+               100.0 * lrv_rp_lethal_precision(&cc), 100.0 * lrv_rp_balanced_error(&cl),
+               100.0 * lrv_rp_lethal_recall(&cl), 100.0 * lrv_rp_lethal_precision(&cl));
+    }
     printf("  references on the classifier's pixels: one GT-majority class per window (the painting's floor) "
            "%.2f%%, everything traversable %.2f%%\n",
            100.0 * lrv_rp_error(&e->floor, 0, LRV_RP_BANDS - 1), 100.0 * lrv_rp_error(&e->trav, 0, LRV_RP_BANDS - 1));
@@ -441,6 +487,35 @@ static void class_obj(FILE *f, const char *ind, const char *key, const lrv_rp_er
     fprintf(f, "},\n");
 }
 
+/* prefix + balanced_error, lethal_recall, lethal_precision (fractions) overall
+ * and _by_band, and the confusion counts behind them (tp, fn, fp, tn; GT
+ * lethal = positive) overall and by band, so that runs pool exactly. */
+static void json_metrics(FILE *f, const char *ind, const char *prefix, const lrv_rp_err_t *e)
+{
+    static const char *const names[3] = { "balanced_error", "lethal_recall", "lethal_precision" };
+    for (int m = 0; m < 3; m++) {
+        lrv_rp_confusion_t c = lrv_rp_confusion(e, 0, LRV_RP_BANDS - 1);
+        const double v = m == 0 ? lrv_rp_balanced_error(&c) : m == 1 ? lrv_rp_lethal_recall(&c) : lrv_rp_lethal_precision(&c);
+        fprintf(f, "%s\"%s%s\": %.6f,\n%s\"%s%s_by_band\": {", ind, prefix, names[m], v, ind, prefix, names[m]);
+        for (int b = 0; b < LRV_RP_BANDS; b++) {
+            c = lrv_rp_confusion(e, b, b);
+            const double vb =
+                m == 0 ? lrv_rp_balanced_error(&c) : m == 1 ? lrv_rp_lethal_recall(&c) : lrv_rp_lethal_precision(&c);
+            fprintf(f, "\"%s\": %.6f%s", lrv_rp_band_name(b), vb, b + 1 < LRV_RP_BANDS ? ", " : "");
+        }
+        fprintf(f, "},\n");
+    }
+    lrv_rp_confusion_t c = lrv_rp_confusion(e, 0, LRV_RP_BANDS - 1);
+    fprintf(f, "%s\"%sconfusion\": {\"tp\": %lld, \"fn\": %lld, \"fp\": %lld, \"tn\": %lld},\n%s\"%sconfusion_by_band\": {",
+            ind, prefix, (long long)c.tp, (long long)c.fn, (long long)c.fp, (long long)c.tn, ind, prefix);
+    for (int b = 0; b < LRV_RP_BANDS; b++) {
+        c = lrv_rp_confusion(e, b, b);
+        fprintf(f, "\"%s\": {\"tp\": %lld, \"fn\": %lld, \"fp\": %lld, \"tn\": %lld}%s", lrv_rp_band_name(b),
+                (long long)c.tp, (long long)c.fn, (long long)c.fp, (long long)c.tn, b + 1 < LRV_RP_BANDS ? ", " : "");
+    }
+    fprintf(f, "},\n");
+}
+
 /* The evaluation keys of a totals object (no braces; ends with a comma line). */
 static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
 {
@@ -462,6 +537,7 @@ static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
     band_obj(f, ind, "coverage_by_band", &e->cls, e->gt_band_px, 2);
     class_obj(f, ind, "error_by_class", &e->cls, 0);
     class_obj(f, ind, "pixels_by_class", &e->cls, 1);
+    json_metrics(f, ind, "", &e->cls);
     fprintf(f, "%s\"stereo_label_error\": %.6f,\n%s\"stereo_label_coverage\": %.6f,\n%s\"stereo_label_pixels\": %lld,\n",
             ind, lrv_rp_error(&e->lab, 0, LRV_RP_BANDS - 1), ind, lrv_sup_eval_ratio(e->lab.px, e->gt_px), ind,
             (long long)e->lab.px);
@@ -470,12 +546,16 @@ static void json_eval(FILE *f, const char *ind, const lrv_rp_totals_t *t)
     band_obj(f, ind, "stereo_label_coverage_by_band", &e->lab, e->gt_band_px, 2);
     class_obj(f, ind, "stereo_label_error_by_class", &e->lab, 0);
     class_obj(f, ind, "stereo_label_pixels_by_class", &e->lab, 1);
+    json_metrics(f, ind, "stereo_label_", &e->lab);
     fprintf(f, "%s\"classifier_error_on_label_pixels\": %.6f,\n", ind, lrv_rp_error(&e->cls_on_lab, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "classifier_error_on_label_pixels_by_band", &e->cls_on_lab, NULL, 0);
+    json_metrics(f, ind, "classifier_on_label_pixels_", &e->cls_on_lab);
     fprintf(f, "%s\"error_floor\": %.6f,\n", ind, lrv_rp_error(&e->floor, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "error_floor_by_band", &e->floor, NULL, 0);
+    json_metrics(f, ind, "floor_", &e->floor);
     fprintf(f, "%s\"error_all_traversable\": %.6f,\n", ind, lrv_rp_error(&e->trav, 0, LRV_RP_BANDS - 1));
     band_obj(f, ind, "error_all_traversable_by_band", &e->trav, NULL, 0);
+    json_metrics(f, ind, "all_traversable_", &e->trav);
 }
 
 static void json_num_or_null(FILE *f, double x)
@@ -507,12 +587,20 @@ static int write_json(const opts_t *o, double median)
     fprintf(f, "],\n  \"features\": \"%s\",\n  \"fixed_w0\": %s,\n  \"eye\": \"%s\",\n",
             lrv_extractor_at(o->extractor)->name, o->fixed_w0 ? "true" : "false",
             o->eye_mask == 3 ? "both" : o->eye_mask == 1 ? "left" : "right");
+    fprintf(f, "  \"teacher\": \"%s\",\n",
+            o->teacher == LRV_RP_TEACHER_ORACLE ? "oracle" : o->teacher == LRV_RP_TEACHER_ORACLE_ALL ? "oracle-all" : "stereo");
     {
         sl_cfg_t d;
         sl_cfg_default(&d);
         const double lr = o->lr_log2 ? ldexp(1.0, -o->lr_log2) : d.sgd.lr_q0_31 / 2147483648.0;
         const double dc = o->decay_log2 ? ldexp(1.0, -o->decay_log2) : d.sgd.decay_q0_31 / 2147483648.0;
         fprintf(f, "  \"sgd_lr\": %.9g,\n  \"sgd_decay\": %.9g,\n", lr, dc);
+        fprintf(f, "  \"sup_set\": [");
+        for (int k = 0; k < o->n_set; k++) {
+            json_str(f, o->set_key[k]);
+            fprintf(f, "%s", k + 1 < o->n_set ? ", " : "");
+        }
+        fprintf(f, "],\n");
     }
     fprintf(f, "  \"definitions\": {\"error\": ");
     json_str(f, k_def_error);
@@ -608,6 +696,12 @@ int main(int argc, char **argv)
     if (o.lr_log2) cfg.lr_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.lr_log2));
     if (o.decay_log2) cfg.decay_q0_31 = (int32_t)(UINT32_C(1) << (31 - o.decay_log2));
     cfg.label_max_m = (float)o.label_max_m;
+    cfg.teacher = o.teacher;
+    cfg.n_sup_set = o.n_set;
+    for (int k = 0; k < o.n_set; k++) {
+        cfg.sup_set_key[k] = o.set_key[k];
+        cfg.sup_set_val[k] = o.set_val[k];
+    }
     if (lrv_rp_run_init(&g_run, &cfg) != LRV_OK) {
         fprintf(stderr, PROG ": bad configuration\n");
         return 1;
