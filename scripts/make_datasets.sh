@@ -54,7 +54,11 @@ for b in $BIOMES; do
         logs+=("$log")
     done
     echo "make_datasets: dataset $OUT/$b from ${logs[*]}" >&2
+    # The shipped weights (weights/) were trained on footline labels from the
+    # label tile's central rows (foot_rows 0, SUP_FOOT_ROWS_CENTRE), the default
+    # before issue 15 moved it to the lower rows: pinned here, so that
+    # `make weights` regenerates them exactly until they are retrained.
     # shellcheck disable=SC2086
-    "$BIN/lrv-dataset" "${logs[@]}" -o "$OUT/$b" --quiet $DATASET_ARGS
+    "$BIN/lrv-dataset" "${logs[@]}" -o "$OUT/$b" --quiet --set foot_rows=0 $DATASET_ARGS
 done
 echo "make_datasets: done in $((SECONDS - t0)) s: $(for b in $BIOMES; do printf '%s ' "$OUT/$b"; done)" >&2

@@ -24,6 +24,7 @@
 #define DS_W 512                    /* the long-range stereo pair's size */
 #define DS_H 384
 #define DS_MAX_LOGS 4096
+#define DS_MAX_SUP_SET 16
 #define DS_DEFAULT_UNLABELLED_EVERY 8
 #define DS_DEFAULT_MAX_WINDOWS 1000000L
 #define DS_DEFAULT_PAIR_RADIUS_M 0.5
@@ -49,6 +50,9 @@ typedef struct {
     double pair_r, pair_far, pair_dt;
     const char *feat_rbf[3];    /* --features-rbf C B P */
     const char *feat_conv[2];   /* --features-conv W X */
+    const char *sup_set[DS_MAX_SUP_SET];   /* --set K=V: supervisor parameters (lrv_sup_set.h) */
+    long sup_val[DS_MAX_SUP_SET];
+    int n_sup_set;
 } ds_opts_t;
 
 /* The measured pose a frame is given (never the truth). */

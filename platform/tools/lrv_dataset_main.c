@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eval/lrv_sup_set.h"
 #include "lrv_dataset.h"
 
 #define PROG DS_PROG
@@ -46,11 +47,14 @@ static void usage_runs(FILE *f)
             "  --pair-radius M        co-located: world points at most M m apart (default %g)\n"
             "  --pair-far M           non-co-located: more than M m apart (default %g)\n"
             "  --pair-min-dt S        both kinds: frames at least S s apart (default %g)\n"
+            "  --set K=V              a supervisor parameter (sup.h), integer; repeatable (at\n"
+            "                         most 16); make weights pins foot_rows=0, the labels the\n"
+            "                         shipped weights were trained on; names: %s\n"
             "  --quiet                no per-log progress lines\n"
             "  -h, --help             this text\n"
             "\n",
             DS_DEFAULT_MAX_WINDOWS, DS_DEFAULT_UNLABELLED_EVERY, DS_DEFAULT_PAIR_RADIUS_M, DS_DEFAULT_PAIR_FAR_M,
-            DS_DEFAULT_PAIR_MIN_DT_S);
+            DS_DEFAULT_PAIR_MIN_DT_S, lrv_sup_cfg_set_names());
 }
 
 static void usage_files(FILE *f)
@@ -245,6 +249,25 @@ static int parse_arg(int argc, char **argv, int *i, ds_opts_t *o)
             return -1;
         }
         for (int k = 0; k < 2; k++) o->feat_conv[k] = argv[++*i];
+        return 0;
+    }
+    if (!strcmp(a, "--set")) {
+        long n;
+        const char *eq = v ? strchr(v, '=') : NULL;
+        if (!eq || o->n_sup_set >= DS_MAX_SUP_SET) {
+            fprintf(stderr, PROG ": --set needs KEY=VALUE (at most %d)\n", DS_MAX_SUP_SET);
+            return -1;
+        }
+        if (parse_long(eq + 1, -2147483647L, 2147483647L, &n)) {
+            fprintf(stderr, PROG ": --set %s: the value must be an integer\n", v);
+            return -1;
+        }
+        sup_cfg_t probe;
+        sup_cfg_default(&probe);
+        if (lrv_sup_cfg_set(&probe, v, n, stderr, PROG)) return -1;
+        o->sup_set[o->n_sup_set] = v;
+        o->sup_val[o->n_sup_set++] = n;
+        ++*i;
         return 0;
     }
     const int pair = is_one_of(a, pair_opts);

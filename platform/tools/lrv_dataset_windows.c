@@ -25,6 +25,7 @@
 #include <sys/stat.h>
 
 #include "eval/lrv_rig.h"
+#include "eval/lrv_sup_set.h"
 #include "k_rbf_u8.h"
 #include "log/lrv_log.h"
 #include "lrv_dataset.h"
@@ -402,6 +403,8 @@ static int init_supervisors(const ds_opts_t *o, int li, const lrv_log_reader_t *
         }
         sup_cfg_t cfg;
         sup_cfg_default(&cfg);
+        for (int k = 0; k < o->n_sup_set; k++)
+            if (lrv_sup_cfg_set(&cfg, o->sup_set[k], o->sup_val[k], stderr, PROG)) return -1;
         lrv_rig_cam(cc, &cfg.cam);
         lrv_status_t st = sup_init(&g_sup[eye], &cfg);
         if (st != LRV_OK) {
