@@ -140,27 +140,23 @@ def main(argv):
                                     "bands": {b: err_of(js, b, which) for b in BANDS},
                                     "balanced_bands": {b: rates(pool_conf(js, which, b))[0] for b in BANDS}}
     # labels on their own tiles
-    def lab_err(js, band=None):
+    def pooled(js, err_key, band=None):
+        """The pixel-weighted mean of err_key over the runs, on the label pixels."""
         s = n = 0
         for j in js:
             if band is None:
-                e, p = j["stereo_label_error"], j["stereo_label_pixels"]
+                e, p = j[err_key], j["stereo_label_pixels"]
             else:
-                e, p = j["stereo_label_error_by_band"][band], j["stereo_label_pixels_by_band"][band]
+                e, p = j[err_key + "_by_band"][band], j["stereo_label_pixels_by_band"][band]
             s += e * p
             n += p
         return (s / n if n else None), n
 
+    def lab_err(js, band=None):
+        return pooled(js, "stereo_label_error", band)
+
     def onlab_err(js, band=None):
-        s = n = 0
-        for j in js:
-            if band is None:
-                e, p = j["classifier_error_on_label_pixels"], j["stereo_label_pixels"]
-            else:
-                e, p = j["classifier_error_on_label_pixels_by_band"][band], j["stereo_label_pixels_by_band"][band]
-            s += e * p
-            n += p
-        return s / n if n else None
+        return pooled(js, "classifier_error_on_label_pixels", band)[0]
 
     summary["labels"] = {
         "supervisor": {"error": lab_err(st)[0], "pixels": lab_err(st)[1],
