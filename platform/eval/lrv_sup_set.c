@@ -1,8 +1,10 @@
 /* lrv_sup_set.c - see lrv_sup_set.h. */
 #include "eval/lrv_sup_set.h"
 
+#include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const struct {
@@ -43,6 +45,27 @@ int lrv_sup_cfg_set(sup_cfg_t *c, const char *kv, long v, FILE *err, const char 
     }
     if (err) fprintf(err, "%s: --set: unknown parameter in '%s' (see --help)\n", prog, kv);
     return -1;
+}
+
+int lrv_sup_cfg_set_parse(const char *kv, long *v, FILE *err, const char *prog)
+{
+    const char *eq = kv ? strchr(kv, '=') : NULL;
+    char *end;
+    if (!eq) {
+        if (err) fprintf(err, "%s: --set needs KEY=VALUE\n", prog);
+        return -1;
+    }
+    errno = 0;
+    const long n = strtol(eq + 1, &end, 10);
+    if (errno || *end || end == eq + 1 || n < INT32_MIN || n > INT32_MAX) {
+        if (err) fprintf(err, "%s: --set %s: the value must be an integer\n", prog, kv);
+        return -1;
+    }
+    sup_cfg_t probe;
+    sup_cfg_default(&probe);
+    if (lrv_sup_cfg_set(&probe, kv, n, err, prog)) return -1;
+    *v = n;
+    return 0;
 }
 
 const char *lrv_sup_cfg_set_names(void)

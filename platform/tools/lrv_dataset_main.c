@@ -253,18 +253,11 @@ static int parse_arg(int argc, char **argv, int *i, ds_opts_t *o)
     }
     if (!strcmp(a, "--set")) {
         long n;
-        const char *eq = v ? strchr(v, '=') : NULL;
-        if (!eq || o->n_sup_set >= DS_MAX_SUP_SET) {
-            fprintf(stderr, PROG ": --set needs KEY=VALUE (at most %d)\n", DS_MAX_SUP_SET);
+        if (o->n_sup_set >= DS_MAX_SUP_SET) {
+            fprintf(stderr, PROG ": --set: at most %d\n", DS_MAX_SUP_SET);
             return -1;
         }
-        if (parse_long(eq + 1, -2147483647L, 2147483647L, &n)) {
-            fprintf(stderr, PROG ": --set %s: the value must be an integer\n", v);
-            return -1;
-        }
-        sup_cfg_t probe;
-        sup_cfg_default(&probe);
-        if (lrv_sup_cfg_set(&probe, v, n, stderr, PROG)) return -1;
+        if (lrv_sup_cfg_set_parse(v, &n, stderr, PROG)) return -1;
         o->sup_set[o->n_sup_set] = v;
         o->sup_val[o->n_sup_set++] = n;
         ++*i;

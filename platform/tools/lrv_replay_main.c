@@ -142,20 +142,12 @@ static int parse_args(int argc, char **argv, opts_t *o)
         else if (!strcmp(a, "--fixed-w0")) o->fixed_w0 = 1;
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
         else if (!strcmp(a, "--set")) {
-            char *end;
-            if (!v || !strchr(v, '=') || o->n_set >= LRV_RP_MAX_SUP_SET) {
-                fprintf(stderr, PROG ": --set needs KEY=VALUE (at most %d)\n", LRV_RP_MAX_SUP_SET);
+            long n;
+            if (o->n_set >= LRV_RP_MAX_SUP_SET) {
+                fprintf(stderr, PROG ": --set: at most %d\n", LRV_RP_MAX_SUP_SET);
                 return -1;
             }
-            errno = 0;
-            const long n = strtol(strchr(v, '=') + 1, &end, 10);
-            if (errno || *end || end == strchr(v, '=') + 1) {
-                fprintf(stderr, PROG ": --set %s: the value must be an integer\n", v);
-                return -1;
-            }
-            sup_cfg_t probe;
-            sup_cfg_default(&probe);
-            if (lrv_sup_cfg_set(&probe, v, n, stderr, PROG)) return -1;
+            if (lrv_sup_cfg_set_parse(v, &n, stderr, PROG)) return -1;
             o->set_key[o->n_set] = v;
             o->set_val[o->n_set++] = n;
             i++;
